@@ -1,0 +1,372 @@
+"""Training configuration: one frozen, validated, JSON-serialisable object.
+
+The same :class:`TrainConfig` is what the CLI parses, what the API accepts as
+JSON, what the database stores and what a worker passes to
+:func:`pcail.train.run`. Every field carries its documentation in the
+attribute docstring below it; the CLI and ``pcail algos`` read those.
+"""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import inspect
+import json
+import math
+import textwrap
+from collections.abc import Mapping
+from typing import Any, Literal, get_args, get_type_hints
+
+ALGORITHMS = (
+    "pcail",
+    "pcail-d",
+    "pcail-s",
+    "gail",
+    "airl",
+    "2iwil",
+    "icgail",
+    "wgail",
+    "pngail",
+    "bc",
+)
+"""Every training method, in the order ``pcail algos`` lists them."""
+
+ENV_IDS = (
+    "Pendulum-v1",
+    "Hopper-v5",
+    "Walker2d-v5",
+    "HalfCheetah-v5",
+    "Swimmer-v5",
+    "Ant-v5",
+    "pcail/USVRecon-v0",
+)
+"""The seven tasks of the paper (MuJoCo tasks at gymnasium's v5)."""
+
+
+class ConfigError(ValueError):
+    """A configuration value that cannot be used; the message names the field."""
+
+    def __init__(self, field: str, message: str) -> None:
+        super().__init__(f"{field}: {message}")
+        self.field = field
+
+
+@dataclasses.dataclass(frozen=True)
+class PPOParams:
+    """Generator (SB3 PPO) hyper-parameters, shared by every method."""
+
+    n_envs: int = 1
+    """Parallel environments collecting rollouts."""
+    n_steps: int = 2048
+    """Steps per environment per iteration; one iteration collects n_steps * n_envs."""
+    batch_size: int = 64
+    """PPO minibatch size."""
+    n_epochs: int = 10
+    """PPO epochs over each rollout."""
+    learning_rate: float = 3e-4
+    """Adam learning rate of policy and value networks."""
+    gamma: float = 0.99
+    """Discount factor."""
+    gae_lambda: float = 0.95
+    """GAE lambda."""
+    clip_range: float = 0.2
+    """PPO clipping parameter."""
+    ent_coef: float = 0.0
+    """Entropy bonus coefficient."""
+    vf_coef: float = 0.5
+    """Value loss coefficient."""
+    max_grad_norm: float = 0.5
+    """Gradient clipping norm."""
+    use_sde: bool = False
+    """State-dependent exploration (helps Pendulum)."""
+
+
+PPO_DEFAULTS: dict[str, PPOParams] = {
+    "Pendulum-v1": PPOParams(
+        n_envs=4,
+        n_steps=256,
+        batch_size=64,
+        n_epochs=10,
+        learning_rate=1e-3,
+        gamma=0.9,
+        gae_lambda=0.95,
+        use_sde=True,
+    ),
+    "Hopper-v5": PPOParams(),
+    "Walker2d-v5": PPOParams(),
+    "HalfCheetah-v5": PPOParams(),
+    "Swimmer-v5": PPOParams(gamma=0.9999),
+    "Ant-v5": PPOParams(),
+    "pcail/USVRecon-v0": PPOParams(n_envs=8, n_steps=256, gamma=0.99),
+}
+"""Per-environment PPO defaults: 1M timesteps give about 490 iterations on the
+MuJoCo tasks (2048 per iteration) and 200k give 195 on Pendulum (1024)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class AlgoParams:
+    """Method hyper-parameters. Each method reads only the ones `pcail algos` lists."""
+
+    disc_lr: float = 3e-4
+    """Discriminator (and assessor) Adam learning rate."""
+    disc_updates: int = 10
+    """Discriminator minibatch steps per iteration."""
+    disc_batch_size: int = 256
+    """Samples per class in each discriminator minibatch."""
+    lambda_cons: float = 1.0
+    """PCAIL: weight of the confidence consistency term (Eq. 5)."""
+    assess_pretrain_steps: int = 2000
+    """PCAIL: Adam steps pre-training the confidence head before iteration 0."""
+    assess_updates: int = 10
+    """PCAIL: confidence and promise steps (alternating) per iteration."""
+    promise_neighbours: int = 8
+    """PCAIL: K policy samples nearest to a demonstration for its m_k (Eq. 8)."""
+    promise_horizon: int = 5
+    """PCAIL: horizon H in iterations of the promise target Delta_k (Eq. 8)."""
+    promise_anchors: int = 4096
+    """PCAIL: demonstration samples (fixed, seeded) that carry a promise target."""
+    promise_target: Literal["disc_reward"] = "disc_reward"
+    """PCAIL: definition of the promise target (one function per definition)."""
+    alpha0: float = 1.0
+    """PCAIL scheduler: alpha(0)."""
+    ema: float = 0.95
+    """PCAIL scheduler: EMA factor of the smoothed return Rbar (Eq. 9)."""
+    window: int = 100
+    """PCAIL scheduler: window in iterations of the progress rate rho (Eq. 10)."""
+    eps: float = 0.005
+    """PCAIL scheduler: dead band of rho (Eq. 11)."""
+    step_up: float = 0.01
+    """PCAIL scheduler: alpha increase when progress falls (rho < -eps)."""
+    step_down: float = 0.05
+    """PCAIL scheduler: alpha decrease when progress rises (rho > eps)."""
+    progress_signal: Literal["true_return", "disc_reward"] = "true_return"
+    """PCAIL scheduler: R_k from true training returns or the mean learned reward."""
+    alpha_fixed: float = 0.5
+    """PCAIL-S: the fixed alpha."""
+    classifier_steps: int = 3000
+    """2IWIL, PN-GAIL: Adam steps of the semi-supervised confidence classifier."""
+    wgail_beta: float = 1.0
+    """WGAIL: temperature beta of the weights (exp(-logit) * pi)^(1/(1+beta))."""
+    wgail_every: int = 50
+    """WGAIL: iterations between weight recomputations."""
+    wgail_until: int = 400
+    """WGAIL: iteration after which the weights are frozen."""
+    icgail_z_min: float = 0.7
+    """IC-GAIL: lower bound of Z = max(mean_L c, z_min)."""
+    bc_steps: int = 20000
+    """BC: Adam steps of maximum likelihood."""
+    bc_batch_size: int = 256
+    """BC: minibatch size."""
+    bc_lr: float = 1e-3
+    """BC: learning rate."""
+    bc_eval_every: int = 2000
+    """BC: gradient steps between evaluations."""
+
+
+@dataclasses.dataclass(frozen=True)
+class TrainConfig:
+    """One training run: method, task, data, budget and hyper-parameters."""
+
+    algo: str
+    """Method: one of pcail, pcail-d, pcail-s, gail, airl, 2iwil, icgail, wgail, pngail, bc."""
+    env_id: str
+    """Task: Pendulum-v1, Hopper-v5, Walker2d-v5, HalfCheetah-v5, Swimmer-v5, Ant-v5, pcail/USVRecon-v0."""
+    dataset: str
+    """Demonstrations: a pcail .npz dataset or a raw public file (recognised by format)."""
+    label_fraction: float = 0.2
+    """Fraction of transitions labeled, sampled as whole segments (seeded) when no label file."""
+    label_file: str | None = None
+    """A label-set JSON file; overrides label_fraction."""
+    seed: int = 0
+    """Seed of everything random in the run."""
+    total_timesteps: int = 1_000_000
+    """Environment steps of the generator (BC: ignored, see bc_steps)."""
+    eval_every: int = 10
+    """Iterations between evaluations."""
+    eval_episodes: int = 5
+    """Deterministic episodes per evaluation."""
+    checkpoint_every: int = 10
+    """Iterations between checkpoints (0: only at the end)."""
+    device: Literal["auto", "cpu", "cuda"] = "auto"
+    """Torch device; auto picks CUDA when present."""
+    ppo: PPOParams | None = None
+    """PPO hyper-parameters; None takes the environment's defaults (PPO_DEFAULTS)."""
+    params: AlgoParams = dataclasses.field(default_factory=AlgoParams)
+    """Method hyper-parameters."""
+    tags: tuple[str, ...] = ()
+    """Free-form tags for finding the run later."""
+
+    def __post_init__(self) -> None:
+        if self.algo not in ALGORITHMS:
+            raise ConfigError(
+                "algo",
+                f"unknown algorithm {self.algo!r}; choose from {', '.join(ALGORITHMS)}",
+            )
+        if self.env_id not in ENV_IDS:
+            raise ConfigError(
+                "env_id",
+                f"unknown environment {self.env_id!r}; choose from {', '.join(ENV_IDS)}",
+            )
+        if not self.dataset:
+            raise ConfigError("dataset", "a dataset path is required")
+        if not 0.0 <= self.label_fraction <= 1.0:
+            raise ConfigError(
+                "label_fraction", f"must lie in [0, 1], got {self.label_fraction}"
+            )
+        for name in ("total_timesteps", "eval_every", "eval_episodes"):
+            if getattr(self, name) < 1:
+                raise ConfigError(name, f"must be >= 1, got {getattr(self, name)}")
+        if self.checkpoint_every < 0:
+            raise ConfigError("checkpoint_every", "must be >= 0")
+        if self.ppo is None:
+            object.__setattr__(self, "ppo", PPO_DEFAULTS[self.env_id])
+        _check_positive(self.ppo, "ppo")
+        _check_positive(self.params, "params")
+        object.__setattr__(self, "tags", tuple(self.tags))
+
+    @property
+    def ppo_params(self) -> PPOParams:
+        assert self.ppo is not None
+        return self.ppo
+
+    @property
+    def steps_per_iteration(self) -> int:
+        return self.ppo_params.n_envs * self.ppo_params.n_steps
+
+    @property
+    def n_iterations(self) -> int:
+        return max(1, math.ceil(self.total_timesteps / self.steps_per_iteration))
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    def to_json(self) -> str:
+        return json.dumps(self.to_dict(), indent=2, sort_keys=True)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> TrainConfig:
+        """Build from plain data (JSON), rejecting unknown fields by name."""
+        return _build(cls, data, "")
+
+    @classmethod
+    def from_json(cls, text: str) -> TrainConfig:
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise ConfigError("config", f"malformed JSON: {exc}") from exc
+        if not isinstance(data, dict):
+            raise ConfigError("config", "must be a JSON object")
+        return cls.from_dict(data)
+
+
+_PROBABILITIES = {"alpha0", "alpha_fixed", "ema", "gae_lambda", "gamma"}
+_MAY_BE_ZERO = {
+    "ent_coef",
+    "eps",
+    "lambda_cons",
+    "assess_pretrain_steps",
+    "assess_updates",
+    "step_up",
+    "step_down",
+    "max_grad_norm",
+    "vf_coef",
+}
+
+
+def _check_positive(obj: Any, prefix: str) -> None:
+    for field in dataclasses.fields(obj):
+        value = getattr(obj, field.name)
+        name = f"{prefix}.{field.name}"
+        if isinstance(value, bool) or isinstance(value, str):
+            continue
+        if field.name in _PROBABILITIES:
+            if not 0.0 <= value <= 1.0:
+                raise ConfigError(name, f"must lie in [0, 1], got {value}")
+        elif field.name in _MAY_BE_ZERO:
+            if value < 0:
+                raise ConfigError(name, f"must be >= 0, got {value}")
+        elif value <= 0:
+            raise ConfigError(name, f"must be > 0, got {value}")
+
+
+def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
+    if not isinstance(data, Mapping):
+        raise ConfigError(prefix.rstrip(".") or "config", "must be an object")
+    hints = get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(
+            f"{prefix}{unknown[0]}", f"unknown field; known fields: {', '.join(fields)}"
+        )
+    kwargs: dict[str, Any] = {}
+    for name, value in data.items():
+        kwargs[name] = _coerce(hints[name], value, f"{prefix}{name}")
+    missing = [
+        n
+        for n, f in fields.items()
+        if n not in kwargs
+        and f.default is dataclasses.MISSING
+        and f.default_factory is dataclasses.MISSING
+    ]
+    if missing:
+        raise ConfigError(f"{prefix}{missing[0]}", "required field is missing")
+    return cls(**kwargs)
+
+
+def _coerce(hint: Any, value: Any, name: str) -> Any:
+    """Check a JSON value against a field's type (no silent conversions)."""
+    args = get_args(hint)
+    if dataclasses.is_dataclass(hint):
+        return _build(hint, value, f"{name}.")
+    if args and type(None) in args:
+        if value is None:
+            return None
+        inner = [a for a in args if a is not type(None)]
+        return _coerce(inner[0], value, name)
+    if getattr(hint, "__origin__", None) is Literal:
+        if value not in args:
+            raise ConfigError(
+                name, f"must be one of {', '.join(map(str, args))}, got {value!r}"
+            )
+        return value
+    if hint is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(name, f"must be true or false, got {value!r}")
+        return value
+    if hint is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(name, f"must be an integer, got {value!r}")
+        return value
+    if hint is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(name, f"must be a number, got {value!r}")
+        return float(value)
+    if hint is str:
+        if not isinstance(value, str):
+            raise ConfigError(name, f"must be a string, got {value!r}")
+        return value
+    if getattr(hint, "__origin__", None) is tuple:
+        if not isinstance(value, list | tuple) or not all(
+            isinstance(v, str) for v in value
+        ):
+            raise ConfigError(name, f"must be a list of strings, got {value!r}")
+        return tuple(value)
+    return value
+
+
+def field_docs(cls: type) -> dict[str, str]:
+    """The attribute docstrings of a config dataclass, by field name."""
+    tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
+    body = tree.body[0].body  # type: ignore[attr-defined]
+    docs: dict[str, str] = {}
+    for node, following in zip(body, body[1:], strict=False):
+        if (
+            isinstance(node, ast.AnnAssign)
+            and isinstance(node.target, ast.Name)
+            and isinstance(following, ast.Expr)
+            and isinstance(following.value, ast.Constant)
+            and isinstance(following.value.value, str)
+        ):
+            docs[node.target.id] = following.value.value.strip()
+    return docs

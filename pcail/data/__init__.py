@@ -1,0 +1,1 @@
+"""Demonstration datasets: one format for every source, importers, label sets."""

@@ -1,0 +1,35 @@
+"""One factory for every task, used by the trainer, the evaluator and the viewer.
+
+``make_env(env_id, seed=..., record=True)`` returns a gymnasium env; with
+``record`` the :class:`~pcail.envs.recording.StateRecorder` wrapper adds the
+simulator state (MuJoCo ``qpos``/``qvel``, USV pose) of every step to ``info``
+so an episode can be replayed in 3D.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+
+from pcail.config import ENV_IDS
+from pcail.envs import USV_ENV_ID
+from pcail.envs.recording import StateRecorder
+
+ENV_KWARGS: dict[str, dict[str, Any]] = {
+    "Ant-v5": {"include_cfrc_ext_in_observation": False},
+}
+"""Constructor keywords that make gymnasium's v5 tasks match the paper's data
+(Ant: 27-wide observations, the v2 layout without contact forces)."""
+
+
+def make_env(env_id: str, *, record: bool = False, **kwargs: Any) -> gym.Env:
+    """Build one task by id; ``kwargs`` override :data:`ENV_KWARGS`."""
+    if env_id not in ENV_IDS:
+        raise ValueError(
+            f"env_id: unknown environment {env_id!r}; choose from {', '.join(ENV_IDS)}"
+        )
+    if env_id == USV_ENV_ID:
+        import pcail.envs.usv  # noqa: F401  (registers the module's class)
+    env = gym.make(env_id, **{**ENV_KWARGS.get(env_id, {}), **kwargs})
+    return StateRecorder(env) if record else env

@@ -1,0 +1,93 @@
+"""How a training run talks to the outside: the reporter protocol.
+
+:func:`pcail.train.run` calls ``on_metrics`` once per iteration (and per
+evaluation) with metric keys from ALGORITHMS.md, ``on_progress`` with
+timesteps done, ``on_rollout`` with each recorded evaluation episode, and asks
+``should_stop`` once per iteration; a True answer ends the run cleanly, with
+everything reported so far kept. The CLI's reporter draws a progress bar,
+the worker's writes to the database in batches.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any, Protocol, runtime_checkable
+
+
+@runtime_checkable
+class Reporter(Protocol):
+    def on_metrics(self, step: int, metrics: Mapping[str, float]) -> None: ...
+
+    def on_progress(self, done: int, total: int) -> None: ...
+
+    def on_rollout(self, recording: Mapping[str, Any]) -> None: ...
+
+    def should_stop(self) -> bool: ...
+
+
+class NullReporter:
+    """Reports nothing and never stops; a base for partial reporters."""
+
+    def on_metrics(self, step: int, metrics: Mapping[str, float]) -> None:
+        pass
+
+    def on_progress(self, done: int, total: int) -> None:
+        pass
+
+    def on_rollout(self, recording: Mapping[str, Any]) -> None:
+        pass
+
+    def should_stop(self) -> bool:
+        return False
+
+
+class JsonlReporter(NullReporter):
+    """Appends ``{"step": .., **metrics}`` lines to ``metrics.jsonl``."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+
+    def on_metrics(self, step: int, metrics: Mapping[str, float]) -> None:
+        with self.path.open("a") as fh:
+            fh.write(json.dumps({"step": step, **metrics}) + "\n")
+
+    def truncate_after(self, step: int) -> None:
+        """Drop lines past ``step`` (a resumed run rewrites them)."""
+        if not self.path.exists():
+            return
+        kept = [
+            line
+            for line in self.path.read_text().splitlines()
+            if line and json.loads(line)["step"] <= step
+        ]
+        self.path.write_text("".join(line + "\n" for line in kept))
+
+
+class MultiReporter(NullReporter):
+    """Fans out to several reporters; stops when any of them asks to."""
+
+    def __init__(self, reporters: Sequence[Reporter]) -> None:
+        self.reporters = list(reporters)
+
+    def on_metrics(self, step: int, metrics: Mapping[str, float]) -> None:
+        for r in self.reporters:
+            r.on_metrics(step, metrics)
+
+    def on_progress(self, done: int, total: int) -> None:
+        for r in self.reporters:
+            r.on_progress(done, total)
+
+    def on_rollout(self, recording: Mapping[str, Any]) -> None:
+        for r in self.reporters:
+            r.on_rollout(recording)
+
+    def should_stop(self) -> bool:
+        return any(r.should_stop() for r in self.reporters)
+
+
+def read_metrics(path: str | Path) -> list[dict[str, Any]]:
+    """The lines of a ``metrics.jsonl`` as dicts."""
+    return [json.loads(line) for line in Path(path).read_text().splitlines() if line]
