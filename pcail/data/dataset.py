@@ -110,7 +110,7 @@ class Dataset:
             yield slice(int(start), int(end))
 
     def consecutive_pairs(self) -> tuple[np.ndarray, np.ndarray]:
-        """Index pairs ``(t, t+1)`` inside the same trajectory (empty if unstructured)."""
+        """Index pairs ``(t, t+1)`` inside one trajectory (empty if unstructured)."""
         if not self.structured or len(self) < 2:
             empty = np.zeros(0, dtype=np.int64)
             return empty, empty
