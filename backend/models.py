@@ -1,0 +1,381 @@
+"""Database tables (SQLAlchemy 2). Alembic migrations are the only way they are made.
+
+Metrics are stored one row per ``(run, key, step)`` with the key interned in
+``metric_keys``: four numbers per point, a composite primary key that serves
+every read (a key's series from a step on) and nothing else, so a million
+points per run stays a few tens of megabytes.
+"""
+
+from __future__ import annotations
+
+import enum
+from datetime import UTC, datetime
+from typing import Any
+
+from sqlalchemy import (
+    JSON,
+    Boolean,
+    CheckConstraint,
+    DateTime,
+    Float,
+    ForeignKey,
+    Index,
+    Integer,
+    MetaData,
+    String,
+    Text,
+    UniqueConstraint,
+)
+from sqlalchemy.engine import Dialect
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+from sqlalchemy.types import TypeDecorator
+
+NAMING = {
+    "ix": "ix_%(column_0_label)s",
+    "uq": "uq_%(table_name)s_%(column_0_name)s",
+    "ck": "ck_%(table_name)s_%(constraint_name)s",
+    "fk": "fk_%(table_name)s_%(column_0_name)s_%(referred_table_name)s",
+    "pk": "pk_%(table_name)s",
+}
+
+
+def utcnow() -> datetime:
+    """The current time, timezone-aware UTC."""
+    return datetime.now(UTC)
+
+
+class UTCDateTime(TypeDecorator[datetime]):
+    """A timestamp stored as naive UTC and read back timezone-aware, on any database."""
+
+    impl = DateTime
+    cache_ok = True
+
+    def process_bind_param(
+        self, value: datetime | None, dialect: Dialect
+    ) -> datetime | None:
+        if value is None:
+            return None
+        if value.tzinfo is None:
+            raise ValueError("timestamps must be timezone-aware")
+        return value.astimezone(UTC).replace(tzinfo=None)
+
+    def process_result_value(
+        self, value: datetime | None, dialect: Dialect
+    ) -> datetime | None:
+        return None if value is None else value.replace(tzinfo=UTC)
+
+
+class Base(DeclarativeBase):
+    """Declarative base with deterministic constraint names (for migrations)."""
+
+    metadata = MetaData(naming_convention=NAMING)
+    type_annotation_map = {  # noqa: RUF012  (SQLAlchemy reads it as a class attribute)
+        datetime: UTCDateTime,
+        dict[str, Any]: JSON,
+        list[Any]: JSON,
+    }
+
+
+class Role(enum.StrEnum):
+    """What a user may do: admins manage users, labelers only label."""
+
+    admin = "admin"
+    researcher = "researcher"
+    labeler = "labeler"
+
+
+class RunStatus(enum.StrEnum):
+    """The run lifecycle (ARCHITECTURE.md, Run lifecycle)."""
+
+    pending = "pending"
+    running = "running"
+    succeeded = "succeeded"
+    failed = "failed"
+    errored = "errored"
+    cancelled = "cancelled"
+    lost = "lost"
+
+
+TERMINAL = frozenset(
+    {
+        RunStatus.succeeded,
+        RunStatus.failed,
+        RunStatus.errored,
+        RunStatus.cancelled,
+        RunStatus.lost,
+    }
+)
+"""Statuses a run never leaves by itself (retry starts a new attempt)."""
+
+
+def _in(values: type[enum.StrEnum]) -> str:
+    return ", ".join(f"'{v.value}'" for v in values)
+
+
+class User(Base):
+    """A person with a role; the password is stored as an argon2 hash only."""
+
+    __tablename__ = "users"
+    __table_args__ = (CheckConstraint(f"role IN ({_in(Role)})", name="role"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    email: Mapped[str] = mapped_column(String(255), unique=True)
+    full_name: Mapped[str] = mapped_column(String(255), default="")
+    password_hash: Mapped[str] = mapped_column(String(255))
+    role: Mapped[str] = mapped_column(String(16))
+    is_active: Mapped[bool] = mapped_column(Boolean, default=True)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class ApiToken(Base):
+    """A bearer token (login session or named script token), stored as a SHA-256."""
+
+    __tablename__ = "api_tokens"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    user_id: Mapped[int] = mapped_column(ForeignKey("users.id", ondelete="CASCADE"))
+    name: Mapped[str] = mapped_column(String(100))
+    token_hash: Mapped[str] = mapped_column(String(64), unique=True)
+    prefix: Mapped[str] = mapped_column(String(16))
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    expires_at: Mapped[datetime]
+    revoked_at: Mapped[datetime | None]
+
+    user: Mapped[User] = relationship()
+
+
+class Dataset(Base):
+    """A registered demonstration file with its statistics and content hash."""
+
+    __tablename__ = "datasets"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+    env_id: Mapped[str] = mapped_column(String(64))
+    source: Mapped[str] = mapped_column(String(16))
+    path: Mapped[str] = mapped_column(Text)
+    artifact_key: Mapped[str | None] = mapped_column(Text)
+    content_hash: Mapped[str] = mapped_column(String(64), index=True)
+    n_transitions: Mapped[int]
+    n_trajectories: Mapped[int]
+    obs_dim: Mapped[int]
+    act_dim: Mapped[int]
+    structured: Mapped[bool]
+    stats: Mapped[dict[str, Any]]
+    provenance: Mapped[dict[str, Any]]
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Trajectory(Base):
+    """One trajectory of a dataset: where it lies in the flat arrays and a summary."""
+
+    __tablename__ = "trajectories"
+    __table_args__ = (UniqueConstraint("dataset_id", "index"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    dataset_id: Mapped[int] = mapped_column(
+        ForeignKey("datasets.id", ondelete="CASCADE")
+    )
+    index: Mapped[int]
+    start: Mapped[int]
+    length: Mapped[int]
+    ret: Mapped[float | None] = mapped_column(Float)
+    confidence_mean: Mapped[float | None] = mapped_column(Float)
+    meta: Mapped[dict[str, Any]]
+
+
+class LabelSet(Base):
+    """A version of the labels of one dataset; frozen versions never change."""
+
+    __tablename__ = "label_sets"
+    __table_args__ = (UniqueConstraint("dataset_id", "name", "version"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    dataset_id: Mapped[int] = mapped_column(
+        ForeignKey("datasets.id", ondelete="CASCADE")
+    )
+    name: Mapped[str] = mapped_column(String(200))
+    version: Mapped[int] = mapped_column(default=1)
+    parent_id: Mapped[int | None] = mapped_column(
+        ForeignKey("label_sets.id", ondelete="SET NULL")
+    )
+    frozen: Mapped[bool] = mapped_column(Boolean, default=False)
+    target_fraction: Mapped[float] = mapped_column(Float, default=0.2)
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class LabelSegment(Base):
+    """Steps ``[t0, t1)`` of a trajectory labeled ``label`` (1 optimal, 0 not).
+
+    Segments are never updated in place: an edit closes the old row
+    (``superseded_at``) and adds a new one pointing back at it, so the history
+    of who labeled what and when stays.
+    """
+
+    __tablename__ = "label_segments"
+    __table_args__ = (
+        CheckConstraint("t1 > t0", name="span"),
+        CheckConstraint("label >= 0 AND label <= 1", name="label"),
+        Index("ix_label_segments_current", "label_set_id", "superseded_at"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    label_set_id: Mapped[int] = mapped_column(
+        ForeignKey("label_sets.id", ondelete="CASCADE")
+    )
+    trajectory: Mapped[int]
+    t0: Mapped[int]
+    t1: Mapped[int]
+    label: Mapped[float] = mapped_column(Float)
+    replaces_id: Mapped[int | None] = mapped_column(
+        ForeignKey("label_segments.id", ondelete="SET NULL")
+    )
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    superseded_at: Mapped[datetime | None]
+    superseded_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+
+
+class Sweep(Base):
+    """A grid over algorithms x environments x seeds; its runs point back at it."""
+
+    __tablename__ = "sweeps"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(200))
+    base_config: Mapped[dict[str, Any]]
+    grid: Mapped[dict[str, Any]]
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Run(Base):
+    """One training run: its config, where it is in its lifecycle, its result."""
+
+    __tablename__ = "runs"
+    __table_args__ = (
+        CheckConstraint(f"status IN ({_in(RunStatus)})", name="status"),
+        Index("ix_runs_status_created", "status", "created_at"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), default="")
+    algo: Mapped[str] = mapped_column(String(32), index=True)
+    env_id: Mapped[str] = mapped_column(String(64), index=True)
+    config: Mapped[dict[str, Any]]
+    status: Mapped[str] = mapped_column(String(16), default=RunStatus.pending.value)
+    dataset_id: Mapped[int | None] = mapped_column(
+        ForeignKey("datasets.id", ondelete="SET NULL")
+    )
+    label_set_id: Mapped[int | None] = mapped_column(
+        ForeignKey("label_sets.id", ondelete="SET NULL")
+    )
+    sweep_id: Mapped[int | None] = mapped_column(
+        ForeignKey("sweeps.id", ondelete="SET NULL"), index=True
+    )
+    parent_id: Mapped[int | None] = mapped_column(
+        ForeignKey("runs.id", ondelete="SET NULL")
+    )
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    queued_at: Mapped[datetime | None]
+    started_at: Mapped[datetime | None]
+    finished_at: Mapped[datetime | None]
+    heartbeat_at: Mapped[datetime | None]
+    worker: Mapped[str | None] = mapped_column(String(255))
+    attempt: Mapped[int] = mapped_column(default=1)
+    resume: Mapped[bool] = mapped_column(Boolean, default=False)
+    cancel_requested: Mapped[bool] = mapped_column(Boolean, default=False)
+    progress_done: Mapped[int] = mapped_column(default=0)
+    progress_total: Mapped[int] = mapped_column(default=0)
+    error: Mapped[str | None] = mapped_column(Text)
+    traceback: Mapped[str | None] = mapped_column(Text)
+    score: Mapped[float | None] = mapped_column(Float)
+    iterations: Mapped[int | None]
+    timesteps: Mapped[int | None]
+    out_prefix: Mapped[str | None] = mapped_column(Text)
+
+    tags: Mapped[list[RunTag]] = relationship(
+        cascade="all, delete-orphan", lazy="selectin", order_by="RunTag.tag"
+    )
+
+
+class RunTag(Base):
+    """One tag of a run (a table, so that runs filter by tag on any database)."""
+
+    __tablename__ = "run_tags"
+
+    run_id: Mapped[int] = mapped_column(
+        ForeignKey("runs.id", ondelete="CASCADE"), primary_key=True
+    )
+    tag: Mapped[str] = mapped_column(String(100), primary_key=True, index=True)
+
+
+class MetricKey(Base):
+    """An interned metric name (``eval/return_mean``...)."""
+
+    __tablename__ = "metric_keys"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    name: Mapped[str] = mapped_column(String(200), unique=True)
+
+
+class Metric(Base):
+    """One point of one metric series of a run."""
+
+    __tablename__ = "metrics"
+    __table_args__ = ({"sqlite_with_rowid": False},)
+
+    run_id: Mapped[int] = mapped_column(
+        ForeignKey("runs.id", ondelete="CASCADE"), primary_key=True
+    )
+    key_id: Mapped[int] = mapped_column(
+        ForeignKey("metric_keys.id", ondelete="CASCADE"), primary_key=True
+    )
+    step: Mapped[int] = mapped_column(Integer, primary_key=True)
+    value: Mapped[float] = mapped_column(Float)
+
+
+class Rollout(Base):
+    """A recorded evaluation episode of a run; the recording is an artifact."""
+
+    __tablename__ = "rollouts"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    run_id: Mapped[int] = mapped_column(
+        ForeignKey("runs.id", ondelete="CASCADE"), index=True
+    )
+    step: Mapped[int]
+    episode: Mapped[int] = mapped_column(default=0)
+    ret: Mapped[float | None] = mapped_column(Float)
+    length: Mapped[int | None]
+    artifact_key: Mapped[str] = mapped_column(Text)
+    info: Mapped[dict[str, Any]]
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class Worker(Base):
+    """A worker process that is or was alive, with its own heartbeat."""
+
+    __tablename__ = "workers"
+
+    hostname: Mapped[str] = mapped_column(String(255), primary_key=True)
+    started_at: Mapped[datetime] = mapped_column(default=utcnow)
+    heartbeat_at: Mapped[datetime] = mapped_column(default=utcnow)
+    run_id: Mapped[int | None] = mapped_column(
+        ForeignKey("runs.id", ondelete="SET NULL")
+    )

@@ -1,0 +1,112 @@
+"""Every setting of the run service, read from ``PCAIL_*`` environment variables.
+
+The defaults are the embedded stack: a SQLite database, kombu's filesystem
+broker and artifacts on local disk, all under ``PCAIL_DATA_DIR``. The
+distributed stack sets ``PCAIL_DATABASE_URL`` (PostgreSQL),
+``PCAIL_BROKER_URL`` (Redis) and ``PCAIL_S3_BUCKET``. ``docs/deploy.md``
+lists every setting.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
+
+from pydantic import Field, SecretStr
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+
+class Settings(BaseSettings):
+    """Service configuration; each field is the variable ``PCAIL_<NAME>``."""
+
+    model_config = SettingsConfigDict(env_prefix="PCAIL_", extra="ignore")
+
+    data_dir: Path = Path("var")
+    """Root of everything the embedded stack writes (database, broker, artifacts)."""
+    database_url: str = ""
+    """SQLAlchemy URL; empty means SQLite at ``<data_dir>/pcail.sqlite``."""
+    broker_url: str = ""
+    """Celery broker URL; empty means kombu's filesystem transport under data_dir."""
+    broker_poll_s: float = 0.2
+    """Polling interval of the filesystem broker (seconds)."""
+    visibility_timeout_s: int = 7 * 24 * 3600
+    """Redis visibility timeout: longer than the longest run, so none is redelivered."""
+    task_queue: str = "pcail"
+    """Celery queue the training tasks go to."""
+
+    artifacts_dir: Path | None = None
+    """Local artifact root; empty means ``<data_dir>/artifacts``."""
+    s3_bucket: str = ""
+    """S3 bucket for artifacts; set to use an S3-compatible store."""
+    s3_endpoint_url: str = ""
+    """S3 endpoint (MinIO, moto...); empty means AWS."""
+    s3_prefix: str = "pcail/"
+    """Key prefix of every artifact in the bucket."""
+    s3_region: str = "us-east-1"
+    """Region passed to the S3 client."""
+    work_dir: Path | None = None
+    """Worker scratch directory for run outputs; empty means ``<data_dir>/work``."""
+
+    admin_email: str = "admin@localhost"
+    """Email of the first admin, created at start-up when no admin exists."""
+    admin_password: SecretStr = SecretStr("")
+    """Password of that admin; empty prints a one-time password instead."""
+    session_token_hours: float = 12.0
+    """Lifetime of a login token."""
+    api_token_days_max: int = 365
+    """Longest lifetime an API token may be given."""
+
+    heartbeat_s: float = 5.0
+    """How often a running worker writes its heartbeat."""
+    heartbeat_timeout_s: float = 60.0
+    """A running run whose heartbeat is older than this is marked lost."""
+    reaper_interval_s: float = 10.0
+    """How often the API looks for stale heartbeats (0 disables the reaper)."""
+    metrics_flush_points: int = 500
+    """The worker writes buffered metric points when this many are waiting."""
+    metrics_flush_s: float = 1.0
+    """... or when this long has passed since the last write."""
+    sse_poll_s: float = 0.5
+    """How often a server-sent-events stream looks for new metrics."""
+
+    max_upload_mb: float = 200.0
+    """Largest dataset upload accepted."""
+    bundled_datasets_dir: Path | None = None
+    """Datasets registered at embedded start-up; empty means pcail's bundled ones."""
+    frontend_dir: Path | None = None
+    """Built browser app served at ``/``; empty means ``frontend/dist`` if present."""
+    cors_origins: list[str] = Field(default_factory=list)
+    """Origins allowed to call the API from a browser (JSON list)."""
+    host: str = "127.0.0.1"
+    """Address the embedded server listens on."""
+    port: int = 8000
+    """Port the embedded server listens on."""
+
+    @property
+    def sqlalchemy_url(self) -> str:
+        """The database URL, SQLite under data_dir when none is set."""
+        url = self.database_url or f"sqlite:///{self.data_dir / 'pcail.sqlite'}"
+        if url.startswith(("postgresql://", "postgres://")):
+            url = "postgresql+psycopg://" + url.split("://", 1)[1]
+        return url
+
+    @property
+    def artifacts_root(self) -> Path:
+        """Where local artifacts live."""
+        return self.artifacts_dir or self.data_dir / "artifacts"
+
+    @property
+    def work_root(self) -> Path:
+        """Where workers write run outputs before they reach the artifact store."""
+        return self.work_dir or self.data_dir / "work"
+
+    @property
+    def broker_dir(self) -> Path:
+        """Folder of the filesystem broker's messages."""
+        return self.data_dir / "broker"
+
+
+@lru_cache
+def get_settings() -> Settings:
+    """The process-wide settings, read once from the environment."""
+    return Settings()
