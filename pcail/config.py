@@ -11,6 +11,7 @@ from __future__ import annotations
 import ast
 import dataclasses
 import inspect
+import itertools
 import json
 import math
 import textwrap
@@ -168,13 +169,13 @@ class TrainConfig:
     """One training run: method, task, data, budget and hyper-parameters."""
 
     algo: str
-    """Method: one of pcail, pcail-d, pcail-s, gail, airl, 2iwil, icgail, wgail, pngail, bc."""
+    """Method: one of ALGORITHMS (pcail algos lists them)."""
     env_id: str
-    """Task: Pendulum-v1, Hopper-v5, Walker2d-v5, HalfCheetah-v5, Swimmer-v5, Ant-v5, pcail/USVRecon-v0."""
+    """Task: one of ENV_IDS (the paper's seven, MuJoCo at v5)."""
     dataset: str
-    """Demonstrations: a pcail .npz dataset or a raw public file (recognised by format)."""
+    """Demonstrations: a pcail .npz dataset or a raw public file."""
     label_fraction: float = 0.2
-    """Fraction of transitions labeled, sampled as whole segments (seeded) when no label file."""
+    """Fraction of transitions labeled (seeded whole segments) if no label_file."""
     label_file: str | None = None
     """A label-set JSON file; overrides label_fraction."""
     seed: int = 0
@@ -205,7 +206,8 @@ class TrainConfig:
         if self.env_id not in ENV_IDS:
             raise ConfigError(
                 "env_id",
-                f"unknown environment {self.env_id!r}; choose from {', '.join(ENV_IDS)}",
+                f"unknown environment {self.env_id!r}; "
+                f"choose from {', '.join(ENV_IDS)}",
             )
         if not self.dataset:
             raise ConfigError("dataset", "a dataset path is required")
@@ -277,7 +279,7 @@ def _check_positive(obj: Any, prefix: str) -> None:
     for field in dataclasses.fields(obj):
         value = getattr(obj, field.name)
         name = f"{prefix}.{field.name}"
-        if isinstance(value, bool) or isinstance(value, str):
+        if isinstance(value, bool | str):
             continue
         if field.name in _PROBABILITIES:
             if not 0.0 <= value <= 1.0:
@@ -360,7 +362,7 @@ def field_docs(cls: type) -> dict[str, str]:
     tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
     body = tree.body[0].body  # type: ignore[attr-defined]
     docs: dict[str, str] = {}
-    for node, following in zip(body, body[1:], strict=False):
+    for node, following in itertools.pairwise(body):
         if (
             isinstance(node, ast.AnnAssign)
             and isinstance(node.target, ast.Name)

@@ -66,6 +66,21 @@ class JsonlReporter(NullReporter):
         self.path.write_text("".join(line + "\n" for line in kept))
 
 
+class RunDirReporter(JsonlReporter):
+    """The default reporter: ``metrics.jsonl`` plus ``rollouts/iter_<k>.npz``."""
+
+    def __init__(self, out_dir: str | Path) -> None:
+        super().__init__(Path(out_dir) / "metrics.jsonl")
+        self.rollout_dir = Path(out_dir) / "rollouts"
+
+    def on_rollout(self, recording: Mapping[str, Any]) -> None:
+        from pcail.recordings import save_recording
+
+        save_recording(
+            self.rollout_dir / f"iter_{recording['iteration']:06d}.npz", recording
+        )
+
+
 class MultiReporter(NullReporter):
     """Fans out to several reporters; stops when any of them asks to."""
 

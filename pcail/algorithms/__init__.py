@@ -1,0 +1,47 @@
+"""PCAIL, its ablations and the baselines, on one adversarial trainer.
+
+``METHODS`` maps each adversarial method's name to its class; ``bc`` has no
+discriminator and is trained by :class:`pcail.algorithms.bc.BCLearner`.
+"""
+
+from __future__ import annotations
+
+from pcail.algorithms.airl import AIRL
+from pcail.algorithms.base import AdversarialMethod, MethodContext, MethodError
+from pcail.algorithms.bc import BCLearner
+from pcail.algorithms.gail import GAIL
+from pcail.algorithms.icgail import ICGAIL
+from pcail.algorithms.pcail import PCAIL, PCAILWithoutDualScore, PCAILWithoutScheduler
+from pcail.algorithms.pngail import PNGAIL
+from pcail.algorithms.twoiwil import TwoIWIL
+from pcail.algorithms.wgail import WGAIL
+
+METHODS: dict[str, type[AdversarialMethod]] = {
+    cls.name: cls
+    for cls in (
+        PCAIL,
+        PCAILWithoutDualScore,
+        PCAILWithoutScheduler,
+        GAIL,
+        AIRL,
+        TwoIWIL,
+        ICGAIL,
+        WGAIL,
+        PNGAIL,
+    )
+}
+
+
+def params_used(algo: str) -> tuple[str, ...]:
+    """Names of the AlgoParams fields a method reads."""
+    return BCLearner.uses_params if algo == "bc" else METHODS[algo].uses_params
+
+
+__all__ = [
+    "METHODS",
+    "AdversarialMethod",
+    "BCLearner",
+    "MethodContext",
+    "MethodError",
+    "params_used",
+]

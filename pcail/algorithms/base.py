@@ -1,0 +1,238 @@
+"""The shared adversarial method: discriminator, reward and update loop.
+
+Convention (paper, Sec. IV-C): ``D(s, a) = sigmoid(logit) in (0, 1)``; near 0
+is expert-like, near 1 policy-like; policy samples have target 1. The
+generator's reward is ``r(s, a) = -log D(s, a)`` (Eq. 14) with ``D`` clipped
+to ``[1e-6, 1 - 1e-6]``. A method is a small subclass that supplies its
+discriminator loss (and, if it has them, per-sample demonstration scores);
+the loop, the sampling and the metrics live here, once.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Callable
+from typing import Any, ClassVar
+
+import numpy as np
+import torch
+from torch import nn
+from torch.nn import functional as F
+
+from pcail.algorithms.demos import DemoTensors, PolicyBatch
+from pcail.algorithms.networks import FixedNormalizer, mlp
+from pcail.config import AlgoParams
+
+D_CLIP = 1e-6
+
+
+class MethodError(ValueError):
+    """A method that cannot run on the data it was given."""
+
+
+@dataclasses.dataclass
+class MethodContext:
+    """What a method may ask of the trainer.
+
+    Attributes:
+        params: the run's method hyper-parameters.
+        label_fraction: fraction of transitions labeled (the class prior of
+            the semi-supervised classifier is ``1 - label_fraction``).
+        gamma: the generator's discount (AIRL's shaping term).
+        policy_log_prob: ``(obs, acts) -> log pi(a|s)`` of the current policy
+            on raw observations, without gradient.
+        rng: the run's generator for all sampling.
+        log: a line for the run's log.
+    """
+
+    params: AlgoParams
+    label_fraction: float
+    gamma: float
+    policy_log_prob: Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
+    rng: np.random.Generator
+    log: Callable[[str], None] = print
+
+
+def bce(logits: torch.Tensor, target: float | torch.Tensor) -> torch.Tensor:
+    """Per-sample binary cross-entropy of ``D = sigmoid(logits)`` against ``target``."""
+    if not torch.is_tensor(target):
+        target = torch.full_like(logits, float(target))
+    return F.binary_cross_entropy_with_logits(logits, target, reduction="none")
+
+
+def reward_from_logits(logits: torch.Tensor) -> torch.Tensor:
+    """``-log D`` with ``D = sigmoid(logits)`` clipped to ``[1e-6, 1 - 1e-6]``."""
+    d = torch.sigmoid(logits).clamp(D_CLIP, 1.0 - D_CLIP)
+    return -torch.log(d)
+
+
+class AdversarialMethod(nn.Module):
+    """Base of every adversarial method (see the module docstring).
+
+    Subclasses set ``name`` and ``needs_labels`` and implement
+    :meth:`disc_loss`; they may override :meth:`prepare` (work before
+    iteration 0), :meth:`before_disc_update` (per-iteration score updates,
+    returning metrics) and :meth:`disc_logits` (AIRL's structured D).
+    """
+
+    name: ClassVar[str] = ""
+    needs_labels: ClassVar[bool] = False
+    needs_next_obs: ClassVar[bool] = False
+    uses_params: ClassVar[tuple[str, ...]] = (
+        "disc_lr",
+        "disc_updates",
+        "disc_batch_size",
+    )
+
+    def __init__(self, demos: DemoTensors, ctx: MethodContext) -> None:
+        super().__init__()
+        self.demos = demos
+        self.ctx = ctx
+        self.params = ctx.params
+        if self.needs_labels and len(demos.labeled) == 0:
+            raise MethodError(
+                f"{self.name} needs labeled demonstrations: give label_fraction > 0 "
+                "on a dataset with ground-truth confidence, or a label_file"
+            )
+        if self.needs_next_obs and (
+            demos.next_obs is None or not bool(torch.isfinite(demos.next_obs).any())
+        ):
+            raise MethodError(
+                f"{self.name} needs next states, but this dataset has only "
+                "state-action pairs (no trajectories); use a dataset with "
+                "trajectories in order"
+            )
+        self.input_norm = FixedNormalizer(torch.cat([demos.obs, demos.acts], 1))
+        self.build_discriminator(demos.obs.shape[1], demos.acts.shape[1])
+        self.disc_opt = torch.optim.Adam(self.disc_parameters(), lr=self.params.disc_lr)
+        self.iteration = 0
+
+    # -- discriminator -------------------------------------------------------
+    def build_discriminator(self, obs_dim: int, act_dim: int) -> None:
+        self.disc = mlp(obs_dim + act_dim, 1)
+
+    def disc_parameters(self) -> list[nn.Parameter]:
+        return list(self.disc.parameters())
+
+    def disc_logits(
+        self,
+        obs: torch.Tensor,
+        acts: torch.Tensor,
+        next_obs: torch.Tensor | None = None,
+        dones: torch.Tensor | None = None,
+    ) -> torch.Tensor:
+        """Logit of ``D(s, a)``, shape (B,)."""
+        return self.disc(self.input_norm(torch.cat([obs, acts], 1))).squeeze(1)
+
+    @torch.no_grad()
+    def reward(
+        self,
+        obs: torch.Tensor,
+        acts: torch.Tensor,
+        next_obs: torch.Tensor,
+        dones: torch.Tensor,
+    ) -> torch.Tensor:
+        """The generator's reward ``-log D(s, a)`` (Eq. 14)."""
+        return reward_from_logits(self.disc_logits(obs, acts, next_obs, dones))
+
+    # -- per-method hooks ----------------------------------------------------
+    def prepare(self) -> dict[str, float]:
+        """Work before iteration 0 (pre-training of scores); returns metrics."""
+        return {}
+
+    def before_disc_update(
+        self, batch: PolicyBatch, progress: float
+    ) -> dict[str, float]:
+        """Per-iteration update of the method's scores; returns metrics."""
+        return {}
+
+    def disc_loss(
+        self,
+        pol_logits: torch.Tensor,
+        exp_logits: torch.Tensor,
+        exp_idx: torch.Tensor,
+    ) -> torch.Tensor:
+        raise NotImplementedError
+
+    def sample_expert(self, n: int) -> torch.Tensor:
+        return self.demos.sample(n, self.ctx.rng)
+
+    # -- the loop ------------------------------------------------------------
+    def update(self, batch: PolicyBatch, progress: float) -> dict[str, float]:
+        """One iteration: the method's scores, then ``disc_updates`` D steps.
+
+        Args:
+            batch: this iteration's policy samples.
+            progress: ``R_k``, this iteration's progress signal (PCAIL's scheduler).
+        """
+        metrics = self.before_disc_update(batch, progress)
+        n = self.params.disc_batch_size
+        losses, exp_d, pol_d, acc = [], [], [], []
+        for _ in range(self.params.disc_updates):
+            pol_idx = torch.as_tensor(
+                self.ctx.rng.integers(0, len(batch), size=n), device=batch.obs.device
+            )
+            exp_idx = self.sample_expert(n)
+            pol_logits = self.disc_logits(
+                batch.obs[pol_idx],
+                batch.acts[pol_idx],
+                batch.next_obs[pol_idx],
+                batch.dones[pol_idx],
+            )
+            exp_logits = self.expert_logits(exp_idx)
+            loss = self.disc_loss(pol_logits, exp_logits, exp_idx)
+            self.disc_opt.zero_grad()
+            loss.backward()
+            self.disc_opt.step()
+            with torch.no_grad():
+                d_pol, d_exp = torch.sigmoid(pol_logits), torch.sigmoid(exp_logits)
+                losses.append(loss.item())
+                exp_d.append(d_exp.mean().item())
+                pol_d.append(d_pol.mean().item())
+                acc.append(
+                    0.5
+                    * (
+                        (d_pol > 0.5).float().mean() + (d_exp < 0.5).float().mean()
+                    ).item()
+                )
+        self.iteration += 1
+        metrics.update(
+            {
+                "disc/loss": float(np.mean(losses)),
+                "disc/expert_mean": float(np.mean(exp_d)),
+                "disc/policy_mean": float(np.mean(pol_d)),
+                "disc/accuracy": float(np.mean(acc)),
+            }
+        )
+        return metrics
+
+    def expert_logits(self, idx: torch.Tensor) -> torch.Tensor:
+        d = self.demos
+        next_obs = None if d.next_obs is None else d.next_obs[idx]
+        return self.disc_logits(d.obs[idx], d.acts[idx], next_obs, d.dones[idx])
+
+    # -- persistence ---------------------------------------------------------
+    def extra_state(self) -> dict[str, Any]:
+        """Non-tensor state a subclass must checkpoint (scheduler, histories)."""
+        return {}
+
+    def load_extra_state(self, state: dict[str, Any]) -> None:
+        pass
+
+    def checkpoint(self) -> dict[str, Any]:
+        return {
+            "modules": self.state_dict(),
+            "optimizers": {k: v.state_dict() for k, v in self.optimizers().items()},
+            "iteration": self.iteration,
+            "extra": self.extra_state(),
+        }
+
+    def restore(self, state: dict[str, Any]) -> None:
+        self.load_state_dict(state["modules"])
+        for name, opt in self.optimizers().items():
+            opt.load_state_dict(state["optimizers"][name])
+        self.iteration = state["iteration"]
+        self.load_extra_state(state["extra"])
+
+    def optimizers(self) -> dict[str, torch.optim.Optimizer]:
+        return {"disc": self.disc_opt}

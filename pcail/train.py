@@ -1,0 +1,158 @@
+"""The one training entry point: :func:`run`.
+
+``run(config, out_dir=..., reporter=...)`` loads and checks the dataset,
+derives the labeled subset, builds the method and its trainer, trains, and
+writes to ``out_dir``: ``config.json``, ``metrics.jsonl`` (one line per
+iteration, keys of ALGORITHMS.md), ``rollouts/`` (recorded evaluation
+episodes), ``checkpoints/latest`` (for ``resume=True``), the final policy
+and ``result.json`` with the score (mean of the last 5 evaluations).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import logging
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from pcail.config import ConfigError, TrainConfig
+from pcail.data.dataset import Dataset
+from pcail.reporting import MultiReporter, Reporter, RunDirReporter
+
+log = logging.getLogger("pcail.train")
+
+
+@dataclasses.dataclass(frozen=True)
+class RunResult:
+    """What a finished (or stopped) run produced."""
+
+    config: TrainConfig
+    out_dir: Path
+    score: float
+    iterations: int
+    timesteps: int
+    stopped: bool
+    wall_s: float
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "score": self.score,
+            "iterations": self.iterations,
+            "timesteps": self.timesteps,
+            "stopped": self.stopped,
+            "wall_s": self.wall_s,
+            "algo": self.config.algo,
+            "env_id": self.config.env_id,
+            "seed": self.config.seed,
+        }
+
+
+def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
+    """Per-step labels in [0, 1] (NaN unlabeled) from the label file or simulation."""
+    from pcail.data.labels import LabelSet, simulate_labels
+    from pcail.trainer.setup import needs_labels
+
+    if config.label_file:
+        return LabelSet.load(config.label_file).to_step_labels(dataset)
+    if config.label_fraction == 0 or not needs_labels(config):
+        return np.full(len(dataset), np.nan, dtype=np.float32)
+    if dataset.confidence is None:
+        raise ConfigError(
+            "label_fraction",
+            f"{config.algo} needs labels, and the dataset {config.dataset} has no "
+            "ground-truth confidence to simulate them from: give a label_file",
+        )
+    rng = np.random.default_rng([config.seed, 1])
+    return simulate_labels(dataset, config.label_fraction, rng=rng).to_step_labels(
+        dataset
+    )
+
+
+def _file_logger(out_dir: Path) -> logging.Logger:
+    logger = logging.getLogger(f"pcail.run.{out_dir}")
+    logger.setLevel(logging.INFO)
+    if not logger.handlers:
+        handler = logging.FileHandler(out_dir / "run.log")
+        handler.setFormatter(logging.Formatter("%(asctime)s %(message)s"))
+        logger.addHandler(handler)
+    return logger
+
+
+def run(
+    config: TrainConfig,
+    *,
+    out_dir: str | Path,
+    reporter: Reporter | None = None,
+    resume: bool = False,
+) -> RunResult:
+    """Train ``config`` into ``out_dir``; ``resume`` continues from its checkpoint."""
+    from pcail.data.loading import load_dataset, validate_for_env
+    from pcail.trainer import checkpoint as ckpt
+    from pcail.trainer.adversarial import AdversarialTrainer
+    from pcail.trainer.bc_trainer import BCTrainer
+    from pcail.trainer.setup import (
+        demo_tensors,
+        resolve_device,
+        seed_everything,
+        spaces_of,
+    )
+
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    state = ckpt.load_state(out_dir) if resume else None
+    if state is None:
+        for stale in ("metrics.jsonl", "rollouts", "checkpoints", "result.json"):
+            target = out_dir / stale
+            shutil.rmtree(
+                target, ignore_errors=True
+            ) if target.is_dir() else target.unlink(missing_ok=True)
+    run_log = _file_logger(out_dir)
+    device = resolve_device(config.device)
+    rng = seed_everything(config.seed)
+    dataset = load_dataset(config.dataset, env_id=config.env_id)
+    obs_space, act_space = spaces_of(config.env_id)
+    validate_for_env(dataset, obs_space, act_space)
+    labels = step_labels(config, dataset)
+    (out_dir / "config.json").write_text(config.to_json())
+    run_log.info(
+        "dataset %s: %d transitions, %d trajectories, %.1f %% labeled",
+        config.dataset,
+        len(dataset),
+        dataset.n_trajectories,
+        100 * float(np.mean(~np.isnan(labels))),
+    )
+    demos = demo_tensors(dataset, labels, act_space, device)
+    files = RunDirReporter(out_dir)
+    sink: Reporter = files if reporter is None else MultiReporter([files, reporter])
+    trainer_cls = BCTrainer if config.algo == "bc" else AdversarialTrainer
+    trainer = trainer_cls(config, demos, rng, out_dir, sink, device, log=run_log.info)
+    prep = trainer.prepare()
+    run_log.info("prepared: %s", json.dumps(prep))
+    if state is not None:
+        trainer.restore(state)
+        files.truncate_after(trainer.iteration - 1)
+        run_log.info("resumed at iteration %d", trainer.iteration)
+    stopped = trainer.train()
+    trainer.save_checkpoint()
+    trainer.save_final()
+    timesteps = int(getattr(getattr(trainer, "model", None), "num_timesteps", 0))
+    result = RunResult(
+        config=config,
+        out_dir=out_dir,
+        score=trainer.score,
+        iterations=trainer.iteration,
+        timesteps=timesteps,
+        stopped=stopped,
+        wall_s=trainer.wall_s,
+    )
+    (out_dir / "result.json").write_text(json.dumps(result.to_dict(), indent=2))
+    run_log.info(
+        "%s: score %.3f after %d iterations",
+        "stopped" if stopped else "finished",
+        result.score,
+        result.iterations,
+    )
+    return result

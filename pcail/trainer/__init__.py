@@ -1,0 +1,1 @@
+"""The training loop: SB3 PPO against a learned reward, evaluation, checkpoints."""

@@ -1,0 +1,251 @@
+"""The adversarial training loop shared by every method except BC.
+
+One iteration ``k``: PPO collects ``n_steps * n_envs`` transitions under the
+learned reward (:class:`~pcail.trainer.reward_wrapper.LearnedRewardVecEnv`);
+at the end of the rollout the method updates its scores and discriminator on
+them (SB3 callback ``on_rollout_end``, before PPO's own update); then PPO
+updates. Every ``eval_every`` iterations the policy is evaluated; every
+``checkpoint_every`` iterations a checkpoint is written.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.logger import Logger
+from stable_baselines3.common.vec_env import VecNormalize
+
+from pcail.algorithms import METHODS, MethodContext
+from pcail.algorithms.base import AdversarialMethod
+from pcail.algorithms.demos import DemoTensors
+from pcail.config import TrainConfig
+from pcail.reporting import Reporter
+from pcail.trainer import checkpoint as ckpt
+from pcail.trainer.evaluation import evaluate
+from pcail.trainer.reward_wrapper import LearnedRewardVecEnv
+from pcail.trainer.setup import make_ppo, make_vec_env, spaces_of
+
+GEN_KEYS = (
+    "policy_gradient_loss",
+    "value_loss",
+    "entropy_loss",
+    "approx_kl",
+    "clip_fraction",
+    "loss",
+    "explained_variance",
+    "std",
+)
+
+
+class _RolloutEnd(BaseCallback):
+    """Calls the trainer's discriminator step between collection and PPO's update."""
+
+    def __init__(self, trainer: AdversarialTrainer) -> None:
+        super().__init__()
+        self.trainer = trainer
+
+    def _on_step(self) -> bool:
+        return True
+
+    def _on_rollout_end(self) -> None:
+        self.trainer.on_rollout_end()
+
+
+class AdversarialTrainer:
+    """PPO generator + an :class:`AdversarialMethod` discriminator."""
+
+    def __init__(
+        self,
+        config: TrainConfig,
+        demos: DemoTensors,
+        rng: np.random.Generator,
+        out_dir: Path,
+        reporter: Reporter,
+        device: torch.device,
+        log: Any = print,
+    ) -> None:
+        self.config, self.rng, self.out_dir = config, rng, out_dir
+        self.reporter, self.device, self.log = reporter, device, log
+        ppo = config.ppo_params
+        _, act_space = spaces_of(config.env_id)
+        self.relabel = LearnedRewardVecEnv(
+            make_vec_env(config.env_id, ppo.n_envs, config.seed),
+            self._reward,
+            device,
+            act_space.low,
+            act_space.high,
+        )
+        self.venv = VecNormalize(
+            self.relabel, norm_obs=True, norm_reward=True, gamma=ppo.gamma
+        )
+        self.model = make_ppo(self.venv, ppo, config.seed, device)
+        ctx = MethodContext(
+            params=config.params,
+            label_fraction=config.label_fraction,
+            gamma=ppo.gamma,
+            policy_log_prob=self._policy_log_prob,
+            rng=rng,
+            log=log,
+        )
+        self.method: AdversarialMethod = METHODS[config.algo](demos, ctx).to(device)
+        self.iteration = 0
+        self.last_return = 0.0
+        self.eval_returns: list[float] = []
+        self.wall_s = 0.0
+        self._iter_metrics: dict[str, float] = {}
+
+    # -- hooks the method and the wrapper call --------------------------------
+    def _reward(
+        self,
+        obs: torch.Tensor,
+        acts: torch.Tensor,
+        next_obs: torch.Tensor,
+        dones: torch.Tensor,
+    ) -> torch.Tensor:
+        return self.method.reward(obs, acts, next_obs, dones)
+
+    @torch.no_grad()
+    def _policy_log_prob(self, obs: torch.Tensor, acts: torch.Tensor) -> torch.Tensor:
+        norm = self.venv.normalize_obs(obs.cpu().numpy())
+        obs_t = torch.as_tensor(norm, dtype=torch.float32, device=self.model.device)
+        dist = self.model.policy.get_distribution(obs_t)
+        return dist.log_prob(acts.to(self.model.device)).to(obs.device)
+
+    def on_rollout_end(self) -> None:
+        batch, returns = self.relabel.pop_batch()
+        if returns:
+            self.last_return = float(np.mean(returns))
+            self._iter_metrics["rollout/return_mean"] = self.last_return
+        if self.config.params.progress_signal == "disc_reward":
+            progress = float(batch.rews.mean())
+        else:
+            progress = self.last_return
+        self._iter_metrics.update(self.method.update(batch, progress))
+        self._iter_metrics["rollout/learned_reward_mean"] = float(batch.rews.mean())
+
+    # -- the loop ------------------------------------------------------------
+    def prepare(self) -> dict[str, float]:
+        return self.method.prepare()
+
+    def train(self) -> bool:
+        """Run the remaining iterations; returns True if stopped early."""
+        cfg = self.config
+        callback = _RolloutEnd(self)
+        n_iter = cfg.n_iterations
+        while self.iteration < n_iter:
+            if self.reporter.should_stop():
+                return True
+            start = time.perf_counter()
+            self._iter_metrics = {}
+            self.model.learn(
+                cfg.steps_per_iteration,
+                callback=callback,
+                reset_num_timesteps=False,
+                progress_bar=False,
+            )
+            elapsed = time.perf_counter() - start
+            self.wall_s += elapsed
+            k = self.iteration
+            metrics = dict(self._iter_metrics)
+            metrics.update(self._gen_metrics())
+            metrics.update(
+                {
+                    "time/iteration": float(k),
+                    "time/timesteps": float(self.model.num_timesteps),
+                    "time/wall_s": self.wall_s,
+                    "perf/steps_per_s": cfg.steps_per_iteration / elapsed,
+                }
+            )
+            self.iteration += 1
+            last = self.iteration == n_iter
+            if self.iteration % cfg.eval_every == 0 or last:
+                metrics.update(self._evaluate(k))
+            self.reporter.on_metrics(k, metrics)
+            self.reporter.on_progress(
+                int(self.model.num_timesteps), n_iter * cfg.steps_per_iteration
+            )
+            if (
+                cfg.checkpoint_every
+                and self.iteration % cfg.checkpoint_every == 0
+                and not last
+            ):
+                self.save_checkpoint()
+        return False
+
+    def _gen_metrics(self) -> dict[str, float]:
+        logger: Logger = self.model.logger
+        values = logger.name_to_value
+        return {
+            f"gen/{key}": float(values[f"train/{key}"])
+            for key in GEN_KEYS
+            if f"train/{key}" in values
+        }
+
+    def _evaluate(self, iteration: int) -> dict[str, float]:
+        def policy(obs: np.ndarray) -> np.ndarray:
+            return self.model.predict(obs, deterministic=True)[0]
+
+        result = evaluate(
+            self.config.env_id,
+            policy,
+            self.venv.normalize_obs,
+            self.config.eval_episodes,
+            self.config.seed,
+        )
+        self.eval_returns.append(float(np.mean(result.returns)))
+        self.reporter.on_rollout(
+            {
+                **result.recording,
+                "iteration": iteration,
+                "timesteps": int(self.model.num_timesteps),
+            }
+        )
+        return result.metrics(self.config.env_id)
+
+    @property
+    def score(self) -> float:
+        """Mean of the last 5 evaluations' mean return."""
+        return (
+            float(np.mean(self.eval_returns[-5:]))
+            if self.eval_returns
+            else float("nan")
+        )
+
+    # -- checkpoints ---------------------------------------------------------
+    def save_checkpoint(self) -> None:
+        ckpt.save_checkpoint(
+            self.out_dir,
+            self.model,
+            self.venv,
+            {
+                "iteration": self.iteration,
+                "last_return": self.last_return,
+                "eval_returns": self.eval_returns,
+                "wall_s": self.wall_s,
+                "method": self.method.checkpoint(),
+                "rng": ckpt.rng_state(self.rng),
+            },
+        )
+
+    def restore(self, state: dict[str, Any]) -> None:
+        folder = ckpt.checkpoint_dir(self.out_dir)
+        self.venv = VecNormalize.load(str(folder / "vecnormalize.pkl"), self.relabel)
+        self.model = PPO.load(folder / "ppo.zip", env=self.venv, device=self.device)
+        self.model.set_logger(Logger(folder=None, output_formats=[]))
+        self.method.restore(state["method"])
+        self.iteration = state["iteration"]
+        self.last_return = state["last_return"]
+        self.eval_returns = list(state["eval_returns"])
+        self.wall_s = state["wall_s"]
+        ckpt.restore_rng(self.rng, state["rng"])
+
+    def save_final(self) -> None:
+        self.model.save(self.out_dir / "policy.zip")
+        self.venv.save(str(self.out_dir / "vecnormalize.pkl"))
+        torch.save(self.method.state_dict(), self.out_dir / "discriminator.pt")
