@@ -1,0 +1,1 @@
+"""Generators of demonstration datasets from the project's own demonstrators."""
