@@ -1,0 +1,8 @@
+"""Expert policies for the MuJoCo tasks, trained by the project with SB3.
+
+The committed experts live under ``weights/<env_id>/`` as small policy-only
+``.npz`` exports (actor weights plus observation-normalisation statistics);
+``weights/experts.json`` records how each was trained and its measured
+returns. :class:`pcail.experts.policy.ExpertPolicy` runs them with numpy only;
+:mod:`pcail.experts.train` (needs torch and SB3) reproduces them.
+"""

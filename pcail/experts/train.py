@@ -1,0 +1,258 @@
+"""Train one task's expert with SB3 PPO and export its checkpoints.
+
+Usage::
+
+    python -m pcail.experts.train Hopper-v5 --timesteps 1000000 --seed 0 \
+        --out runs/experts/Hopper-v5
+
+Every ``--checkpoint-every`` steps the current policy is exported
+(``DIR/checkpoints/step_<n>.npz``, see :mod:`pcail.experts.policy`) and
+evaluated on a few deterministic episodes; these checkpoints form the quality
+progression of the imperfect datasets. Training stops early once a checkpoint
+reaches ``--stop-return``. ``DIR`` also receives the full SB3 model, the
+VecNormalize statistics and ``summary.json`` (settings, command, wall time,
+checkpoint returns), which :mod:`pcail.experts.publish` turns into committed
+weights.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import shlex
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from stable_baselines3 import PPO
+from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+from tqdm import tqdm
+
+from pcail.envs.factory import make_env
+from pcail.experts.hyperparams import CONFIGS, ExpertConfig
+from pcail.experts.policy import ExpertPolicy
+from pcail.experts.rollout import evaluate
+
+EVAL_SEED = 1_000
+"""First reset seed of the in-training checkpoint evaluations."""
+
+_TORCH_ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
+
+
+def build_model(env_id: str, config: ExpertConfig, seed: int) -> PPO:
+    """The PPO learner on a normalised vector of ``config.n_envs`` envs."""
+
+    def factory(rank: int):
+        def thunk():
+            env = Monitor(make_env(env_id))
+            env.reset(seed=seed * 1_000 + rank)
+            env.action_space.seed(seed * 1_000 + rank)
+            return env
+
+        return thunk
+
+    venv = DummyVecEnv([factory(i) for i in range(config.n_envs)])
+    venv = VecNormalize(
+        venv,
+        norm_obs=True,
+        norm_reward=config.norm_reward,
+        gamma=config.ppo.get("gamma", 0.99),
+    )
+    arch = list(config.net_arch)
+    return PPO(
+        "MlpPolicy",
+        venv,
+        seed=seed,
+        device="cpu",
+        policy_kwargs={
+            "net_arch": {"pi": arch, "vf": arch},
+            "activation_fn": _TORCH_ACTIVATIONS[config.activation],
+            "log_std_init": config.log_std_init,
+            "ortho_init": config.activation == "tanh",
+        },
+        **config.ppo,
+    )
+
+
+def export_policy(model: PPO) -> ExpertPolicy:
+    """The deterministic actor of ``model`` with its VecNormalize statistics."""
+    policy = model.policy
+    linears = [
+        m for m in policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)
+    ]
+    linears.append(policy.action_net)
+    venv = model.get_env()
+    assert isinstance(venv, VecNormalize)
+    space = venv.action_space
+    return ExpertPolicy(
+        layers=[
+            (m.weight.detach().numpy().copy(), m.bias.detach().numpy().copy())
+            for m in linears
+        ],
+        activation="relu"
+        if isinstance(policy.activation_fn(), torch.nn.ReLU)
+        else "tanh",
+        obs_mean=venv.obs_rms.mean.copy(),
+        obs_var=venv.obs_rms.var.copy(),
+        clip_obs=venv.clip_obs,
+        epsilon=venv.epsilon,
+        act_low=space.low,
+        act_high=space.high,
+    )
+
+
+class CheckpointCallback(BaseCallback):
+    """Exports, evaluates and logs the policy at fixed step intervals.
+
+    Args:
+        env_id: task id, for the evaluation episodes.
+        out_dir: run folder; exports go to ``out_dir/checkpoints``.
+        every: steps between checkpoints.
+        n_eval: evaluation episodes per checkpoint.
+        stop_return: stop training once a checkpoint's mean return reaches it.
+        total: planned steps, for the progress bar.
+    """
+
+    def __init__(
+        self,
+        env_id: str,
+        out_dir: Path,
+        every: int,
+        n_eval: int,
+        stop_return: float | None,
+        total: int,
+    ) -> None:
+        super().__init__()
+        self.env_id = env_id
+        self.out_dir = out_dir
+        self.every = every
+        self.n_eval = n_eval
+        self.stop_return = stop_return
+        self.total = total
+        self.records: list[dict[str, Any]] = []
+        self._next = every
+        self._bar: tqdm | None = None
+
+    def _on_training_start(self) -> None:
+        self._bar = tqdm(
+            total=self.total, desc=self.env_id, mininterval=20, unit="step"
+        )
+
+    def _on_step(self) -> bool:
+        assert self._bar is not None
+        self._bar.update(self.training_env.num_envs)
+        if self.num_timesteps < self._next:
+            return True
+        self._next += self.every
+        record = self.checkpoint()
+        return self.stop_return is None or record["eval_mean"] < self.stop_return
+
+    def _on_training_end(self) -> None:
+        if self._bar is not None:
+            self._bar.close()
+
+    def checkpoint(self) -> dict[str, Any]:
+        """Export and evaluate the current policy; returns its record."""
+        name = f"step_{self.num_timesteps:08d}"
+        policy = export_policy(self.model)
+        policy.save(self.out_dir / "checkpoints" / f"{name}.npz")
+        returns = evaluate(
+            self.env_id,
+            policy,
+            n_episodes=self.n_eval,
+            seed=EVAL_SEED,
+            rng=np.random.default_rng(0),
+        )
+        record = {
+            "name": name,
+            "step": self.num_timesteps,
+            "eval_mean": float(returns.mean()),
+            "eval_std": float(returns.std()),
+        }
+        self.records.append(record)
+        tqdm.write(
+            f"[{self.env_id}] {name}: return {record['eval_mean']:.1f} "
+            f"+- {record['eval_std']:.1f}"
+        )
+        return record
+
+
+def train(
+    env_id: str,
+    *,
+    timesteps: int,
+    seed: int,
+    out_dir: Path,
+    checkpoint_every: int,
+    n_eval: int = 5,
+    stop_return: float | None = None,
+    command: str = "",
+) -> dict[str, Any]:
+    """Train, checkpoint and summarise one expert; returns ``summary.json``."""
+    torch.set_num_threads(1)
+    config = CONFIGS[env_id]
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model = build_model(env_id, config, seed)
+    callback = CheckpointCallback(
+        env_id, out_dir, checkpoint_every, n_eval, stop_return, timesteps
+    )
+    start = time.perf_counter()
+    model.learn(total_timesteps=timesteps, callback=callback)
+    if not callback.records or callback.records[-1]["step"] != model.num_timesteps:
+        callback.checkpoint()
+    wall = time.perf_counter() - start
+    model.save(out_dir / "model.zip")
+    venv = model.get_env()
+    assert isinstance(venv, VecNormalize)
+    venv.save(str(out_dir / "vecnormalize.pkl"))
+    summary = {
+        "env_id": env_id,
+        "algorithm": config.algorithm,
+        "config": dataclasses.asdict(config),
+        "timesteps": int(model.num_timesteps),
+        "seed": seed,
+        "command": command,
+        "wall_time_s": round(wall, 1),
+        "checkpoints": callback.records,
+    }
+    (out_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    return summary
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("env_id", choices=sorted(CONFIGS))
+    parser.add_argument("--timesteps", type=int, required=True)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--checkpoint-every", type=int, default=50_000)
+    parser.add_argument("--n-eval", type=int, default=5)
+    parser.add_argument("--stop-return", type=float, default=None)
+    args = parser.parse_args(argv)
+    command = shlex.join(
+        ["python", "-m", "pcail.experts.train", args.env_id]
+        + [f"--timesteps={args.timesteps}", f"--seed={args.seed}"]
+        + [f"--out={args.out}", f"--checkpoint-every={args.checkpoint_every}"]
+        + [f"--n-eval={args.n_eval}"]
+        + ([f"--stop-return={args.stop_return}"] if args.stop_return else [])
+    )
+    summary = train(
+        args.env_id,
+        timesteps=args.timesteps,
+        seed=args.seed,
+        out_dir=args.out,
+        checkpoint_every=args.checkpoint_every,
+        n_eval=args.n_eval,
+        stop_return=args.stop_return,
+        command=command,
+    )
+    print(json.dumps({k: summary[k] for k in ("env_id", "timesteps", "wall_time_s")}))
+
+
+if __name__ == "__main__":
+    main()
