@@ -252,7 +252,7 @@ def _bind(generate: Callable[..., Dataset], env_id: str) -> Callable[..., Datase
         return generate(env_id, n_per_level=n_per_level, seed=seed, **kwargs)
 
     summary = (generate.__doc__ or "").strip().splitlines()[0]
-    generator.__doc__ = f"{summary} ({env_id}; see {generate.__name__})"
+    generator.__doc__ = f"{summary.rstrip('.')} ({env_id}; see {generate.__name__})."
     generator.__name__ = f"{generate.__name__}_{env_id.split('-')[0].lower()}"
     return generator
 
