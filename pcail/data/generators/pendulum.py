@@ -198,6 +198,7 @@ def generate_pendulum_mixture(
             "source": "pcail",
             "env_id": ENV_ID,
             "gymnasium_version": gym.__version__,
+            "generator": f"{__name__}.generate_pendulum_mixture",
             "params": {
                 "n_optimal": n_optimal,
                 "n_suboptimal": n_suboptimal,
@@ -205,4 +206,19 @@ def generate_pendulum_mixture(
                 "suboptimal": dataclasses.asdict(suboptimal),
             },
         },
+    )
+
+
+def pendulum_mixture(
+    seed: int = 0, n_optimal: int = 1, n_suboptimal: int = 4
+) -> Dataset:
+    """The registry's ``pendulum-mixture``: :func:`generate_pendulum_mixture` seeded.
+
+    Args:
+        seed: Seed of ``np.random.default_rng``.
+        n_optimal: Trajectories of the optimal demonstrator.
+        n_suboptimal: Trajectories of the sub-optimal demonstrator.
+    """
+    return generate_pendulum_mixture(
+        np.random.default_rng(seed), n_optimal=n_optimal, n_suboptimal=n_suboptimal
     )

@@ -55,8 +55,8 @@ def test_mixture_structure_and_confidence() -> None:
     returns = np.add.reduceat(dataset.rews, dataset.episode_starts)
     np.testing.assert_allclose(returns, [m["return"] for m in dataset.traj_meta])
     assert returns[0] > returns[1:].max()
-    assert dataset.provenance["generator"] == "pendulum-mixture"
-    assert dataset.provenance["seed"] == 3
+    generated_by = dataset.provenance["generated_by"]
+    assert generated_by == {"name": "pendulum-mixture", "seed": 3, "options": {}}
     assert not dataset.terminals.any()
     assert np.isfinite(dataset.next_obs).all()
     np.testing.assert_array_equal(dataset.next_obs[:199], dataset.obs[1:200])
@@ -93,6 +93,26 @@ def test_bundled_file_is_what_its_generator_makes() -> None:
         bundled_dataset_path("nope")
 
 
-def test_unknown_generator_names_the_known_ones() -> None:
+def test_unknown_generator_and_option_are_errors() -> None:
     with pytest.raises(DatasetError, match="known: pendulum-mixture"):
         resolve_generator("usv-operators", {"pendulum-mixture": "x:y"})
+    with pytest.raises(DatasetError, match=r"'pendulum-mixture'.*n_experts"):
+        generate("pendulum-mixture", seed=0, n_experts=2)
+    small = generate("pendulum-mixture", seed=0, n_suboptimal=1)
+    assert small.n_trajectories == 2
+
+
+def test_registry_entries_resolve_lazily() -> None:
+    table = {
+        "direct": lambda seed: generate("pendulum-mixture", seed),
+        "item": "pcail.data.bundle:BUNDLED[pendulum_mixture]",
+    }
+    assert resolve_generator("item", table) == ("pendulum-mixture", 0)
+    assert generate("direct", 2, table).n_trajectories == 5
+
+
+def test_every_registered_generator_resolves() -> None:
+    from pcail.data.generators import GENERATORS
+
+    for name in GENERATORS:
+        assert callable(resolve_generator(name)), name
