@@ -28,7 +28,12 @@ from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
 from pcail.trainer.evaluation import evaluate
-from pcail.trainer.reward_wrapper import LearnedRewardVecEnv
+from pcail.trainer.reward_wrapper import (
+    RewardScaler,
+    TransitionRecorder,
+    policy_batch,
+    relabel_rollout,
+)
 from pcail.trainer.setup import make_ppo, make_vec_env, spaces_of
 
 GEN_KEYS = (
@@ -54,7 +59,7 @@ class _RolloutEnd(BaseCallback):
         return True
 
     def _on_rollout_end(self) -> None:
-        self.trainer.on_rollout_end()
+        self.trainer.on_rollout_end(self.locals["values"], self.locals["dones"])
 
 
 class AdversarialTrainer:
@@ -74,16 +79,16 @@ class AdversarialTrainer:
         self.reporter, self.device, self.log = reporter, device, log
         ppo = config.ppo_params
         _, act_space = spaces_of(config.env_id)
-        self.relabel = LearnedRewardVecEnv(
+        self.recorder = TransitionRecorder(
             make_vec_env(config.env_id, ppo.n_envs, config.seed),
-            self._reward,
             device,
             act_space.low,
             act_space.high,
         )
         self.venv = VecNormalize(
-            self.relabel, norm_obs=True, norm_reward=True, gamma=ppo.gamma
+            self.recorder, norm_obs=True, norm_reward=False, gamma=ppo.gamma
         )
+        self.scaler = RewardScaler(ppo.n_envs, ppo.gamma)
         self.model = make_ppo(self.venv, ppo, config.seed, device)
         ctx = MethodContext(
             params=config.params,
@@ -101,15 +106,6 @@ class AdversarialTrainer:
         self._iter_metrics: dict[str, float] = {}
 
     # -- hooks the method and the wrapper call --------------------------------
-    def _reward(
-        self,
-        obs: torch.Tensor,
-        acts: torch.Tensor,
-        next_obs: torch.Tensor,
-        dones: torch.Tensor,
-    ) -> torch.Tensor:
-        return self.method.reward(obs, acts, next_obs, dones)
-
     @torch.no_grad()
     def _policy_log_prob(self, obs: torch.Tensor, acts: torch.Tensor) -> torch.Tensor:
         norm = self.venv.normalize_obs(obs.cpu().numpy())
@@ -117,17 +113,28 @@ class AdversarialTrainer:
         dist = self.model.policy.get_distribution(obs_t)
         return dist.log_prob(acts.to(self.model.device)).to(obs.device)
 
-    def on_rollout_end(self) -> None:
-        batch, returns = self.relabel.pop_batch()
+    def on_rollout_end(self, last_values: torch.Tensor, dones: np.ndarray) -> None:
+        """Learned rewards for the rollout, then the method's update (before PPO's)."""
+        transitions, returns = self.recorder.pop_transitions()
+        rews = self.method.reward(
+            transitions["obs"],
+            transitions["acts"],
+            transitions["next_obs"],
+            transitions["dones"],
+        )
+        relabel_rollout(
+            self.model.rollout_buffer, rews, self.scaler, last_values, dones
+        )
+        batch = policy_batch(transitions, rews)
         if returns:
             self.last_return = float(np.mean(returns))
             self._iter_metrics["rollout/return_mean"] = self.last_return
         if self.config.params.progress_signal == "disc_reward":
-            progress = float(batch.rews.mean())
+            progress = float(rews.mean())
         else:
             progress = self.last_return
         self._iter_metrics.update(self.method.update(batch, progress))
-        self._iter_metrics["rollout/learned_reward_mean"] = float(batch.rews.mean())
+        self._iter_metrics["rollout/learned_reward_mean"] = float(rews.mean())
 
     # -- the loop ------------------------------------------------------------
     def prepare(self) -> dict[str, float]:
@@ -229,16 +236,18 @@ class AdversarialTrainer:
                 "eval_returns": self.eval_returns,
                 "wall_s": self.wall_s,
                 "method": self.method.checkpoint(),
+                "reward_scaler": self.scaler.state(),
                 "rng": ckpt.rng_state(self.rng),
             },
         )
 
     def restore(self, state: dict[str, Any]) -> None:
         folder = ckpt.checkpoint_dir(self.out_dir)
-        self.venv = VecNormalize.load(str(folder / "vecnormalize.pkl"), self.relabel)
+        self.venv = VecNormalize.load(str(folder / "vecnormalize.pkl"), self.recorder)
         self.model = PPO.load(folder / "ppo.zip", env=self.venv, device=self.device)
         self.model.set_logger(Logger(folder=None, output_formats=[]))
         self.method.restore(state["method"])
+        self.scaler.load_state(state["reward_scaler"])
         self.iteration = state["iteration"]
         self.last_return = state["last_return"]
         self.eval_returns = list(state["eval_returns"])

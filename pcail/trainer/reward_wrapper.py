@@ -1,43 +1,41 @@
-"""Reward relabelling: the generator sees the method's learned reward.
+"""Reward relabelling: the generator learns from the method's learned reward.
 
-:class:`LearnedRewardVecEnv` sits between the raw vectorised env (under
+:class:`TransitionRecorder` sits between the raw vectorised env (under
 VecMonitor, so true episode returns stay in ``info["episode"]``) and
-VecNormalize (so it sees raw observations). Each step it replaces the true
-reward with ``reward_fn(obs, acts, next_obs, dones)`` and buffers the
-transition, so that after a rollout the trainer can hand the iteration's
-policy samples to the discriminator (the ``imitation`` library's
-composition, with the buffer in the wrapper).
+VecNormalize (so it sees raw observations). It buffers every transition and
+hands PPO a zero reward. At the end of the rollout, before PPO's update,
+:func:`relabel_rollout` writes the learned reward, computed for the whole
+iteration in one batch, into SB3's rollout buffer and recomputes returns and
+advantages. SB3 has already added ``gamma * V(s_T)`` to the (zero) reward of
+every truncated step; that bootstrap term is kept. Rewards are scaled by the
+running std of their discounted return (VecNormalize's rule), the same for
+every method.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 import torch
+from stable_baselines3.common.buffers import RolloutBuffer
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
 from pcail.algorithms.demos import PolicyBatch
 
-RewardFn = Callable[
-    [torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor], torch.Tensor
-]
 
-
-class LearnedRewardVecEnv(VecEnvWrapper):
-    """Replaces rewards by a learned reward and records the transitions."""
+class TransitionRecorder(VecEnvWrapper):
+    """Buffers raw transitions and returns zero rewards (see module docstring)."""
 
     def __init__(
         self,
         venv: VecEnv,
-        reward_fn: RewardFn,
         device: torch.device,
         action_low: np.ndarray,
         action_high: np.ndarray,
     ) -> None:
         super().__init__(venv)
-        self.reward_fn, self.device = reward_fn, device
+        self.device = device
         self.action_low, self.action_high = action_low, action_high
         self._obs: np.ndarray | None = None
         self._acts: np.ndarray | None = None
@@ -49,10 +47,8 @@ class LearnedRewardVecEnv(VecEnvWrapper):
             "acts": [],
             "next_obs": [],
             "dones": [],
-            "rews": [],
         }
         self.true_returns: list[float] = []
-        self.learned_rewards: list[float] = []
 
     def reset(self) -> np.ndarray:
         self._obs = np.asarray(self.venv.reset())
@@ -66,47 +62,75 @@ class LearnedRewardVecEnv(VecEnvWrapper):
         obs, _, dones, infos = self.venv.step_wait()
         assert self._obs is not None and self._acts is not None
         next_obs = np.array(obs, copy=True)
+        terminated = np.zeros(len(dones), dtype=np.float32)
         for i, done in enumerate(dones):
             if done:
                 next_obs[i] = infos[i]["terminal_observation"]
+                terminated[i] = not infos[i].get("TimeLimit.truncated", False)
                 if "episode" in infos[i]:
                     self.true_returns.append(float(infos[i]["episode"]["r"]))
-        # A truncated episode did not terminate: its next state still has value.
-        terminated = np.array(
-            [
-                d and not info.get("TimeLimit.truncated", False)
-                for d, info in zip(dones, infos, strict=True)
-            ],
-            dtype=np.float32,
-        )
-        t = {
-            k: torch.as_tensor(np.asarray(v, dtype=np.float32), device=self.device)
-            for k, v in (
-                ("obs", self._obs),
-                ("acts", self._acts),
-                ("next_obs", next_obs),
-                ("dones", terminated),
-            )
-        }
-        rews = self.reward_fn(t["obs"], t["acts"], t["next_obs"], t["dones"])
-        for key, value in (
-            ("obs", self._obs),
-            ("acts", self._acts),
-            ("next_obs", next_obs),
-            ("dones", terminated),
-        ):
-            self._buf[key].append(np.asarray(value, dtype=np.float32))
-        rews_np = rews.cpu().numpy().astype(np.float32)
-        self._buf["rews"].append(rews_np)
+        self._buf["obs"].append(np.asarray(self._obs, dtype=np.float32))
+        self._buf["acts"].append(np.asarray(self._acts, dtype=np.float32))
+        self._buf["next_obs"].append(next_obs.astype(np.float32))
+        self._buf["dones"].append(terminated)
         self._obs = np.asarray(obs)
-        return obs, rews_np, dones, infos
+        return obs, np.zeros(len(dones), dtype=np.float32), dones, infos
 
-    def pop_batch(self) -> tuple[PolicyBatch, list[float]]:
-        """This rollout's transitions and the true returns of episodes that ended."""
+    def pop_transitions(self) -> tuple[dict[str, torch.Tensor], list[float]]:
+        """This rollout's transitions (flat, step-major) and finished true returns."""
         arrays = {
             k: torch.as_tensor(np.concatenate(v), device=self.device)
             for k, v in self._buf.items()
         }
         returns = self.true_returns
         self._clear()
-        return PolicyBatch(**arrays), returns
+        return arrays, returns
+
+
+class RewardScaler:
+    """Divides rewards by the running std of their discounted return."""
+
+    def __init__(self, n_envs: int, gamma: float, clip: float = 10.0) -> None:
+        self.rms = RunningMeanStd(shape=())
+        self.ret = np.zeros(n_envs)
+        self.gamma, self.clip = gamma, clip
+
+    def __call__(self, rews: np.ndarray, episode_starts: np.ndarray) -> np.ndarray:
+        """``rews`` and ``episode_starts`` of shape (n_steps, n_envs)."""
+        returns = np.empty_like(rews, dtype=np.float64)
+        for t in range(len(rews)):
+            self.ret = self.ret * self.gamma * (1.0 - episode_starts[t]) + rews[t]
+            returns[t] = self.ret
+        self.rms.update(returns.reshape(-1))
+        return np.clip(rews / np.sqrt(self.rms.var + 1e-8), -self.clip, self.clip)
+
+    def state(self) -> dict[str, object]:
+        return {
+            "mean": self.rms.mean,
+            "var": self.rms.var,
+            "count": self.rms.count,
+            "ret": self.ret,
+        }
+
+    def load_state(self, state: dict) -> None:
+        self.rms.mean, self.rms.var = state["mean"], state["var"]
+        self.rms.count, self.ret = state["count"], state["ret"]
+
+
+def relabel_rollout(
+    buffer: RolloutBuffer,
+    rews: torch.Tensor,
+    scaler: RewardScaler,
+    last_values: torch.Tensor,
+    dones: np.ndarray,
+) -> None:
+    """Add the scaled learned reward to the buffer and recompute advantages."""
+    shaped = rews.detach().cpu().numpy().reshape(buffer.rewards.shape)
+    buffer.rewards += scaler(shaped, buffer.episode_starts).astype(np.float32)
+    buffer.compute_returns_and_advantage(last_values=last_values, dones=dones)
+
+
+def policy_batch(
+    transitions: dict[str, torch.Tensor], rews: torch.Tensor
+) -> PolicyBatch:
+    return PolicyBatch(**transitions, rews=rews)

@@ -1,0 +1,5 @@
+import sys
+
+from pcail.cli.main import main
+
+sys.exit(main())

@@ -1,0 +1,260 @@
+"""Every method end to end on tiny budgets, resume, stop, determinism, errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from pcail.algorithms.base import MethodError
+from pcail.config import ALGORITHMS, AlgoParams, ConfigError, PPOParams, TrainConfig
+from pcail.reporting import NullReporter, read_metrics
+from pcail.train import run
+
+TINY = AlgoParams(
+    assess_pretrain_steps=20,
+    assess_updates=2,
+    classifier_steps=20,
+    disc_updates=2,
+    wgail_every=1,
+    bc_steps=40,
+    bc_eval_every=20,
+)
+COMMON = {
+    "time/iteration",
+    "time/timesteps",
+    "time/wall_s",
+    "perf/steps_per_s",
+    "disc/loss",
+    "disc/expert_mean",
+    "disc/policy_mean",
+    "disc/accuracy",
+    "gen/value_loss",
+    "gen/approx_kl",
+}
+EVAL = {"eval/return_mean", "eval/return_std"}
+SCHEDULE = {"schedule/alpha", "schedule/rho", "schedule/rbar", "schedule/return"}
+ASSESS = {"assess/conf_mean", "assess/target_mean", "assess/conf_loss"}
+PROMISE = {"assess/promise_mean", "assess/promise_loss"}
+
+
+def pendulum(peer_demos: Path, algo: str, **kw) -> TrainConfig:
+    return TrainConfig(
+        algo=algo,
+        env_id="Pendulum-v1",
+        dataset=str(peer_demos / "pn-gail/Pendulum-v1_mixture.npy"),
+        total_timesteps=kw.pop("total_timesteps", 2048),
+        eval_every=2,
+        eval_episodes=1,
+        params=TINY,
+        **kw,
+    )
+
+
+def hopper(peer_demos: Path, algo: str) -> TrainConfig:
+    return TrainConfig(
+        algo=algo,
+        env_id="Hopper-v5",
+        dataset=str(peer_demos / "2iwil/Hopper-v2_mixture.npy"),
+        total_timesteps=1024,
+        eval_every=2,
+        eval_episodes=1,
+        ppo=PPOParams(n_steps=512, n_epochs=2),
+        params=TINY,
+    )
+
+
+def expected_keys(algo: str, structured: bool) -> set[str]:
+    if algo == "bc":
+        return EVAL | {"bc/nll", "time/iteration"}
+    keys = COMMON | EVAL
+    if algo.startswith("pcail"):
+        keys |= ASSESS | ({"assess/cons_loss"} if structured else set())
+    if algo in ("pcail", "pcail-s"):
+        keys |= PROMISE | {"schedule/alpha"}
+    if algo == "pcail":
+        keys |= SCHEDULE
+    return keys
+
+
+@pytest.mark.parametrize("algo", ALGORITHMS)
+def test_every_method_on_pendulum(peer_demos, tmp_path, algo):
+    result = run(pendulum(peer_demos, algo), out_dir=tmp_path)
+    metrics = read_metrics(tmp_path / "metrics.jsonl")
+    assert len(metrics) == result.iterations >= 2
+    seen = set().union(*metrics)
+    missing = expected_keys(algo, structured=True) - seen
+    assert not missing, missing
+    if algo != "pcail":
+        assert not (SCHEDULE - {"schedule/alpha"}) & seen
+    if algo != "bc":
+        assert metrics[-1]["time/timesteps"] == 2048
+        assert (tmp_path / "policy.zip").exists()
+    assert json.loads((tmp_path / "result.json").read_text())["score"] == result.score
+    evals = [m["eval/return_mean"] for m in metrics if "eval/return_mean" in m]
+    assert result.score == pytest.approx(sum(evals[-5:]) / len(evals[-5:]))
+
+
+@pytest.mark.parametrize("algo", [a for a in ALGORITHMS if a != "airl"])
+def test_every_method_on_hopper_pairs(peer_demos, tmp_path, algo):
+    result = run(hopper(peer_demos, algo), out_dir=tmp_path)
+    metrics = read_metrics(tmp_path / "metrics.jsonl")
+    seen = set().union(*metrics)
+    missing = expected_keys(algo, structured=False) - seen
+    assert not missing, missing
+    assert "assess/cons_loss" not in seen  # bare pairs: no consistency term
+    assert result.iterations == len(metrics)
+
+
+def test_airl_refuses_pairs_without_next_states(peer_demos, tmp_path):
+    with pytest.raises(MethodError, match="needs next states"):
+        run(hopper(peer_demos, "airl"), out_dir=tmp_path)
+
+
+class StopAfter(NullReporter):
+    def __init__(self, iterations: int) -> None:
+        self.seen, self.iterations = 0, iterations
+
+    def on_metrics(self, step, metrics):
+        self.seen += 1
+
+    def should_stop(self) -> bool:
+        return self.seen >= self.iterations
+
+
+class CrashAt(NullReporter):
+    def __init__(self, step: int) -> None:
+        self.step = step
+
+    def on_metrics(self, step, metrics):
+        if step == self.step:
+            raise RuntimeError("worker died")
+
+
+def test_should_stop_ends_the_run_with_metrics_kept(peer_demos, tmp_path):
+    result = run(
+        pendulum(peer_demos, "pcail", total_timesteps=8192),
+        out_dir=tmp_path,
+        reporter=StopAfter(2),
+    )
+    assert result.stopped and result.iterations == 2
+    assert [m["step"] for m in read_metrics(tmp_path / "metrics.jsonl")] == [0, 1]
+    assert result.timesteps == 2048
+
+
+def test_resume_after_interruption_continues_the_series(peer_demos, tmp_path):
+    config = pendulum(peer_demos, "pcail", total_timesteps=4096, checkpoint_every=1)
+    with pytest.raises(RuntimeError, match="worker died"):
+        run(config, out_dir=tmp_path, reporter=CrashAt(2))
+    result = run(config, out_dir=tmp_path, resume=True)
+    metrics = read_metrics(tmp_path / "metrics.jsonl")
+    assert [m["step"] for m in metrics] == [0, 1, 2, 3]
+    assert [m["time/timesteps"] for m in metrics] == [1024, 2048, 3072, 4096]
+    assert result.timesteps == 4096 and not result.stopped
+    assert metrics[-1]["schedule/rbar"] != metrics[1]["schedule/rbar"]
+
+
+def test_resume_without_checkpoint_starts_fresh(peer_demos, tmp_path):
+    result = run(pendulum(peer_demos, "gail"), out_dir=tmp_path, resume=True)
+    assert result.iterations == 2
+
+
+def _comparable(path: Path) -> list[dict]:
+    return [
+        {k: v for k, v in m.items() if not k.startswith(("time/wall", "perf/"))}
+        for m in read_metrics(path)
+    ]
+
+
+@pytest.mark.parametrize("algo", ["pcail", "2iwil"])
+def test_same_config_and_seed_give_the_same_metrics(peer_demos, tmp_path, algo):
+    config = pendulum(peer_demos, algo)
+    run(config, out_dir=tmp_path / "a")
+    run(config, out_dir=tmp_path / "b")
+    assert _comparable(tmp_path / "a/metrics.jsonl") == _comparable(
+        tmp_path / "b/metrics.jsonl"
+    )
+    other = pendulum(peer_demos, algo, seed=1)
+    run(other, out_dir=tmp_path / "c")
+    assert _comparable(tmp_path / "a/metrics.jsonl") != _comparable(
+        tmp_path / "c/metrics.jsonl"
+    )
+
+
+@pytest.mark.parametrize(
+    ("data", "field", "message"),
+    [
+        (
+            {"algo": "nope", "env_id": "Hopper-v5", "dataset": "x"},
+            "algo",
+            "unknown algorithm",
+        ),
+        (
+            {"algo": "gail", "env_id": "Hopper-v9", "dataset": "x"},
+            "env_id",
+            "unknown environment",
+        ),
+        (
+            {"algo": "gail", "env_id": "Hopper-v5", "dataset": "x", "lr": 1},
+            "lr",
+            "unknown field",
+        ),
+        (
+            {"algo": "gail", "env_id": "Hopper-v5", "dataset": "x", "seed": "0"},
+            "seed",
+            "integer",
+        ),
+        (
+            {
+                "algo": "gail",
+                "env_id": "Hopper-v5",
+                "dataset": "x",
+                "params": {"alpha0": 2.0},
+            },
+            "params.alpha0",
+            "[0, 1]",
+        ),
+        (
+            {
+                "algo": "gail",
+                "env_id": "Hopper-v5",
+                "dataset": "x",
+                "ppo": {"n_steps": 0},
+            },
+            "ppo.n_steps",
+            "> 0",
+        ),
+        ({"algo": "gail", "env_id": "Hopper-v5"}, "dataset", "missing"),
+    ],
+)
+def test_bad_config_names_the_field(data, field, message):
+    with pytest.raises(ConfigError) as info:
+        TrainConfig.from_dict(data)
+    assert info.value.field == field
+    assert message in str(info.value) and str(info.value).startswith(field)
+
+
+def test_config_round_trips_through_json():
+    config = TrainConfig(
+        algo="pcail", env_id="Swimmer-v5", dataset="d.npz", tags=("a",)
+    )
+    assert TrainConfig.from_json(config.to_json()) == config
+    assert config.ppo_params.gamma == 0.9999  # per-environment default
+    assert config.n_iterations == 489
+
+
+def test_dataset_without_confidence_needs_a_label_file(peer_demos, tmp_path):
+    from pcail.data.loading import load_dataset
+
+    ds = load_dataset(peer_demos / "pn-gail/Pendulum-v1_mixture.npy")
+    path = ds.replace(confidence=None).save(tmp_path / "noconf.npz")
+    config = TrainConfig(
+        algo="pcail",
+        env_id="Pendulum-v1",
+        dataset=str(path),
+        total_timesteps=1024,
+        params=TINY,
+    )
+    with pytest.raises(ConfigError, match="label_file"):
+        run(config, out_dir=tmp_path / "run")
