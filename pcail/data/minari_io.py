@@ -231,12 +231,15 @@ def import_minari(
     known = set(meta.get("known", KNOWN_ARRAYS))
     arrays = _episode_arrays(episodes)
     lengths = [len(e.rewards) for e in episodes]
+    optional: dict[str, Any] = {
+        name: arrays.get(name) if name in known else None for name in KNOWN_ARRAYS
+    }
     return Dataset(
         obs=arrays["obs"],
         acts=arrays["acts"],
         episode_starts=np.concatenate([[0], np.cumsum(lengths)[:-1]]).astype(np.int64),
         env_id=str(env_id or recorded),
-        **{name: arrays.get(name) if name in known else None for name in KNOWN_ARRAYS},
+        **optional,
         traj_meta=tuple(meta.get("traj_meta", ())),
         provenance=meta.get(
             "provenance",

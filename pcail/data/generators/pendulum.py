@@ -118,7 +118,7 @@ def rollout(
     }
     done = False
     while not done:
-        theta, thdot = env.unwrapped.state
+        theta, thdot = env.unwrapped.state  # type: ignore[attr-defined]
         acts = act_fn(obs)
         next_obs, rew, terminated, truncated, _ = env.step(acts)
         done = terminated or truncated
