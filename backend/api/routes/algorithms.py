@@ -1,0 +1,71 @@
+"""Training methods and the config fields a launch form can set."""
+
+from __future__ import annotations
+
+import dataclasses
+import typing
+from functools import lru_cache
+
+from fastapi import APIRouter, HTTPException, status
+
+from backend.deps import Labeler
+from backend.schemas.meta import AlgorithmPublic, ConfigField
+from pcail.config import ALGORITHMS, AlgoParams, PPOParams, TrainConfig, field_docs
+
+router = APIRouter(prefix="/algorithms", tags=["algorithms"])
+
+_GROUPS: tuple[tuple[str, type], ...] = (
+    ("config", TrainConfig),
+    ("ppo", PPOParams),
+    ("params", AlgoParams),
+)
+
+
+def _type_name(hint: typing.Any) -> str:
+    text = getattr(hint, "__name__", None) or str(hint)
+    return text.replace("typing.", "")
+
+
+@lru_cache
+def config_fields() -> list[ConfigField]:
+    """Every field of TrainConfig and its nested parameter groups, documented."""
+    out = []
+    for group, cls in _GROUPS:
+        docs = field_docs(cls)
+        hints = typing.get_type_hints(cls)
+        for field in dataclasses.fields(cls):
+            if field.name in ("ppo", "params"):
+                continue
+            if field.default is not dataclasses.MISSING:
+                default = field.default
+            elif field.default_factory is not dataclasses.MISSING:
+                default = field.default_factory()
+            else:
+                default = None
+            out.append(
+                ConfigField(
+                    name=field.name if group == "config" else f"{group}.{field.name}",
+                    group=group,
+                    type=_type_name(hints[field.name]),
+                    default=list(default) if isinstance(default, tuple) else default,
+                    doc=docs.get(field.name, ""),
+                )
+            )
+    return out
+
+
+@router.get("", response_model=list[AlgorithmPublic])
+def list_algorithms(_: Labeler) -> list[AlgorithmPublic]:
+    """Every method with the config fields of a launch form."""
+    return [AlgorithmPublic(name=a, fields=config_fields()) for a in ALGORITHMS]
+
+
+@router.get("/{name}", response_model=AlgorithmPublic)
+def get_algorithm(name: str, _: Labeler) -> AlgorithmPublic:
+    """One method."""
+    if name not in ALGORITHMS:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND,
+            f"unknown algorithm {name!r}; choose from {', '.join(ALGORITHMS)}",
+        )
+    return AlgorithmPublic(name=name, fields=config_fields())

@@ -1,0 +1,211 @@
+"""Demonstration datasets: register a server file, upload, browse trajectories."""
+
+from __future__ import annotations
+
+import re
+import tempfile
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+from fastapi import APIRouter, Form, HTTPException, Query, Request, UploadFile, status
+from sqlalchemy import func, select
+
+from backend import datasets as service
+from backend.artifacts import ArtifactStore
+from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep, SettingsDep
+from backend.models import Dataset, Trajectory
+from backend.schemas.common import Page
+from backend.schemas.datasets import (
+    DatasetCreate,
+    DatasetPublic,
+    TrajectoryArrays,
+    TrajectoryPublic,
+)
+from pcail.data import DatasetError
+
+router = APIRouter(prefix="/datasets", tags=["datasets"])
+_SAFE = re.compile(r"[^A-Za-z0-9._-]+")
+
+
+def _get(session: SessionDep, dataset_id: int) -> Dataset:
+    row = session.get(Dataset, dataset_id)
+    if row is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no dataset {dataset_id}")
+    return row
+
+
+def _name_free(session: SessionDep, name: str) -> None:
+    if session.scalar(select(Dataset.id).where(Dataset.name == name)):
+        raise HTTPException(status.HTTP_409_CONFLICT, f"dataset {name!r} exists")
+
+
+@router.post("", response_model=DatasetPublic, status_code=status.HTTP_201_CREATED)
+def register_dataset(
+    body: DatasetCreate, session: SessionDep, user: Researcher
+) -> Dataset:
+    """Register a demonstration file that the server (and its workers) can read."""
+    _name_free(session, body.name)
+    try:
+        row = service.register(
+            session,
+            name=body.name,
+            path=Path(body.path),
+            env_id=body.env_id,
+            source="file",
+            user_id=user.id,
+        )
+    except DatasetError as exc:
+        session.rollback()
+        raise HTTPException(status.HTTP_422_UNPROCESSABLE_CONTENT, str(exc)) from exc
+    session.commit()
+    return row
+
+
+@router.post(
+    "/upload", response_model=DatasetPublic, status_code=status.HTTP_201_CREATED
+)
+async def upload_dataset(
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    user: Researcher,
+    file: UploadFile,
+    name: Annotated[str, Form(min_length=1, max_length=200)],
+    env_id: Annotated[str | None, Form()] = None,
+) -> Dataset:
+    """Upload a demonstration file (any format ``load_dataset`` reads)."""
+    limit = int(settings.max_upload_mb * 2**20)
+    if file.size is not None and file.size > limit:
+        raise HTTPException(
+            status.HTTP_413_CONTENT_TOO_LARGE,
+            f"upload is {file.size} bytes; the limit is {limit}",
+        )
+    _name_free(session, name)
+    filename = _SAFE.sub("_", Path(file.filename or "upload.npz").name)
+    store: ArtifactStore = request.app.state.artifacts
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / filename
+        path.write_bytes(await file.read())
+        try:
+            row = service.register(
+                session,
+                name=name,
+                path=path,
+                env_id=env_id,
+                source="upload",
+                user_id=user.id,
+            )
+        except DatasetError as exc:
+            session.rollback()
+            raise HTTPException(
+                status.HTTP_422_UNPROCESSABLE_CONTENT, str(exc)
+            ) from exc
+        key = f"datasets/{row.content_hash[:16]}/{filename}"
+        store.put_file(key, path)
+        local = store.local_dir(key)
+        row.artifact_key = key
+        row.path = str(local) if local is not None else f"artifact:{key}"
+    session.commit()
+    return row
+
+
+@router.get("", response_model=Page[DatasetPublic])
+def list_datasets(
+    session: SessionDep,
+    _: Labeler,
+    env_id: str | None = None,
+    offset: Offset = 0,
+    limit: Limit = 100,
+) -> Page[DatasetPublic]:
+    """Registered datasets, newest first, optionally of one task."""
+    where = [Dataset.env_id == env_id] if env_id else []
+    rows = session.scalars(
+        select(Dataset)
+        .where(*where)
+        .order_by(Dataset.id.desc())
+        .offset(offset)
+        .limit(limit)
+    )
+    count = session.scalar(select(func.count()).select_from(Dataset).where(*where))
+    return Page(data=[DatasetPublic.model_validate(r) for r in rows], count=count or 0)
+
+
+@router.get("/{dataset_id}", response_model=DatasetPublic)
+def get_dataset(dataset_id: int, session: SessionDep, _: Labeler) -> Dataset:
+    """One dataset with its statistics."""
+    return _get(session, dataset_id)
+
+
+@router.get("/{dataset_id}/trajectories", response_model=Page[TrajectoryPublic])
+def list_trajectories(
+    dataset_id: int,
+    session: SessionDep,
+    _: Labeler,
+    offset: Offset = 0,
+    limit: Limit = 100,
+) -> Page[TrajectoryPublic]:
+    """The trajectory index of a dataset, in order."""
+    row = _get(session, dataset_id)
+    rows = session.scalars(
+        select(Trajectory)
+        .where(Trajectory.dataset_id == row.id)
+        .order_by(Trajectory.index)
+        .offset(offset)
+        .limit(limit)
+    )
+    return Page(
+        data=[TrajectoryPublic.model_validate(r) for r in rows],
+        count=row.n_trajectories,
+    )
+
+
+@router.get("/{dataset_id}/trajectories/{index}", response_model=TrajectoryArrays)
+def trajectory_arrays(
+    dataset_id: int,
+    index: int,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    _: Labeler,
+    max_points: Annotated[int, Query(ge=2, le=100_000)] = 2000,
+) -> TrajectoryArrays:
+    """Per-step arrays of one trajectory, every k-th step when it is longer."""
+    row = _get(session, dataset_id)
+    traj = session.scalar(
+        select(Trajectory).where(
+            Trajectory.dataset_id == row.id, Trajectory.index == index
+        )
+    )
+    if traj is None:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND, f"dataset {dataset_id} has no trajectory {index}"
+        )
+    try:
+        path = service.local_file(
+            row, request.app.state.artifacts, settings.work_root / "cache"
+        )
+        data = service.load_cached(path, row.env_id)
+    except (OSError, DatasetError) as exc:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
+        ) from exc
+    stride = max(1, -(-traj.length // max_points))
+    rows = np.arange(traj.start, traj.start + traj.length, stride)
+
+    def column(arr: np.ndarray | None) -> list[float] | None:
+        if arr is None:
+            return None
+        return (
+            np.asarray(arr, dtype=np.float64).reshape(len(data), -1)[rows, 0].tolist()
+        )
+
+    return TrajectoryArrays(
+        index=index,
+        stride=stride,
+        steps=(rows - traj.start).tolist(),
+        obs=data.obs[rows].astype(np.float64).tolist(),
+        acts=data.acts[rows].astype(np.float64).tolist(),
+        rews=column(data.rews),
+        confidence=column(data.confidence),
+    )

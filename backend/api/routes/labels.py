@@ -1,0 +1,201 @@
+"""Label sets and segments: create, edit and delete with history, versions, coverage."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, HTTPException, status
+from sqlalchemy import select
+
+from backend import labels as service
+from backend.deps import Labeler, SessionDep
+from backend.models import Dataset, LabelSegment, LabelSet, Trajectory
+from backend.schemas.labels import (
+    Coverage,
+    LabelSetCreate,
+    LabelSetPublic,
+    SegmentCreate,
+    SegmentPublic,
+    SegmentUpdate,
+)
+
+router = APIRouter(prefix="/labels", tags=["labels"])
+
+
+def _set(session: SessionDep, label_set_id: int, *, editable: bool = False) -> LabelSet:
+    row = session.get(LabelSet, label_set_id)
+    if row is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no label set {label_set_id}")
+    if editable and row.frozen:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"label set {label_set_id} is frozen (a run used it); make a new version",
+        )
+    return row
+
+
+def _check_span(
+    session: SessionDep,
+    label_set: LabelSet,
+    seg: SegmentCreate,
+    ignore: int | None = None,
+) -> None:
+    length = session.scalar(
+        select(Trajectory.length).where(
+            Trajectory.dataset_id == label_set.dataset_id,
+            Trajectory.index == seg.trajectory,
+        )
+    )
+    if length is None:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"trajectory: dataset {label_set.dataset_id} has no trajectory "
+            f"{seg.trajectory}",
+        )
+    if seg.t1 > length:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"t1: trajectory {seg.trajectory} has {length} steps, got t1={seg.t1}",
+        )
+    other = service.overlapping(session, label_set.id, seg, ignore)
+    if other is not None:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"overlaps segment {other.id} [{other.t0}, {other.t1}) of trajectory "
+            f"{seg.trajectory}; edit that one instead",
+        )
+
+
+@router.post(
+    "/sets", response_model=LabelSetPublic, status_code=status.HTTP_201_CREATED
+)
+def create_set(body: LabelSetCreate, session: SessionDep, user: Labeler) -> LabelSet:
+    """A new, empty label set (version 1) of a dataset."""
+    if session.get(Dataset, body.dataset_id) is None:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"dataset_id: no dataset {body.dataset_id}",
+        )
+    exists = session.scalar(
+        select(LabelSet.id).where(
+            LabelSet.dataset_id == body.dataset_id, LabelSet.name == body.name
+        )
+    )
+    if exists:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"label set {body.name!r} exists; add a version to it instead",
+        )
+    row = LabelSet(**body.model_dump(), created_by_id=user.id)
+    session.add(row)
+    session.commit()
+    return row
+
+
+@router.get("/sets", response_model=list[LabelSetPublic])
+def list_sets(
+    session: SessionDep, _: Labeler, dataset_id: int | None = None
+) -> list[LabelSet]:
+    """Label-set versions, optionally of one dataset."""
+    where = [LabelSet.dataset_id == dataset_id] if dataset_id is not None else []
+    stmt = select(LabelSet).where(*where).order_by(LabelSet.name, LabelSet.version)
+    return list(session.scalars(stmt))
+
+
+@router.get("/sets/{label_set_id}", response_model=LabelSetPublic)
+def get_set(label_set_id: int, session: SessionDep, _: Labeler) -> LabelSet:
+    """One label-set version."""
+    return _set(session, label_set_id)
+
+
+@router.post(
+    "/sets/{label_set_id}/versions",
+    response_model=LabelSetPublic,
+    status_code=status.HTTP_201_CREATED,
+)
+def new_version(label_set_id: int, session: SessionDep, user: Labeler) -> LabelSet:
+    """A new editable version holding a copy of this version's segments."""
+    row = service.new_version(session, _set(session, label_set_id), user.id)
+    session.commit()
+    return row
+
+
+@router.get("/sets/{label_set_id}/segments", response_model=list[SegmentPublic])
+def list_segments(
+    label_set_id: int, session: SessionDep, _: Labeler, history: bool = False
+) -> list[LabelSegment]:
+    """Live segments; with ``history`` also the superseded ones."""
+    _set(session, label_set_id)
+    if not history:
+        return service.current_segments(session, label_set_id)
+    stmt = (
+        select(LabelSegment)
+        .where(LabelSegment.label_set_id == label_set_id)
+        .order_by(LabelSegment.id)
+    )
+    return list(session.scalars(stmt))
+
+
+@router.post(
+    "/sets/{label_set_id}/segments",
+    response_model=SegmentPublic,
+    status_code=status.HTTP_201_CREATED,
+)
+def add_segment(
+    label_set_id: int, body: SegmentCreate, session: SessionDep, user: Labeler
+) -> LabelSegment:
+    """Label steps ``[t0, t1)`` of a trajectory."""
+    label_set = _set(session, label_set_id, editable=True)
+    _check_span(session, label_set, body)
+    row = LabelSegment(
+        label_set_id=label_set.id, created_by_id=user.id, **body.model_dump()
+    )
+    session.add(row)
+    session.commit()
+    return row
+
+
+def _live_segment(session: SessionDep, segment_id: int) -> LabelSegment:
+    row = session.get(LabelSegment, segment_id)
+    if row is None or row.superseded_at is not None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no live segment {segment_id}")
+    _set(session, row.label_set_id, editable=True)
+    return row
+
+
+@router.patch("/segments/{segment_id}", response_model=SegmentPublic)
+def edit_segment(
+    segment_id: int, body: SegmentUpdate, session: SessionDep, user: Labeler
+) -> LabelSegment:
+    """Change a segment: the old row becomes history, the answer is the new one."""
+    old = _live_segment(session, segment_id)
+    changed = SegmentCreate(
+        trajectory=old.trajectory,
+        t0=old.t0 if body.t0 is None else body.t0,
+        t1=old.t1 if body.t1 is None else body.t1,
+        label=old.label if body.label is None else body.label,
+    )
+    _check_span(session, session.get(LabelSet, old.label_set_id), changed, old.id)
+    service.supersede(old, user.id)
+    row = LabelSegment(
+        label_set_id=old.label_set_id,
+        replaces_id=old.id,
+        created_by_id=user.id,
+        **changed.model_dump(),
+    )
+    session.add(row)
+    session.commit()
+    return row
+
+
+@router.delete("/segments/{segment_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_segment(segment_id: int, session: SessionDep, user: Labeler) -> None:
+    """Remove a segment from the live set (it stays as history)."""
+    service.supersede(_live_segment(session, segment_id), user.id)
+    session.commit()
+
+
+@router.get("/sets/{label_set_id}/coverage", response_model=Coverage)
+def get_coverage(label_set_id: int, session: SessionDep, _: Labeler) -> Coverage:
+    """Labeled transitions against the dataset's size and the target fraction."""
+    label_set = _set(session, label_set_id)
+    dataset = session.get(Dataset, label_set.dataset_id)
+    return service.coverage(session, label_set, dataset.n_transitions if dataset else 0)

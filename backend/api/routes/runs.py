@@ -1,0 +1,300 @@
+"""Runs: launch, list, inspect, cancel, retry, clone, delete; metrics and rollouts."""
+
+from __future__ import annotations
+
+import asyncio
+import gzip
+import json
+from collections.abc import AsyncIterator
+from typing import Annotated, Any
+
+from fastapi import APIRouter, HTTPException, Query, Request, Response, status
+from fastapi.concurrency import run_in_threadpool
+from fastapi.sse import EventSourceResponse, ServerSentEvent
+from sqlalchemy import func, select
+
+from backend import metrics
+from backend import runs as service
+from backend.artifacts import ArtifactStore
+from backend.db import session_factory
+from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep, SettingsDep
+from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag
+from backend.schemas.common import Page
+from backend.schemas.runs import (
+    RolloutPublic,
+    RunClone,
+    RunCreate,
+    RunMetrics,
+    RunPublic,
+)
+from backend.settings import Settings
+
+router = APIRouter(prefix="/runs", tags=["runs"])
+MaxPoints = Annotated[int, Query(ge=2, le=100_000, description="Points per series.")]
+Since = Annotated[
+    int | None, Query(ge=-1, le=2**62, description="Only points after this step.")
+]
+
+
+def _get(session: SessionDep, run_id: int) -> Run:
+    run = session.get(Run, run_id)
+    if run is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
+    return run
+
+
+def _conflict(exc: service.Conflict) -> HTTPException:
+    return HTTPException(status.HTTP_409_CONFLICT, str(exc))
+
+
+@router.post("", response_model=RunPublic, status_code=status.HTTP_202_ACCEPTED)
+def create_run(
+    body: RunCreate, request: Request, session: SessionDep, user: Researcher
+) -> Run:
+    """Validate a TrainConfig, commit a pending run, then queue it."""
+    run = service.new_run(
+        session,
+        body.config,
+        user_id=user.id,
+        name=body.name,
+        dataset_id=body.dataset_id,
+        label_set_id=body.label_set_id,
+    )
+    service.submit(session, request.app.state.queue, [run])
+    return run
+
+
+@router.get("", response_model=Page[RunPublic])
+def list_runs(
+    session: SessionDep,
+    _: Labeler,
+    status_: Annotated[list[RunStatus] | None, Query(alias="status")] = None,
+    algo: str | None = None,
+    env_id: str | None = None,
+    tag: str | None = None,
+    sweep_id: int | None = None,
+    offset: Offset = 0,
+    limit: Limit = 50,
+) -> Page[RunPublic]:
+    """Runs, newest first, filtered by status, method, task, tag or sweep."""
+    where: list[Any] = []
+    if status_:
+        where.append(Run.status.in_([s.value for s in status_]))
+    if algo:
+        where.append(Run.algo == algo)
+    if env_id:
+        where.append(Run.env_id == env_id)
+    if sweep_id is not None:
+        where.append(Run.sweep_id == sweep_id)
+    if tag:
+        where.append(Run.id.in_(select(RunTag.run_id).where(RunTag.tag == tag)))
+    rows = session.scalars(
+        select(Run).where(*where).order_by(Run.id.desc()).offset(offset).limit(limit)
+    )
+    count = session.scalar(select(func.count()).select_from(Run).where(*where))
+    return Page(data=[RunPublic.model_validate(r) for r in rows], count=count or 0)
+
+
+@router.get("/{run_id}", response_model=RunPublic)
+def get_run(run_id: int, session: SessionDep, _: Labeler) -> Run:
+    """One run."""
+    return _get(session, run_id)
+
+
+@router.post("/{run_id}/cancel", response_model=RunPublic)
+def cancel_run(run_id: int, session: SessionDep, _: Researcher) -> Run:
+    """Cancel a pending run now, or ask a running one to stop (metrics are kept)."""
+    run = _get(session, run_id)
+    try:
+        service.cancel(session, run)
+    except service.Conflict as exc:
+        raise _conflict(exc) from exc
+    return run
+
+
+@router.post(
+    "/{run_id}/retry", response_model=RunPublic, status_code=status.HTTP_202_ACCEPTED
+)
+def retry_run(run_id: int, request: Request, session: SessionDep, _: Researcher) -> Run:
+    """Start a new attempt; a lost run resumes from its last checkpoint."""
+    run = _get(session, run_id)
+    try:
+        service.retry(session, run)
+    except service.Conflict as exc:
+        raise _conflict(exc) from exc
+    service.submit(session, request.app.state.queue, [run])
+    return run
+
+
+@router.post(
+    "/{run_id}/clone", response_model=RunPublic, status_code=status.HTTP_202_ACCEPTED
+)
+def clone_run(
+    run_id: int, body: RunClone, request: Request, session: SessionDep, user: Researcher
+) -> Run:
+    """Launch a copy of a run with changes merged into its config."""
+    source = _get(session, run_id)
+    run = service.new_run(
+        session,
+        service.clone_config(source, body.changes),
+        user_id=user.id,
+        name=body.name or source.name,
+        label_set_id=source.label_set_id,
+        parent_id=source.id,
+    )
+    service.submit(session, request.app.state.queue, [run])
+    return run
+
+
+@router.delete("/{run_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_run(
+    run_id: int, request: Request, session: SessionDep, _: Researcher
+) -> Response:
+    """Delete a finished run with its metrics, rollouts and artifacts."""
+    run = _get(session, run_id)
+    if run.status not in TERMINAL:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT, f"run {run_id} is {run.status}; cancel it first"
+        )
+    prefix = run.out_prefix
+    session.delete(run)
+    session.commit()
+    if prefix:
+        store: ArtifactStore = request.app.state.artifacts
+        store.delete_prefix(prefix)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.get("/{run_id}/metrics/keys", response_model=list[str])
+def metric_keys(run_id: int, session: SessionDep, _: Labeler) -> list[str]:
+    """Every metric key the run has points for."""
+    return metrics.run_keys(session, _get(session, run_id).id)
+
+
+@router.get("/{run_id}/metrics", response_model=RunMetrics)
+def get_metrics(
+    run_id: int,
+    session: SessionDep,
+    _: Labeler,
+    keys: Annotated[list[str] | None, Query(max_length=100)] = None,
+    since: Since = None,
+    max_points: MaxPoints = 2000,
+) -> RunMetrics:
+    """Series by key (``prefix/*`` for groups; all when none), after ``since``."""
+    run = _get(session, run_id)
+    return _series(session, run.id, keys or [], since, max_points)
+
+
+@router.get("/{run_id}/alpha", response_model=RunMetrics)
+def alpha_trace(
+    run_id: int,
+    session: SessionDep,
+    _: Labeler,
+    since: Since = None,
+    max_points: MaxPoints = 2000,
+) -> RunMetrics:
+    """The phase-aware schedule trace: every ``schedule/*`` series."""
+    run = _get(session, run_id)
+    return _series(session, run.id, ["schedule/*"], since, max_points)
+
+
+def _series(
+    session: Any, run_id: int, patterns: list[str], since: int | None, max_points: int
+) -> RunMetrics:
+    names = metrics.resolve_keys(session, run_id, patterns)
+    series = [metrics.read_series(session, run_id, k, since, max_points) for k in names]
+    steps = [s.steps[-1] for s in series if s.steps]
+    return RunMetrics(run_id=run_id, series=series, last_step=max(steps, default=since))
+
+
+@router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
+def list_rollouts(run_id: int, session: SessionDep, _: Labeler) -> list[Rollout]:
+    """Recorded evaluation episodes, oldest first."""
+    run = _get(session, run_id)
+    stmt = select(Rollout).where(Rollout.run_id == run.id).order_by(Rollout.id)
+    return list(session.scalars(stmt))
+
+
+@router.get("/{run_id}/rollouts/{rollout_id}/recording")
+def rollout_recording(
+    run_id: int, rollout_id: int, request: Request, session: SessionDep, _: Labeler
+) -> dict[str, Any]:
+    """The recorded episode itself (per-step simulator state and more)."""
+    rollout = session.get(Rollout, rollout_id)
+    if rollout is None or rollout.run_id != run_id:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND, f"run {run_id} has no rollout {rollout_id}"
+        )
+    store: ArtifactStore = request.app.state.artifacts
+    try:
+        raw = store.get_bytes(rollout.artifact_key)
+    except FileNotFoundError as exc:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND, "the recording's artifact is gone"
+        ) from exc
+    return json.loads(gzip.decompress(raw))
+
+
+@router.get("/{run_id}/events", response_class=EventSourceResponse)
+async def run_events(
+    run_id: int,
+    request: Request,
+    settings: SettingsDep,
+    _: Labeler,
+    since: Since = None,
+) -> AsyncIterator[ServerSentEvent]:
+    """Server-sent events: ``status`` on each change, ``metrics`` with new points.
+
+    The stream ends after the run reaches a final status.
+    """
+    poll = _Poller(settings, run_id, since)
+    if not await run_in_threadpool(poll.exists):
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
+    while not await request.is_disconnected():
+        run, batch = await run_in_threadpool(poll.step)
+        if run is not None:
+            yield ServerSentEvent(event="status", data=run)
+        if batch is not None:
+            yield ServerSentEvent(event="metrics", data=batch)
+        if poll.finished:
+            return
+        await asyncio.sleep(settings.sse_poll_s)
+
+
+class _Poller:
+    """What an event stream has sent so far, and the next things to send."""
+
+    def __init__(self, settings: Settings, run_id: int, since: int | None) -> None:
+        self.factory = session_factory(settings.sqlalchemy_url)
+        self.run_id = run_id
+        self.since = since
+        self.cursors: dict[str, int] = {}
+        self.status: str | None = None
+        self.finished = False
+
+    def exists(self) -> bool:
+        with self.factory() as session:
+            return session.get(Run, self.run_id) is not None
+
+    def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
+        with self.factory() as session:
+            run = session.get(Run, self.run_id)
+            if run is None:
+                self.finished = True
+                return None, None
+            changed = run.status != self.status
+            self.status = run.status
+            self.finished = run.status in TERMINAL
+            series = []
+            for key in metrics.run_keys(session, self.run_id):
+                since = self.cursors.get(key, self.since)
+                found = metrics.read_series(session, self.run_id, key, since, 100_000)
+                if found.steps:
+                    self.cursors[key] = found.steps[-1]
+                    series.append(found)
+            last = max((s.steps[-1] for s in series), default=None)
+            batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
+            return (
+                RunPublic.model_validate(run) if changed else None,
+                batch if series else None,
+            )

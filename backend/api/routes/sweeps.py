@@ -1,0 +1,98 @@
+"""Sweeps: one request launches a grid of runs."""
+
+from __future__ import annotations
+
+import itertools
+
+from fastapi import APIRouter, HTTPException, Request, status
+from sqlalchemy import func, select
+
+from backend import runs as run_service
+from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep
+from backend.models import Run, Sweep
+from backend.schemas.common import Page
+from backend.schemas.sweeps import SweepCreate, SweepPublic
+from pcail.config import ConfigError
+
+router = APIRouter(prefix="/sweeps", tags=["sweeps"])
+
+
+def _public(session: SessionDep, sweep: Sweep) -> SweepPublic:
+    rows = session.execute(
+        select(Run.id, Run.status).where(Run.sweep_id == sweep.id).order_by(Run.id)
+    ).all()
+    counts: dict[str, int] = {}
+    for _, state in rows:
+        counts[state] = counts.get(state, 0) + 1
+    return SweepPublic(
+        id=sweep.id,
+        name=sweep.name,
+        base_config=sweep.base_config,
+        grid=sweep.grid,
+        created_at=sweep.created_at,
+        run_ids=[r[0] for r in rows],
+        status_counts=counts,
+    )
+
+
+@router.post("", response_model=SweepPublic, status_code=status.HTTP_202_ACCEPTED)
+def create_sweep(
+    body: SweepCreate, request: Request, session: SessionDep, user: Researcher
+) -> SweepPublic:
+    """Validate every run of the grid, commit them all, then queue them.
+
+    One bad combination rejects the whole sweep; nothing is stored then.
+    """
+    grid = {"algos": body.algos, "envs": body.envs, "seeds": body.seeds}
+    sweep = Sweep(
+        name=body.name,
+        base_config=body.base,
+        grid={**grid, "datasets": body.datasets},
+        created_by_id=user.id,
+    )
+    session.add(sweep)
+    session.flush()
+    runs = []
+    try:
+        for algo, env_id, seed in itertools.product(body.algos, body.envs, body.seeds):
+            config = {**body.base, "algo": algo, "env_id": env_id, "seed": seed}
+            if env_id in body.datasets:
+                config["dataset"] = body.datasets[env_id]
+            runs.append(
+                run_service.new_run(
+                    session,
+                    config,
+                    user_id=user.id,
+                    name=f"{body.name} {algo} {env_id} s{seed}",
+                    sweep_id=sweep.id,
+                )
+            )
+    except ConfigError as exc:
+        session.rollback()
+        reason = str(exc).removeprefix(f"{exc.field}: ")
+        raise ConfigError(
+            exc.field, f"{reason} ({algo} on {env_id}, seed {seed})"
+        ) from exc
+    run_service.submit(session, request.app.state.queue, runs)
+    return _public(session, sweep)
+
+
+@router.get("", response_model=Page[SweepPublic])
+def list_sweeps(
+    session: SessionDep, _: Labeler, offset: Offset = 0, limit: Limit = 50
+) -> Page[SweepPublic]:
+    """Sweeps, newest first."""
+    rows = session.scalars(
+        select(Sweep).order_by(Sweep.id.desc()).offset(offset).limit(limit)
+    )
+    count = session.scalar(select(func.count()).select_from(Sweep)) or 0
+    return Page(data=[_public(session, s) for s in rows], count=count)
+
+
+@router.get("/{sweep_id}", response_model=SweepPublic)
+def get_sweep(sweep_id: int, session: SessionDep, _: Labeler) -> SweepPublic:
+    """One sweep with its runs' statuses."""
+    sweep = session.get(Sweep, sweep_id)
+    if sweep is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no sweep {sweep_id}")
+    return _public(session, sweep)

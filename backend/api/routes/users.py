@@ -1,0 +1,65 @@
+"""User management, for admins."""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, HTTPException, status
+from sqlalchemy import func, select
+
+from backend.deps import Admin, Limit, Offset, SessionDep
+from backend.models import Role, User
+from backend.schemas.auth import UserCreate, UserPublic, UserUpdate
+from backend.schemas.common import Page
+from backend.security import hash_password
+
+router = APIRouter(prefix="/users", tags=["users"])
+
+
+@router.get("", response_model=Page[UserPublic])
+def list_users(
+    session: SessionDep, _: Admin, offset: Offset = 0, limit: Limit = 100
+) -> Page[UserPublic]:
+    """Every user, in the order they were made."""
+    rows = session.scalars(select(User).order_by(User.id).offset(offset).limit(limit))
+    count = session.scalar(select(func.count()).select_from(User)) or 0
+    return Page(data=[UserPublic.model_validate(u) for u in rows], count=count)
+
+
+@router.post("", response_model=UserPublic, status_code=status.HTTP_201_CREATED)
+def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
+    """Add a user with a role and an initial password."""
+    if session.scalar(select(User).where(User.email == body.email)):
+        raise HTTPException(status.HTTP_409_CONFLICT, f"{body.email} already exists")
+    user = User(
+        email=body.email,
+        full_name=body.full_name,
+        role=body.role.value,
+        password_hash=hash_password(body.password),
+    )
+    session.add(user)
+    session.commit()
+    return user
+
+
+@router.patch("/{user_id}", response_model=UserPublic)
+def update_user(
+    user_id: int, body: UserUpdate, session: SessionDep, admin: Admin
+) -> User:
+    """Change a user's name, role, password or whether they may log in."""
+    user = session.get(User, user_id)
+    if user is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no user {user_id}")
+    demotes = body.role not in (None, Role.admin) or body.is_active is False
+    if user.id == admin.id and demotes:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT, "an admin cannot demote or deactivate themselves"
+        )
+    if body.full_name is not None:
+        user.full_name = body.full_name
+    if body.role is not None:
+        user.role = body.role.value
+    if body.is_active is not None:
+        user.is_active = body.is_active
+    if body.password is not None:
+        user.password_hash = hash_password(body.password)
+    session.commit()
+    return user

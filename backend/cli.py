@@ -1,0 +1,82 @@
+"""Commands: serve (embedded), api, worker, migrate, create-admin."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from collections.abc import Sequence
+
+from backend.settings import Settings
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m backend",
+        description="PCAIL run service. Every setting is also a PCAIL_* variable.",
+    )
+    parser.add_argument(
+        "--data-dir", help="PCAIL_DATA_DIR: where the embedded stack writes"
+    )
+    parser.add_argument("--host", help="PCAIL_HOST")
+    parser.add_argument("--port", type=int, help="PCAIL_PORT")
+    sub = parser.add_subparsers(dest="command")
+    sub.add_parser("serve", help="migrations, admin, bundled data, API + one worker")
+    sub.add_parser("api", help="the API alone (the distributed stack)")
+    sub.add_parser("worker", help="one Celery worker (the distributed stack)")
+    sub.add_parser("migrate", help="apply the database migrations")
+    admin = sub.add_parser(
+        "create-admin", help="create an admin and print a one-time password"
+    )
+    admin.add_argument("--email", required=True)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status."""
+    args = _parser().parse_args(argv)
+    for flag, var in (("data_dir", "DATA_DIR"), ("host", "HOST"), ("port", "PORT")):
+        if getattr(args, flag) is not None:
+            os.environ[f"PCAIL_{var}"] = str(getattr(args, flag))
+    settings = Settings()
+    command = args.command or "serve"
+    from backend import server
+
+    if command == "serve":
+        server.serve_embedded(settings)
+    elif command == "api":
+        server.serve_api(settings)
+    elif command == "worker":
+        command_line = server.worker_command(settings)
+        os.execv(command_line[0], command_line)
+    elif command == "migrate":
+        from backend import migrate
+
+        migrate.upgrade(settings.sqlalchemy_url)
+    elif command == "create-admin":
+        return _create_admin(settings, args.email)
+    return 0
+
+
+def _create_admin(settings: Settings, email: str) -> int:
+    from sqlalchemy import select
+
+    from backend.db import session_factory
+    from backend.models import Role, User
+    from backend.security import hash_password, one_time_password
+
+    with session_factory(settings.sqlalchemy_url)() as session:
+        if session.scalar(select(User.id).where(User.email == email)):
+            print(f"{email} exists already")
+            return 1
+        password = one_time_password()
+        session.add(
+            User(
+                email=email,
+                full_name="Administrator",
+                role=Role.admin.value,
+                password_hash=hash_password(password),
+            )
+        )
+        session.commit()
+    print(f"admin {email} created; one-time password: {password}")
+    return 0

@@ -1,0 +1,140 @@
+"""Metric points in and out: batched upserts, incremental and downsampled reads."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+
+from sqlalchemy import Select, func, select
+from sqlalchemy.dialects import postgresql, sqlite
+from sqlalchemy.orm import Session
+
+from backend.models import Metric, MetricKey
+from backend.schemas.runs import MetricSeries
+
+Point = tuple[int, str, float]
+"""``(step, key, value)``."""
+
+
+def _insert(session: Session, table: type) -> postgresql.Insert | sqlite.Insert:
+    dialect = session.get_bind().dialect.name
+    module = postgresql if dialect == "postgresql" else sqlite
+    return module.insert(table)
+
+
+def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
+    """The ids of metric names, adding the new ones."""
+    wanted = set(names)
+    if not wanted:
+        return {}
+    stmt = _insert(session, MetricKey).on_conflict_do_nothing(index_elements=["name"])
+    session.execute(stmt, [{"name": n} for n in sorted(wanted)])
+    rows = session.execute(
+        select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(wanted))
+    )
+    return {name: key_id for name, key_id in rows}
+
+
+def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
+    """Upsert points of one run (a resumed run rewrites steps it had).
+
+    Non-finite values are dropped: neither JSON nor SQLite can carry them.
+
+    Returns:
+        The number of points written.
+    """
+    finite = [p for p in points if math.isfinite(p[2])]
+    if not finite:
+        return 0
+    ids = intern_keys(session, (p[1] for p in finite))
+    rows = {
+        (ids[key], step): {
+            "run_id": run_id,
+            "key_id": ids[key],
+            "step": step,
+            "value": value,
+        }
+        for step, key, value in finite
+    }
+    stmt = _insert(session, Metric)
+    stmt = stmt.on_conflict_do_update(
+        index_elements=["run_id", "key_id", "step"],
+        set_={"value": stmt.excluded.value},
+    )
+    session.execute(stmt, list(rows.values()))
+    return len(rows)
+
+
+def run_keys(session: Session, run_id: int) -> list[str]:
+    """The names of every metric a run has points for."""
+    stmt = (
+        select(MetricKey.name)
+        .where(
+            MetricKey.id.in_(
+                select(Metric.key_id).where(Metric.run_id == run_id).distinct()
+            )
+        )
+        .order_by(MetricKey.name)
+    )
+    return list(session.scalars(stmt))
+
+
+def resolve_keys(session: Session, run_id: int, patterns: Sequence[str]) -> list[str]:
+    """Names matching ``patterns`` (``schedule/*`` is a prefix); all when empty."""
+    known = run_keys(session, run_id)
+    if not patterns:
+        return known
+    picked: list[str] = []
+    for pattern in patterns:
+        if pattern.endswith("*"):
+            picked += [k for k in known if k.startswith(pattern[:-1])]
+        elif pattern in known:
+            picked.append(pattern)
+    return list(dict.fromkeys(picked))
+
+
+def read_series(
+    session: Session, run_id: int, key: str, since: int | None, max_points: int
+) -> MetricSeries:
+    """One metric's points with ``step > since``, at most ``max_points`` of them.
+
+    Longer series are cut into equal step buckets inside the database; each
+    bucket gives its last step, mean, minimum and maximum.
+    """
+    key_id = session.scalar(select(MetricKey.id).where(MetricKey.name == key))
+    where = [Metric.run_id == run_id, Metric.key_id == key_id]
+    if since is not None:
+        where.append(Metric.step > since)
+    count, first, last = session.execute(
+        select(func.count(), func.min(Metric.step), func.max(Metric.step)).where(*where)
+    ).one()
+    if count <= max_points:
+        raw: Select = (
+            select(Metric.step, Metric.value).where(*where).order_by(Metric.step)
+        )
+        rows = session.execute(raw).all()
+        return MetricSeries(
+            key=key, steps=[r[0] for r in rows], values=[r[1] for r in rows]
+        )
+    width = math.ceil((last - first + 1) / max_points)
+    bucket = (Metric.step - first) // width
+    stmt = (
+        select(
+            func.max(Metric.step),
+            func.avg(Metric.value),
+            func.min(Metric.value),
+            func.max(Metric.value),
+        )
+        .where(*where)
+        .group_by(bucket)
+        .order_by(bucket)
+    )
+    rows = session.execute(stmt).all()
+    return MetricSeries(
+        key=key,
+        steps=[r[0] for r in rows],
+        values=[float(r[1]) for r in rows],
+        mins=[r[2] for r in rows],
+        maxs=[r[3] for r in rows],
+        downsampled=True,
+    )

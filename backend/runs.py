@@ -1,0 +1,218 @@
+"""The run lifecycle on the API side: validate, commit, then enqueue.
+
+Rules (ARCHITECTURE.md, Run lifecycle): a run row is committed ``pending``
+before its id is sent to the queue; a cancel of a pending run ends it at
+once, of a running one sets the flag the worker's ``should_stop`` reads;
+retry starts a new attempt of the same row, resuming from the checkpoint
+when the run was ``lost``; clone makes a new run from a changed config.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import delete, select
+from sqlalchemy.orm import Session
+
+from backend import datasets, models
+from backend.models import TERMINAL, RunStatus, utcnow
+from backend.queue import RunQueue
+from pcail.config import ConfigError, TrainConfig
+from pcail.data.env_ids import env_dims
+
+
+class Conflict(Exception):
+    """The run is not in a status that allows the request."""
+
+
+def deep_merge(base: Mapping[str, Any], changes: Mapping[str, Any]) -> dict[str, Any]:
+    """``base`` with ``changes`` applied; nested objects merge key by key."""
+    merged = copy.deepcopy(dict(base))
+    for key, value in changes.items():
+        if isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = deep_merge(merged[key], value)
+        else:
+            merged[key] = copy.deepcopy(value)
+    return merged
+
+
+def resolve_dataset(
+    session: Session, config: dict[str, Any], dataset_id: int | None
+) -> models.Dataset:
+    """The registered dataset a run trains on; its path goes into the config.
+
+    A config naming a file that is not registered yet registers it, in the
+    caller's transaction: a request that fails later stores nothing.
+
+    Raises:
+        ConfigError: When the dataset is unknown or does not fit the task.
+    """
+    row: models.Dataset | None
+    if dataset_id is not None:
+        row = session.get(models.Dataset, dataset_id)
+        if row is None:
+            raise ConfigError("dataset_id", f"no dataset with id {dataset_id}")
+    else:
+        name = config.get("dataset")
+        if not isinstance(name, str) or not name:
+            raise ConfigError(
+                "dataset", "a dataset path, name or dataset_id is required"
+            )
+        row = session.scalar(
+            select(models.Dataset).where(
+                (models.Dataset.name == name) | (models.Dataset.path == name)
+            )
+        )
+        if row is None:
+            row = _register_path(session, name, config.get("env_id"))
+    config["dataset"] = row.path
+    return row
+
+
+def _register_path(session: Session, path: str, env_id: Any) -> models.Dataset:
+    if not Path(path).is_file():
+        raise ConfigError(
+            "dataset", f"{path}: no such file on the server; register or upload it"
+        )
+    from pcail.data import DatasetError
+
+    try:
+        return datasets.register(
+            session,
+            name=path,
+            path=Path(path),
+            env_id=env_id if isinstance(env_id, str) else None,
+            source="file",
+        )
+    except DatasetError as exc:
+        raise ConfigError("dataset", str(exc)) from exc
+
+
+def check_fits(config: TrainConfig, dataset: models.Dataset) -> None:
+    """Refuse a dataset whose widths are not the task's."""
+    dims = env_dims(config.env_id)
+    if dims is not None and dims != (dataset.obs_dim, dataset.act_dim):
+        raise ConfigError(
+            "dataset",
+            f"{dataset.name}: observations x actions are {dataset.obs_dim} x "
+            f"{dataset.act_dim}, but {config.env_id} has {dims[0]} x {dims[1]}",
+        )
+
+
+def _label_set(
+    session: Session, label_set_id: int | None, dataset: models.Dataset
+) -> models.LabelSet | None:
+    if label_set_id is None:
+        return None
+    label_set = session.get(models.LabelSet, label_set_id)
+    if label_set is None:
+        raise ConfigError("label_set_id", f"no label set with id {label_set_id}")
+    if label_set.dataset_id != dataset.id:
+        raise ConfigError(
+            "label_set_id",
+            f"label set {label_set_id} labels dataset {label_set.dataset_id}, "
+            f"not {dataset.id}",
+        )
+    label_set.frozen = True
+    return label_set
+
+
+def new_run(
+    session: Session,
+    config_data: Mapping[str, Any],
+    *,
+    user_id: int | None,
+    name: str = "",
+    dataset_id: int | None = None,
+    label_set_id: int | None = None,
+    sweep_id: int | None = None,
+    parent_id: int | None = None,
+) -> models.Run:
+    """Validate a config and add its pending run (flushed, not committed).
+
+    Raises:
+        ConfigError: Naming the field at fault; nothing is added then.
+    """
+    data = dict(config_data)
+    TrainConfig.from_dict({**data, "dataset": data.get("dataset") or "?"})
+    dataset = resolve_dataset(session, data, dataset_id)
+    config = TrainConfig.from_dict(data)
+    check_fits(config, dataset)
+    label_set = _label_set(session, label_set_id, dataset)
+    run = models.Run(
+        name=name,
+        algo=config.algo,
+        env_id=config.env_id,
+        config=config.to_dict(),
+        status=RunStatus.pending.value,
+        dataset_id=dataset.id,
+        label_set_id=label_set.id if label_set else None,
+        sweep_id=sweep_id,
+        parent_id=parent_id,
+        created_by_id=user_id,
+        progress_total=config.total_timesteps,
+        tags=[models.RunTag(tag=t) for t in dict.fromkeys(config.tags)],
+    )
+    session.add(run)
+    session.flush()
+    run.out_prefix = f"runs/{run.id}"
+    return run
+
+
+def submit(session: Session, queue: RunQueue, runs: list[models.Run]) -> None:
+    """Commit the runs, then enqueue each (the only order that never loses one).
+
+    A run the broker refuses ends ``errored`` with the broker's message.
+    """
+    session.commit()
+    for run in runs:
+        try:
+            queue.enqueue(run.id, run.attempt)
+        except Exception as exc:  # the broker's failure is stored on the run
+            run.status = RunStatus.errored.value
+            run.error = f"could not queue the run: {exc}"
+            run.finished_at = utcnow()
+        else:
+            run.queued_at = utcnow()
+    session.commit()
+
+
+def cancel(session: Session, run: models.Run) -> None:
+    """End a pending run now, or ask a running one to stop."""
+    if run.status == RunStatus.pending:
+        run.status = RunStatus.cancelled.value
+        run.finished_at = utcnow()
+    elif run.status == RunStatus.running:
+        run.cancel_requested = True
+    else:
+        raise Conflict(
+            f"run {run.id} is {run.status}; only pending or running runs cancel"
+        )
+    session.commit()
+
+
+def retry(session: Session, run: models.Run) -> None:
+    """Start a new attempt; a lost run resumes from its checkpoint (not committed)."""
+    if run.status not in TERMINAL or run.status == RunStatus.succeeded:
+        raise Conflict(
+            f"run {run.id} is {run.status}; only failed, errored, cancelled or lost "
+            "runs are retried"
+        )
+    run.resume = run.status == RunStatus.lost
+    if not run.resume:
+        session.execute(delete(models.Metric).where(models.Metric.run_id == run.id))
+        session.execute(delete(models.Rollout).where(models.Rollout.run_id == run.id))
+    run.status = RunStatus.pending.value
+    run.attempt += 1
+    run.cancel_requested = False
+    for field in ("error", "traceback", "score", "finished_at", "started_at", "worker"):
+        setattr(run, field, None)
+    run.progress_done = 0
+
+
+def clone_config(run: models.Run, changes: Mapping[str, Any]) -> dict[str, Any]:
+    """The config of a clone: the run's config with ``changes`` merged in."""
+    return deep_merge(run.config, changes)

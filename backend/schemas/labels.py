@@ -1,0 +1,86 @@
+"""Label sets (versioned) and their segments (history kept)."""
+
+from __future__ import annotations
+
+from datetime import datetime
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class LabelSetBase(BaseModel):
+    """A label set's name and the labeled fraction it aims at."""
+
+    name: str = Field(min_length=1, max_length=200)
+    target_fraction: float = Field(default=0.2, ge=0.0, le=1.0)
+
+
+class LabelSetCreate(LabelSetBase):
+    """A new, empty label set of a dataset."""
+
+    dataset_id: int
+
+
+class LabelSetPublic(LabelSetBase):
+    """A label-set version."""
+
+    model_config = ConfigDict(from_attributes=True)
+
+    id: int
+    dataset_id: int
+    version: int
+    parent_id: int | None
+    frozen: bool
+    created_by_id: int | None
+    created_at: datetime
+
+
+class SegmentBase(BaseModel):
+    """Steps ``[t0, t1)`` of trajectory ``trajectory`` carry ``label``."""
+
+    trajectory: int = Field(ge=0)
+    t0: int = Field(ge=0)
+    t1: int = Field(gt=0)
+    label: float = Field(ge=0.0, le=1.0, description="1 optimal, 0 sub-optimal")
+
+    @model_validator(mode="after")
+    def _span(self) -> SegmentBase:
+        if self.t1 <= self.t0:
+            raise ValueError("t1 must be greater than t0")
+        return self
+
+
+class SegmentCreate(SegmentBase):
+    """A segment to add."""
+
+
+class SegmentUpdate(BaseModel):
+    """An edit of a segment; absent fields keep their value."""
+
+    t0: int | None = Field(default=None, ge=0)
+    t1: int | None = Field(default=None, gt=0)
+    label: float | None = Field(default=None, ge=0.0, le=1.0)
+
+
+class SegmentPublic(SegmentBase):
+    """A segment and who made it when; superseded ones are history."""
+
+    model_config = ConfigDict(from_attributes=True)
+
+    id: int
+    label_set_id: int
+    replaces_id: int | None
+    created_by_id: int | None
+    created_at: datetime
+    superseded_at: datetime | None
+
+
+class Coverage(BaseModel):
+    """How much of the dataset the label set covers, against its target."""
+
+    labeled: int
+    total: int
+    fraction: float
+    target_fraction: float
+    reached: bool
+    optimal: int
+    suboptimal: int

@@ -1,0 +1,173 @@
+"""The worker's reporter: metrics to the database in batches, heartbeat, cancel.
+
+``pcail.train.run`` calls :meth:`DatabaseReporter.on_metrics` once per
+iteration. Points are buffered and written in one transaction when enough
+are waiting or enough time has passed; the newest step is held back until a
+later step starts (or the run ends), so a reader polling with ``since`` never
+sees half a step. A background thread writes the heartbeat and progress and
+reads the cancel flag, which :meth:`should_stop` reports to the loop.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import logging
+import threading
+import time
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from sqlalchemy import select, update
+from sqlalchemy.orm import Session, sessionmaker
+
+from backend import metrics
+from backend.artifacts import ArtifactStore
+from backend.models import Rollout, Run, RunStatus, utcnow
+from pcail.reporting import NullReporter
+
+log = logging.getLogger(__name__)
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, np.ndarray | np.generic):
+        return value.tolist()
+    raise TypeError(f"cannot store {type(value).__name__} in a recording")
+
+
+class DatabaseReporter(NullReporter):
+    """Reports one attempt of one run into the service database."""
+
+    def __init__(
+        self,
+        factory: sessionmaker[Session],
+        store: ArtifactStore,
+        run: Run,
+        *,
+        flush_points: int = 500,
+        flush_s: float = 1.0,
+        heartbeat_s: float = 5.0,
+    ) -> None:
+        self.factory = factory
+        self.store = store
+        self.run_id = run.id
+        self.attempt = run.attempt
+        self.prefix = run.out_prefix or f"runs/{run.id}"
+        self.flush_points = flush_points
+        self.flush_s = flush_s
+        self.heartbeat_s = heartbeat_s
+        self.points_written = 0
+        self._buffer: list[metrics.Point] = []
+        self._newest = -1
+        self._last_flush = time.monotonic()
+        self._progress = (run.progress_done, run.progress_total)
+        self._rollouts = 0
+        self._stop = threading.Event()
+        self._closed = threading.Event()
+        self._thread = threading.Thread(
+            target=self._beat, name=f"heartbeat-{run.id}", daemon=True
+        )
+
+    # -- the Reporter protocol -------------------------------------------------
+    def on_metrics(self, step: int, values: Mapping[str, float]) -> None:
+        """Buffer one step's values; write when the batch is due."""
+        step = int(step)
+        self._buffer.extend((step, k, float(v)) for k, v in values.items())
+        self._newest = max(self._newest, step)
+        due = time.monotonic() - self._last_flush >= self.flush_s
+        if due or len(self._buffer) >= self.flush_points:
+            self.flush(complete_only=True)
+
+    def on_progress(self, done: int, total: int) -> None:
+        """Remember progress; the heartbeat writes it."""
+        self._progress = (int(done), int(total))
+
+    def on_rollout(self, recording: Mapping[str, Any]) -> None:
+        """Store a recorded episode as an artifact and index it."""
+        self.flush(complete_only=False)
+        self._rollouts += 1
+        key = f"{self.prefix}/rollouts/{self._rollouts:05d}.json.gz"
+        self.store.put_bytes(
+            key, gzip.compress(json.dumps(dict(recording), default=_plain).encode())
+        )
+        scalars = {
+            k: v.item() if isinstance(v, np.generic) else v
+            for k, v in recording.items()
+            if isinstance(v, int | float | str | bool | np.generic)
+        }
+        ret = scalars.get("return", scalars.get("ret"))
+        length = scalars.get("length")
+        with self.factory() as session, session.begin():
+            session.add(
+                Rollout(
+                    run_id=self.run_id,
+                    step=int(scalars.get("iteration", max(self._newest, 0))),
+                    episode=int(scalars.get("episode", self._rollouts - 1)),
+                    ret=float(ret) if isinstance(ret, int | float) else None,
+                    length=int(length) if isinstance(length, int | float) else None,
+                    artifact_key=key,
+                    info=scalars,
+                )
+            )
+
+    def should_stop(self) -> bool:
+        """True once a cancel was requested or the run was taken from this worker."""
+        return self._stop.is_set()
+
+    # -- lifecycle ---------------------------------------------------------------
+    def start(self) -> DatabaseReporter:
+        """Start the heartbeat thread."""
+        self._thread.start()
+        return self
+
+    def close(self) -> None:
+        """Write everything buffered and stop the heartbeat."""
+        if self._closed.is_set():
+            return
+        self._closed.set()
+        self.flush(complete_only=False)
+        if self._thread.is_alive():
+            self._thread.join(timeout=self.heartbeat_s + 5)
+        self._heartbeat()
+
+    def flush(self, *, complete_only: bool) -> None:
+        """Write buffered points (all, or only steps before the newest)."""
+        if complete_only:
+            ready = [p for p in self._buffer if p[0] < self._newest]
+            held = [p for p in self._buffer if p[0] >= self._newest]
+        else:
+            ready, held = self._buffer, []
+        if ready:
+            with self.factory() as session, session.begin():
+                self.points_written += metrics.write_points(session, self.run_id, ready)
+        self._buffer = held
+        self._last_flush = time.monotonic()
+
+    def _beat(self) -> None:
+        while not self._closed.wait(self.heartbeat_s):
+            try:
+                self._heartbeat()
+            except Exception:  # a missed beat is retried; the reaper tolerates some
+                log.exception("heartbeat of run %s failed", self.run_id)
+
+    def _heartbeat(self) -> None:
+        done, total = self._progress
+        with self.factory() as session, session.begin():
+            session.execute(
+                update(Run)
+                .where(Run.id == self.run_id, Run.attempt == self.attempt)
+                .values(heartbeat_at=utcnow(), progress_done=done, progress_total=total)
+            )
+            state = session.execute(
+                select(Run.status, Run.cancel_requested, Run.attempt).where(
+                    Run.id == self.run_id
+                )
+            ).one_or_none()
+        if (
+            state is None
+            or state.cancel_requested
+            or state.status != RunStatus.running
+            or state.attempt != self.attempt
+        ):
+            self._stop.set()

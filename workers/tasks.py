@@ -1,0 +1,21 @@
+"""The thin Celery task: hand the run id to :func:`workers.execution.execute`."""
+
+from __future__ import annotations
+
+from backend.queue import TRAIN_TASK
+from workers.celery_app import app, settings
+from workers.execution import execute
+
+
+@app.task(
+    name=TRAIN_TASK,
+    bind=True,
+    acks_late=True,
+    reject_on_worker_lost=True,
+    autoretry_for=(),
+    max_retries=0,
+    ignore_result=True,
+)
+def train_run(self, run_id: int, attempt: int) -> str:  # type: ignore[no-untyped-def]
+    """Run one attempt of a run (a stale or repeated message is skipped)."""
+    return execute(settings, run_id, attempt, self.request.hostname or "worker")
