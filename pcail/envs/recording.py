@@ -1,7 +1,8 @@
 """Per-step simulator state for replay.
 
 :class:`StateRecorder` puts the state after each step into ``info["state"]``:
-``{"qpos": ..., "qvel": ...}`` for MuJoCo tasks, or the env's own
+``{"qpos": ..., "qvel": ...}`` for MuJoCo tasks (Pendulum: the angle and
+its rate), or the env's own
 ``info["pose"]`` (x, y, heading) for the USV, and the state after ``reset``
 into the reset info. :func:`env_state` reads it from any supported env.
 """
@@ -14,17 +15,22 @@ import gymnasium as gym
 import numpy as np
 
 
-def env_state(env: gym.Env, info: dict[str, Any] | None = None) -> dict[str, np.ndarray]:
+def env_state(
+    env: gym.Env, info: dict[str, Any] | None = None
+) -> dict[str, np.ndarray]:
     """The replayable state of an env (unwrapped MuJoCo data, or USV pose)."""
     base = env.unwrapped
     data = getattr(base, "data", None)
     if data is not None and hasattr(data, "qpos"):
-        return {"qpos": np.array(data.qpos, dtype=np.float64),
-                "qvel": np.array(data.qvel, dtype=np.float64)}
+        return {
+            "qpos": np.array(data.qpos, dtype=np.float64),
+            "qvel": np.array(data.qvel, dtype=np.float64),
+        }
     if info is not None and "pose" in info:
         return {"pose": np.asarray(info["pose"], dtype=np.float64)}
-    if hasattr(base, "state") and base.state is not None:  # classic control
-        return {"qpos": np.atleast_1d(np.asarray(base.state, dtype=np.float64))}
+    if hasattr(base, "state") and base.state is not None:  # Pendulum: (theta, thdot)
+        theta, theta_dot = np.asarray(base.state, dtype=np.float64)
+        return {"qpos": np.array([theta]), "qvel": np.array([theta_dot])}
     return {}
 
 

@@ -1,0 +1,1 @@
+"""The ``pcail`` command line (:mod:`pcail.cli.main`)."""

@@ -1,0 +1,152 @@
+"""``pcail``: train, evaluate and inspect methods from the command line.
+
+Commands: ``train`` (every TrainConfig field as a flag), ``eval`` (a saved
+run's policy), ``algos`` (methods and their hyper-parameters), ``demo`` (a
+short PCAIL run on the bundled Pendulum set), and ``data`` (datasets).
+Errors in the input print one line naming the field and exit with status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from pcail.cli.config_flags import add_config_flags, config_from_args
+from pcail.config import ALGORITHMS, AlgoParams, ConfigError, field_docs
+
+
+def _train(args: argparse.Namespace) -> int:
+    from pcail.cli.progress import ProgressBarReporter
+    from pcail.train import run
+
+    config = config_from_args(args)
+    out = Path(
+        args.out
+        or f"runs/{config.env_id.replace('/', '_')}-{config.algo}-s{config.seed}"
+    )
+    bar = ProgressBarReporter(f"{config.algo} {config.env_id}")
+    try:
+        result = run(config, out_dir=out, reporter=bar, resume=args.resume)
+    finally:
+        bar.close()
+    print(
+        f"score {result.score:.2f} after {result.iterations} iterations, "
+        f"{result.timesteps} timesteps, {result.wall_s:.0f} s"
+    )
+    print(f"results in {out}/ (metrics.jsonl, result.json, policy, rollouts/)")
+    return 0
+
+
+def _eval(args: argparse.Namespace) -> int:
+    from pcail.evaluate_run import evaluate_run
+
+    metrics = evaluate_run(Path(args.run_dir), episodes=args.episodes, seed=args.seed)
+    for key, value in metrics.items():
+        print(f"{key:24s} {value:.4f}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(metrics, indent=2))
+    return 0
+
+
+def _algos(args: argparse.Namespace) -> int:
+    from pcail.algorithms import METHODS, params_used
+
+    docs, defaults = field_docs(AlgoParams), AlgoParams()
+    for algo in ALGORITHMS:
+        summary = (
+            METHODS[algo].__doc__ if algo in METHODS else "Behavioural cloning."
+        ) or ""
+        print(f"{algo}: {summary.strip().splitlines()[0]}")
+        for name in params_used(algo):
+            flag, default = "--" + name.replace("_", "-"), getattr(defaults, name)
+            print(f"    {flag:26s} {default!s:10s} {docs[name]}")
+    print("\nPPO and run flags: pcail train --help")
+    return 0
+
+
+def _demo(args: argparse.Namespace) -> int:
+    from pcail.cli.progress import ProgressBarReporter
+    from pcail.config import TrainConfig
+    from pcail.data.bundle import bundled_dataset_path
+    from pcail.train import run
+
+    dataset = bundled_dataset_path("pendulum_mixture")
+    config = TrainConfig(
+        algo="pcail",
+        env_id="Pendulum-v1",
+        dataset=str(dataset),
+        total_timesteps=args.timesteps,
+        eval_every=5,
+        seed=0,
+    )
+    out = Path(args.out)
+    print(
+        f"PCAIL on Pendulum-v1, bundled 1:4 mixture ({dataset.name}), "
+        f"{config.total_timesteps} timesteps, {config.n_iterations} iterations"
+    )
+    bar = ProgressBarReporter("pcail Pendulum-v1")
+    try:
+        result = run(config, out_dir=out, reporter=bar)
+    finally:
+        bar.close()
+    print(f"score {result.score:.1f} (mean eval return of the last evaluations)")
+    print(f"results in {out.resolve()}/: metrics.jsonl, result.json, policy.zip")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="pcail", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    train = sub.add_parser("train", help="train one method on one task")
+    add_config_flags(train)
+    train.add_argument(
+        "--out", help="output folder (default runs/<env>-<algo>-s<seed>)"
+    )
+    train.add_argument(
+        "--resume", action="store_true", help="continue from the checkpoint in --out"
+    )
+    train.set_defaults(func=_train)
+
+    ev = sub.add_parser("eval", help="evaluate a saved run's policy")
+    ev.add_argument("run_dir", help="a run's output folder")
+    ev.add_argument("--episodes", type=int, default=10)
+    ev.add_argument("--seed", type=int, default=0)
+    ev.add_argument("--json", help="also write the metrics to this file")
+    ev.set_defaults(func=_eval)
+
+    algos = sub.add_parser("algos", help="list methods and their hyper-parameters")
+    algos.set_defaults(func=_algos)
+
+    demo = sub.add_parser("demo", help="a short PCAIL run on the bundled Pendulum data")
+    demo.add_argument("--timesteps", type=int, default=20_480)
+    demo.add_argument("--out", default="runs/demo-pcail-pendulum")
+    demo.set_defaults(func=_demo)
+
+    from pcail.cli import data as data_cli
+
+    data_cli.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from pcail.algorithms.base import MethodError
+    from pcail.data.dataset import DatasetError
+
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except (ConfigError, DatasetError, MethodError, FileNotFoundError) as exc:
+        print(f"pcail {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted; resume with --resume", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
