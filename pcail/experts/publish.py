@@ -6,7 +6,7 @@ Usage::
 
 The expert is the run's best checkpoint by its in-training evaluation (the
 later one on a tie). The progression is up to ``--n-progression`` checkpoints
-of evenly spread quality from the first to the expert, in training order
+of rising quality from the first to the expert, in training order
 (:func:`pick_progression`); each is evaluated on 10 fresh episodes (reset
 seeds 0-9) and only those whose return rises strictly towards the expert's
 are kept. The expert under Gaussian action noise and a uniformly random
@@ -48,19 +48,20 @@ ZOO_TARGETS = {
 
 
 def pick_progression(records: list[dict[str, Any]], n: int) -> list[dict[str, Any]]:
-    """Up to ``n`` checkpoints of rising quality, ending with the best one.
+    """Up to ``n`` checkpoints of rising quality, in training order.
 
-    The quality levels are spread evenly between the first checkpoint's and
-    the best one's in-training return; each level takes the earliest
-    checkpoint that reaches it, so the picks are in training order.
+    The candidates are the checkpoints that beat every earlier one in the
+    in-training evaluation, up to the best (the later one on a tie); ``n`` of
+    them are taken evenly spread over that list, its first and last included.
     """
     best = max(range(len(records)), key=lambda i: (records[i]["eval_mean"], i))
-    levels = np.linspace(records[0]["eval_mean"], records[best]["eval_mean"], n)
-    picks = {
-        next(i for i in range(best + 1) if records[i]["eval_mean"] >= level)
-        for level in levels
-    }
-    return [records[i] for i in sorted(picks | {best})]
+    candidates = [
+        i
+        for i in range(best + 1)
+        if all(records[i]["eval_mean"] > records[j]["eval_mean"] for j in range(i))
+    ]
+    picks = np.linspace(0, len(candidates) - 1, min(n, len(candidates)))
+    return [records[candidates[int(k)]] for k in np.unique(picks.round())]
 
 
 def rising(checkpoints: list[dict[str, Any]]) -> list[dict[str, Any]]:
