@@ -1,0 +1,28 @@
+"""The USV reconnaissance task ``pcail/USVRecon-v0`` (see :class:`USVReconEnv`).
+
+Modules: :mod:`~pcail.envs.usv.dynamics` (vessel model), :mod:`~.layout`
+(scenes), :mod:`~.sensors` (range finder, clearance), :mod:`~.batched` (the
+simulator of B boats), :mod:`~.env` (the gymnasium env), :mod:`~.vec_env` (the
+SB3 VecEnv; import it from there, it pulls in stable-baselines3),
+:mod:`~.metrics` (task metrics), :mod:`~.planner` and :mod:`~.operators`
+(simulated operators), :mod:`~.demos` (the default demonstrations).
+"""
+
+from pcail.envs.usv.batched import BatchedUSV, TaskParams
+from pcail.envs.usv.demos import generate_operator_dataset
+from pcail.envs.usv.dynamics import VesselParams
+from pcail.envs.usv.env import USVReconEnv
+from pcail.envs.usv.layout import Layout, LayoutParams, sample_layout
+from pcail.envs.usv.metrics import usv_metrics
+
+__all__ = [
+    "BatchedUSV",
+    "Layout",
+    "LayoutParams",
+    "TaskParams",
+    "USVReconEnv",
+    "VesselParams",
+    "generate_operator_dataset",
+    "sample_layout",
+    "usv_metrics",
+]

@@ -1,0 +1,46 @@
+"""Task metrics of the USV reconnaissance task over a set of episodes.
+
+For episodes ``e = 1..n``, each described by its final step ``info``:
+
+- ``success_rate = (1/n) sum_e [success_e]``;
+- ``path_efficiency = mean over successful e of path_length_e /
+  straight_line_distance_e`` (1.0 would be a straight run from start to target;
+  lower is better, and the run may end up to 5 m short of the target, so a
+  perfect one scores slightly below 1); NaN when no episode succeeded;
+- ``safety_rate = (1/n) sum_e [not collision_e]``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from typing import Any
+
+
+def usv_metrics(episode_infos: Iterable[Mapping[str, Any]]) -> dict[str, float]:
+    """Success rate, path efficiency and safety rate (see module docstring).
+
+    Args:
+        episode_infos: the last ``info`` of every episode; each needs
+            ``success``, ``collision``, ``path_length`` and
+            ``straight_line_distance``.
+
+    Returns:
+        ``{"success_rate", "path_efficiency", "safety_rate"}``.
+
+    Raises:
+        ValueError: if there are no episodes.
+    """
+    infos = list(episode_infos)
+    if not infos:
+        raise ValueError("episode_infos: need at least one episode")
+    ratios = [
+        float(info["path_length"]) / float(info["straight_line_distance"])
+        for info in infos
+        if info["success"]
+    ]
+    return {
+        "success_rate": sum(bool(info["success"]) for info in infos) / len(infos),
+        "path_efficiency": sum(ratios) / len(ratios) if ratios else math.nan,
+        "safety_rate": sum(not info["collision"] for info in infos) / len(infos),
+    }
