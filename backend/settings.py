@@ -63,9 +63,8 @@ class Settings(BaseSettings):
     reaper_interval_s: float = 10.0
     """How often the API looks for stale heartbeats (0 disables the reaper)."""
     metrics_flush_points: int = 500
-    """The worker writes buffered metric points when this many are waiting."""
-    metrics_flush_s: float = 1.0
-    """... or when this long has passed since the last write."""
+    """The worker writes metric points at each iteration's end, or sooner when
+    this many wait."""
     sse_poll_s: float = 0.5
     """How often a server-sent-events stream looks for new metrics."""
 

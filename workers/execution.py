@@ -30,6 +30,7 @@ from backend.models import Dataset, LabelSet, Run, RunStatus, Worker, utcnow
 from backend.settings import Settings
 from pcail.config import ConfigError, TrainConfig
 from pcail.data import DatasetError
+from pcail.train import run as train
 from workers.reporter import DatabaseReporter
 
 log = logging.getLogger(__name__)
@@ -137,11 +138,8 @@ def execute(settings: Settings, run_id: int, attempt: int, worker: str) -> str:
             store,
             run,
             flush_points=settings.metrics_flush_points,
-            flush_s=settings.metrics_flush_s,
             heartbeat_s=settings.heartbeat_s,
         ).start()
-        from pcail.train import run as train
-
         result = train(config, out_dir=out_dir, reporter=reporter, resume=run.resume)
         reporter.close()
         state = RunStatus.cancelled if result.stopped else RunStatus.succeeded

@@ -1,11 +1,13 @@
 """The worker's reporter: metrics to the database in batches, heartbeat, cancel.
 
-``pcail.train.run`` calls :meth:`DatabaseReporter.on_metrics` once per
-iteration. Points are buffered and written in one transaction when enough
-are waiting or enough time has passed; the newest step is held back until a
-later step starts (or the run ends), so a reader polling with ``since`` never
-sees half a step. A background thread writes the heartbeat and progress and
-reads the cancel flag, which :meth:`should_stop` reports to the loop.
+``pcail.train.run`` calls ``on_metrics`` then ``on_progress`` at the end of
+each iteration, before it writes a checkpoint. Points are buffered and the
+whole iteration is written in one transaction at ``on_progress``, so every
+checkpoint's metrics are in the database before the checkpoint exists (a
+resumed run leaves no gap) and a reader polling with ``since`` never sees
+half a step. A step with more than ``flush_points`` points is written early,
+earlier steps only. A background thread writes the heartbeat and progress
+and reads the cancel flag, which :meth:`should_stop` reports to the loop.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import gzip
 import json
 import logging
 import threading
-import time
+import uuid
 from collections.abc import Mapping
 from typing import Any
 
@@ -46,7 +48,6 @@ class DatabaseReporter(NullReporter):
         run: Run,
         *,
         flush_points: int = 500,
-        flush_s: float = 1.0,
         heartbeat_s: float = 5.0,
     ) -> None:
         self.factory = factory
@@ -55,12 +56,10 @@ class DatabaseReporter(NullReporter):
         self.attempt = run.attempt
         self.prefix = run.out_prefix or f"runs/{run.id}"
         self.flush_points = flush_points
-        self.flush_s = flush_s
         self.heartbeat_s = heartbeat_s
         self.points_written = 0
         self._buffer: list[metrics.Point] = []
         self._newest = -1
-        self._last_flush = time.monotonic()
         self._progress = (run.progress_done, run.progress_total)
         self._rollouts = 0
         self._stop = threading.Event()
@@ -71,23 +70,23 @@ class DatabaseReporter(NullReporter):
 
     # -- the Reporter protocol -------------------------------------------------
     def on_metrics(self, step: int, values: Mapping[str, float]) -> None:
-        """Buffer one step's values; write when the batch is due."""
+        """Buffer one step's values (earlier steps are written if many wait)."""
         step = int(step)
         self._buffer.extend((step, k, float(v)) for k, v in values.items())
         self._newest = max(self._newest, step)
-        due = time.monotonic() - self._last_flush >= self.flush_s
-        if due or len(self._buffer) >= self.flush_points:
+        if len(self._buffer) >= self.flush_points:
             self.flush(complete_only=True)
 
     def on_progress(self, done: int, total: int) -> None:
-        """Remember progress; the heartbeat writes it."""
+        """The iteration is complete: write its points (progress goes with a beat)."""
         self._progress = (int(done), int(total))
+        self.flush(complete_only=False)
 
     def on_rollout(self, recording: Mapping[str, Any]) -> None:
         """Store a recorded episode as an artifact and index it."""
         self.flush(complete_only=False)
         self._rollouts += 1
-        key = f"{self.prefix}/rollouts/{self._rollouts:05d}.json.gz"
+        key = f"{self.prefix}/replays/{uuid.uuid4().hex}.json.gz"
         self.store.put_bytes(
             key, gzip.compress(json.dumps(dict(recording), default=_plain).encode())
         )
@@ -142,7 +141,6 @@ class DatabaseReporter(NullReporter):
             with self.factory() as session, session.begin():
                 self.points_written += metrics.write_points(session, self.run_id, ready)
         self._buffer = held
-        self._last_flush = time.monotonic()
 
     def _beat(self) -> None:
         while not self._closed.wait(self.heartbeat_s):

@@ -1,0 +1,147 @@
+"""Runs submitted over HTTP and executed by a real Celery worker process."""
+
+from __future__ import annotations
+
+import json
+import time
+
+import pytest
+
+TINY_PCAIL = {
+    "algo": "pcail",
+    "env_id": "Pendulum-v1",
+    "total_timesteps": 2048,
+    "eval_every": 1,
+    "eval_episodes": 1,
+    "checkpoint_every": 1,
+    "device": "cpu",
+    "params": {"assess_pretrain_steps": 20, "assess_updates": 2},
+}
+
+
+def _submit(stack, config: dict) -> dict:
+    r = stack.api.call("POST", "/runs", json={"config": config})
+    assert r.status_code == 202, r.text
+    return r.json()
+
+
+def _points(stack, run_id: int) -> dict[str, list]:
+    body = stack.api.call(
+        "GET", f"/runs/{run_id}/metrics", params={"max_points": 100_000}
+    ).json()
+    return {
+        s["key"]: list(zip(s["steps"], s["values"], strict=True))
+        for s in body["series"]
+    }
+
+
+@pytest.mark.parametrize("which", ["embedded", "distributed"])
+def test_submitted_run_comes_back_with_metrics_alpha_and_score(
+    request, which, pendulum_file
+) -> None:
+    stack = request.getfixturevalue(which)
+    stack.start_worker()
+    run = _submit(stack, {**TINY_PCAIL, "dataset": pendulum_file})
+    done = stack.wait_status(run["id"], "succeeded", "failed", "errored")
+    assert done["status"] == "succeeded", done["traceback"]
+    assert done["iterations"] == 2
+    assert done["timesteps"] == 2048
+    assert done["score"] is not None
+    assert done["worker"]
+    points = _points(stack, run["id"])
+    assert [s for s, _ in points["time/iteration"]] == [0, 1]
+    assert "eval/return_mean" in points
+    alpha = stack.api.call("GET", f"/runs/{run['id']}/alpha").json()
+    keys = {s["key"] for s in alpha["series"]}
+    assert {"schedule/alpha", "schedule/rho", "schedule/rbar"} <= keys
+    assert [v for _, v in points["schedule/alpha"]] == [1.0, 1.0]
+    rollouts = stack.api.call("GET", f"/runs/{run['id']}/rollouts").json()
+    assert len(rollouts) == 2
+    recording = stack.api.call(
+        "GET", f"/runs/{run['id']}/rollouts/{rollouts[0]['id']}/recording"
+    ).json()
+    assert recording["env_id"] == "Pendulum-v1"
+    health = stack.api.call("GET", "/health").json()
+    assert health["status"] == "ok"
+    assert any(w["alive"] for w in health["workers"])
+
+
+def test_cancel_mid_run_keeps_metrics(embedded, pendulum_file) -> None:
+    embedded.start_worker()
+    config = {
+        **TINY_PCAIL,
+        "algo": "gail",
+        "dataset": pendulum_file,
+        "total_timesteps": 400_000,
+        "eval_every": 50,
+    }
+    run = _submit(embedded, config)
+    embedded.wait(run["id"], lambda r: r["progress_done"] >= 3 * 1024)
+    r = embedded.api.call("POST", f"/runs/{run['id']}/cancel")
+    assert r.status_code == 200 and r.json()["cancel_requested"]
+    done = embedded.wait_status(
+        run["id"], "cancelled", "succeeded", "errored", timeout=60
+    )
+    assert done["status"] == "cancelled", done
+    assert 3 <= done["iterations"] < 390
+    steps = [s for s, _ in _points(embedded, run["id"])["time/iteration"]]
+    assert steps == list(range(len(steps))) and len(steps) >= 3
+
+
+def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
+    distributed, pendulum_file
+) -> None:
+    worker = distributed.start_worker()
+    config = {
+        **TINY_PCAIL,
+        "algo": "gail",
+        "dataset": pendulum_file,
+        "total_timesteps": 10 * 1024,
+        "eval_every": 100,
+    }
+    run = _submit(distributed, config)
+    distributed.wait(run["id"], lambda r: r["progress_done"] >= 4 * 1024)
+    worker.kill9()
+    lost = distributed.wait_status(run["id"], "lost", timeout=30)
+    assert "heartbeat" in lost["error"]
+    before = _points(distributed, run["id"])["time/wall_s"]
+    assert len(before) >= 3
+
+    distributed.start_worker()
+    r = distributed.api.call("POST", f"/runs/{run['id']}/retry")
+    assert r.status_code == 202 and r.json()["resume"] and r.json()["attempt"] == 2
+    done = distributed.wait_status(run["id"], "succeeded", "failed", "errored")
+    assert done["status"] == "succeeded", done["traceback"]
+    assert done["iterations"] == 10
+    after = dict(_points(distributed, run["id"])["time/wall_s"])
+    assert sorted(after) == list(range(10))
+    log = (
+        distributed.api.settings.artifacts_root / f"runs/{run['id']}/run.log"
+    ).read_text()
+    resumed_at = int(log.split("resumed at iteration ")[1].split()[0])
+    assert resumed_at >= 1
+    kept = [(s, v) for s, v in before if s < resumed_at]
+    assert kept and all(after[s] == v for s, v in kept)
+
+
+def test_events_stream_ends_with_final_status(embedded, pendulum_file) -> None:
+    embedded.start_worker()
+    run = _submit(embedded, {**TINY_PCAIL, "dataset": pendulum_file})
+    events = []
+    started = time.monotonic()
+    with embedded.api.client.stream(
+        "GET", f"/api/v1/runs/{run['id']}/events", headers=embedded.api.as_("labeler")
+    ) as stream:
+        name = None
+        for line in stream.iter_lines():
+            if line.startswith("event: "):
+                name = line.removeprefix("event: ")
+            elif line.startswith("data: "):
+                events.append((name, json.loads(line.removeprefix("data: "))))
+            assert time.monotonic() - started < 120
+    statuses = [e["status"] for n, e in events if n == "status"]
+    assert statuses[0] in ("pending", "running") and statuses[-1] == "succeeded"
+    metric_steps = {
+        s["key"]: s["steps"] for n, e in events if n == "metrics" for s in e["series"]
+    }
+    assert metric_steps["time/iteration"][-1] == 1
