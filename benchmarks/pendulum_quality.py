@@ -1,8 +1,9 @@
 """Eval return after 200k timesteps on Pendulum-v1 (PN-GAIL file, 20 % labeled).
 
 Runs gail, 2iwil and pcail with 3 seeds each, two runs at a time (one torch
-thread each), skipping runs that already have a result (so it resumes), then
-prints and writes the table to ``benchmarks/results/pendulum_200k.md``.
+thread each), skipping finished runs and resuming interrupted ones from their
+checkpoints, then prints and writes the table to
+``benchmarks/results/pendulum_200k.md``.
 
     .venv/bin/python benchmarks/pendulum_quality.py [--timesteps 200000] [--jobs 2]
 """
@@ -34,7 +35,7 @@ def _one(job: tuple[str, int, int, str]) -> dict:
         seed=seed,
         total_timesteps=timesteps,
     )
-    return run(config, out_dir=out).to_dict()
+    return run(config, out_dir=out, resume=True).to_dict()
 
 
 def main() -> None:

@@ -119,12 +119,12 @@ class AlgoParams:
     assess_pretrain_steps: int = 2000
     """PCAIL: Adam steps pre-training the confidence head before iteration 0."""
     assess_updates: int = 10
-    """PCAIL: confidence and promise steps (alternating) per iteration."""
+    """PCAIL: assessor steps per iteration, alternating confidence and promise."""
     promise_neighbours: int = 8
     """PCAIL: K policy samples nearest to a demonstration for its m_k (Eq. 8)."""
     promise_horizon: int = 5
     """PCAIL: horizon H in iterations of the promise target Delta_k (Eq. 8)."""
-    promise_anchors: int = 4096
+    promise_anchors: int = 1024
     """PCAIL: demonstration samples (fixed, seeded) that carry a promise target."""
     promise_target: Literal["disc_reward"] = "disc_reward"
     """PCAIL: definition of the promise target (one function per definition)."""

@@ -79,31 +79,25 @@ class AssessorTrainer:
             unl = torch.isnan(demos.labels)
             pairs = pairs[unl[pairs[:, 0]] & unl[pairs[:, 1]]]
         self.pairs = pairs
+        # A sampled pair batch is scored flat as [t, t+1, t, t+1, ...].
+        self._adjacent = torch.arange(2 * batch_size, device=self.x.device).view(-1, 2)
         self.opt = torch.optim.Adam(assessor.parameters(), lr=lr)
 
-    def _idx(self, pool: torch.Tensor) -> torch.Tensor:
-        i = self.rng.integers(0, len(pool), size=self.batch_size)
-        return pool[torch.as_tensor(i, device=pool.device)]
+    def _pick(self, n: int) -> torch.Tensor:
+        """``batch_size`` positions in ``range(n)``, with replacement."""
+        i = self.rng.integers(0, n, size=self.batch_size)
+        return torch.as_tensor(i, device=self.x.device)
 
     def conf_step(self) -> tuple[float, float]:
         """One step of Eq. 4-6; returns (BCE, consistency)."""
-        idx = self._idx(self.labeled)
+        idx = self.labeled[self._pick(len(self.labeled))]
         logits = self.assessor.conf_logits(self.x[idx])
         conf_loss = F.binary_cross_entropy_with_logits(logits, self.demos.labels[idx])
         cons = conf_loss.new_zeros(())
         if len(self.pairs) and self.lambda_cons > 0:
-            pairs = self.pairs[
-                self._idx(torch.arange(len(self.pairs), device=self.x.device))
-            ]
-            both = torch.cat([pairs[:, 0], pairs[:, 1]])
-            conf = torch.sigmoid(self.assessor.conf_logits(self.x[both]))
-            n = len(pairs)
-            cons = consistency_loss(
-                conf,
-                torch.stack([torch.arange(n), torch.arange(n, 2 * n)], 1).to(
-                    conf.device
-                ),
-            )
+            pairs = self.pairs[self._pick(len(self.pairs))]
+            conf = torch.sigmoid(self.assessor.conf_logits(self.x[pairs.reshape(-1)]))
+            cons = consistency_loss(conf, self._adjacent)
         loss = conf_loss + self.lambda_cons * cons
         self.opt.zero_grad()
         loss.backward()
@@ -112,7 +106,7 @@ class AssessorTrainer:
 
     def promise_step(self, anchors: torch.Tensor, target: torch.Tensor) -> float:
         """One MSE step of the promise head toward ``target`` on ``anchors``."""
-        pick = self._idx(torch.arange(len(anchors), device=anchors.device))
+        pick = self._pick(len(anchors))
         pred = self.assessor.promise_raw(self.x[anchors[pick]])
         loss = F.mse_loss(pred, target[pick])
         self.opt.zero_grad()
