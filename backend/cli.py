@@ -1,4 +1,4 @@
-"""Commands: serve (embedded), api, worker, migrate, create-admin."""
+"""Commands: serve (embedded), api, worker, migrate, setup, create-admin."""
 
 from __future__ import annotations
 
@@ -24,6 +24,10 @@ def _parser() -> argparse.ArgumentParser:
     sub.add_parser("api", help="the API alone (the distributed stack)")
     sub.add_parser("worker", help="one Celery worker (the distributed stack)")
     sub.add_parser("migrate", help="apply the database migrations")
+    sub.add_parser(
+        "setup",
+        help="migrations, first admin (printing a one-time password), bundled data",
+    )
     admin = sub.add_parser(
         "create-admin", help="create an admin and print a one-time password"
     )
@@ -52,6 +56,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         from backend import migrate
 
         migrate.upgrade(settings.sqlalchemy_url)
+    elif command == "setup":
+        server.print_banner(settings, server.prepare(settings))
     elif command == "create-admin":
         return _create_admin(settings, args.email)
     return 0

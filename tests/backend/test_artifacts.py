@@ -1,4 +1,4 @@
-"""Both artifact stores behave the same: local disk, and S3 (moto's server on loopback)."""
+"""Both artifact stores behave alike: local disk, and S3 (moto server on loopback)."""
 
 from __future__ import annotations
 

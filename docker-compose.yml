@@ -1,0 +1,145 @@
+# The distributed run service: PostgreSQL, Redis (broker), MinIO (S3 artifacts),
+# a one-shot setup (migrations, first admin, bundled datasets), the API, and a
+# worker service to scale:  docker-compose up -d --scale worker=4
+# Every PCAIL_* setting is documented in docs/deploy.md.
+version: "3.8"
+
+x-service-env: &service-env
+  PCAIL_DATABASE_URL: postgresql+psycopg://pcail:${POSTGRES_PASSWORD:-pcail}@postgres:5432/pcail
+  PCAIL_BROKER_URL: redis://redis:6379/0
+  PCAIL_S3_BUCKET: ${PCAIL_S3_BUCKET:-pcail}
+  PCAIL_S3_ENDPOINT_URL: http://minio:9000
+  AWS_ACCESS_KEY_ID: ${MINIO_ROOT_USER:-pcail}
+  AWS_SECRET_ACCESS_KEY: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+  PCAIL_HEARTBEAT_TIMEOUT_S: ${PCAIL_HEARTBEAT_TIMEOUT_S:-60}
+
+x-service: &service
+  build:
+    context: .
+    dockerfile: backend/Dockerfile
+  image: pcail-service:latest
+  restart: unless-stopped
+
+services:
+  postgres:
+    image: postgres:16
+    environment:
+      POSTGRES_USER: pcail
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:-pcail}
+      POSTGRES_DB: pcail
+    volumes:
+      - postgres-data:/var/lib/postgresql/data
+    healthcheck:
+      test: ["CMD-SHELL", "pg_isready -U pcail -d pcail"]
+      interval: 5s
+      timeout: 3s
+      retries: 20
+
+  redis:
+    image: redis:7
+    command: ["redis-server", "--appendonly", "yes"]
+    volumes:
+      - redis-data:/data
+    healthcheck:
+      test: ["CMD", "redis-cli", "ping"]
+      interval: 5s
+      timeout: 3s
+      retries: 20
+
+  minio:
+    image: minio/minio:latest
+    command: ["server", "/data", "--console-address", ":9001"]
+    environment:
+      MINIO_ROOT_USER: ${MINIO_ROOT_USER:-pcail}
+      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+    volumes:
+      - minio-data:/data
+    healthcheck:
+      test: ["CMD", "mc", "ready", "local"]
+      interval: 5s
+      timeout: 3s
+      retries: 20
+
+  minio-bucket:
+    image: minio/mc:latest
+    depends_on:
+      minio:
+        condition: service_healthy
+    entrypoint: ["/bin/sh", "-c"]
+    command:
+      - >-
+        mc alias set store http://minio:9000 "$$MINIO_ROOT_USER" "$$MINIO_ROOT_PASSWORD"
+        && mc mb --ignore-existing "store/$$PCAIL_S3_BUCKET"
+    environment:
+      MINIO_ROOT_USER: ${MINIO_ROOT_USER:-pcail}
+      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+      PCAIL_S3_BUCKET: ${PCAIL_S3_BUCKET:-pcail}
+
+  setup:
+    <<: *service
+    restart: "no"
+    command: ["python", "-m", "backend", "setup"]
+    environment:
+      <<: *service-env
+      PCAIL_ADMIN_EMAIL: ${PCAIL_ADMIN_EMAIL:-admin@localhost}
+      PCAIL_ADMIN_PASSWORD: ${PCAIL_ADMIN_PASSWORD:-}
+    depends_on:
+      postgres:
+        condition: service_healthy
+      minio-bucket:
+        condition: service_completed_successfully
+
+  api:
+    <<: *service
+    command: ["python", "-m", "backend", "api"]
+    environment:
+      <<: *service-env
+      PCAIL_HOST: 0.0.0.0
+      PCAIL_PORT: "8000"
+    ports:
+      - "${PCAIL_PORT:-8000}:8000"
+    depends_on:
+      setup:
+        condition: service_completed_successfully
+      redis:
+        condition: service_healthy
+    healthcheck:
+      test:
+        - CMD
+        - python
+        - -c
+        - "import urllib.request; urllib.request.urlopen('http://127.0.0.1:8000/api/v1/health', timeout=3)"
+      interval: 10s
+      timeout: 5s
+      retries: 10
+
+  worker:
+    <<: *service
+    command: ["python", "-m", "backend", "worker"]
+    environment:
+      <<: *service-env
+    stop_grace_period: 60s
+    depends_on:
+      setup:
+        condition: service_completed_successfully
+      redis:
+        condition: service_healthy
+    healthcheck:
+      test:
+        - CMD
+        - python
+        - -m
+        - celery
+        - -A
+        - workers.celery_app
+        - inspect
+        - ping
+        - --timeout=5
+      interval: 30s
+      timeout: 15s
+      retries: 5
+
+volumes:
+  postgres-data:
+  redis-data:
+  minio-data:
