@@ -157,7 +157,7 @@ def _drive(layouts: list[Layout], helm: Helm, task: TaskParams) -> _Rollout:
         rews[t], terminals[t] = step.rews, step.terminated
         for i in np.flatnonzero((lengths == 0) & (step.terminated | step.truncated)):
             lengths[i] = t + 1
-            finals[i] = step.info(i)
+            finals[i] = step.info(int(i))
         if lengths.all():
             break
     return _Rollout(obs, acts, rews, terminals, poses, lengths, finals)
@@ -192,5 +192,9 @@ def _assemble(
         env_id=USV_ENV_ID,
         episode_starts=np.concatenate([[0], np.cumsum(rollout.lengths)[:-1]]),
         traj_meta=tuple(traj_meta),
-        **{key: np.concatenate([part[key] for part in parts]) for key in parts[0]},
+        **_concatenate(parts),
     )
+
+
+def _concatenate(parts: list[dict[str, np.ndarray]]) -> dict[str, Any]:
+    return {key: np.concatenate([part[key] for part in parts]) for key in parts[0]}

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, ClassVar
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
@@ -126,7 +126,7 @@ class USVReconEnv(gym.Env[np.ndarray, np.ndarray]):
     - v0: first version.
     """
 
-    metadata: ClassVar[dict[str, Any]] = {"render_modes": [], "render_fps": 2}
+    metadata = {"render_modes": [], "render_fps": 2}  # noqa: RUF012 (gymnasium API)
 
     def __init__(
         self,
@@ -150,9 +150,9 @@ class USVReconEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         self.render_mode = render_mode
         self.layout_params = LayoutParams(
-            n_obstacles=tuple(n_obstacles),
-            obstacle_radius=tuple(obstacle_radius),
-            start_target_distance=tuple(start_target_distance),
+            n_obstacles=n_obstacles,
+            obstacle_radius=obstacle_radius,
+            start_target_distance=start_target_distance,
             current_max=current_max,
         )
         self.task = TaskParams(

@@ -55,6 +55,12 @@ class LayoutParams:
     """Least gap between two obstacles, and between an obstacle and the shore."""
 
     def __post_init__(self) -> None:
+        for name, kind in (
+            ("n_obstacles", int),
+            ("obstacle_radius", float),
+            ("start_target_distance", float),
+        ):  # ranges may arrive as JSON lists
+            object.__setattr__(self, name, tuple(kind(v) for v in getattr(self, name)))
         lo, hi = self.n_obstacles
         if not 0 <= lo <= hi:
             raise ValueError(f"n_obstacles: need 0 <= low <= high, got {lo, hi}")

@@ -7,10 +7,11 @@ Range finder: beam ``j`` of ``n_beams`` leaves the boat's centre ``p`` at angle
 ``psi + 2 pi j / n_beams`` (beam 0 straight ahead, counter-clockwise), direction
 ``d``. It hits obstacle ``(c, rho)`` at the smallest ``t >= 0`` with
 ``|p + t d - c| = rho``: with ``w = c - p``, ``b = d . w`` and
-``q = |w|^2 - rho^2``, the roots are ``t = b -+ sqrt(b^2 - q)`` (none if
-``b^2 < q``); ``t = 0`` when the boat is inside (``q < 0``). It hits the shore
-of the lake ``[-L, L]^2`` at ``t = min_i (sign(d_i) L - p_i) / d_i``. The reading
-is the nearest hit, capped at ``max_range``.
+``q = |w|^2 - rho^2 >= 0`` (boat outside), that is ``t = b - sqrt(b^2 - q)``,
+a hit when ``b >= 0`` and ``b^2 >= q``; a boat inside an obstacle (``q < 0``)
+reads 0 on every beam. The shore of the lake ``[-L, L]^2`` is at
+``t = min_i (L - p_i sign(d_i)) / |d_i|``. The reading is the nearest hit,
+capped at ``max_range``.
 
 Clearance: the gap between the hull circle (radius ``h``) and the nearest
 obstacle or shore, ``min(min_k |p - c_k| - rho_k, L - |x|, L - |y|) - h``;
@@ -49,31 +50,22 @@ def range_finder(
         Distances in [0, max_range], shape (B, n_beams).
     """
     angles = pose[:, 2:3] + beam_angles(n_beams)
-    dx, dy = np.cos(angles), np.sin(angles)
-    wx = obstacles[:, :, 0] - pose[:, 0:1]
-    wy = obstacles[:, :, 1] - pose[:, 1:2]
-    q = wx**2 + wy**2 - obstacles[:, :, 2] ** 2
-    b = dx[:, :, None] * wx[:, None, :] + dy[:, :, None] * wy[:, None, :]
-    disc = b**2 - q[:, None, :]
-    root = np.sqrt(np.maximum(disc, 0.0))
-    hit = (disc >= 0.0) & (b + root >= 0.0) & mask[:, None, :]
-    t_obstacle = np.where(q[:, None, :] < 0.0, 0.0, b - root)
-    t_obstacle = np.where(hit, np.maximum(t_obstacle, 0.0), np.inf)
-    t_obstacle = t_obstacle.min(axis=2, initial=np.inf)
+    cos, sin = np.cos(angles), np.sin(angles)
+    directions = np.stack([cos, sin], axis=2)
+    offsets = obstacles[:, :, :2] - pose[:, None, :2]
+    q = (offsets**2).sum(axis=2) - obstacles[:, :, 2] ** 2
+    q = np.where(mask, q, np.inf)
+    b = directions @ offsets.transpose(0, 2, 1)
+    disc = b * b - q[:, None, :]
+    t_obstacle = np.where(
+        (disc >= 0.0) & (b >= 0.0), b - np.sqrt(np.maximum(disc, 0.0)), np.inf
+    ).min(axis=2, initial=np.inf)
+    t_obstacle[(q < 0.0).any(axis=1)] = 0.0
     wall = half_size[:, None]
-    t_shore = np.minimum(
-        _shore_hit(pose[:, 0:1], dx, wall), _shore_hit(pose[:, 1:2], dy, wall)
-    )
-    return np.clip(np.minimum(t_obstacle, t_shore), 0.0, max_range)
-
-
-def _shore_hit(
-    coord: np.ndarray, direction: np.ndarray, half_size: np.ndarray
-) -> np.ndarray:
-    """Ray parameter where ``coord + t direction`` reaches ``+-half_size``."""
-    wall = np.where(direction >= 0.0, half_size, -half_size)
-    safe = np.where(np.abs(direction) < 1e-12, 1e-12, direction)
-    return np.where(np.abs(direction) < 1e-12, np.inf, (wall - coord) / safe)
+    with np.errstate(divide="ignore"):
+        t_x = (wall - pose[:, 0:1] * np.sign(cos)) / np.abs(cos)
+        t_y = (wall - pose[:, 1:2] * np.sign(sin)) / np.abs(sin)
+    return np.clip(np.minimum(t_obstacle, np.minimum(t_x, t_y)), 0.0, max_range)
 
 
 def clearance(
