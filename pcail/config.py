@@ -319,7 +319,7 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
 def _coerce(hint: Any, value: Any, name: str) -> Any:
     """Check a JSON value against a field's type (no silent conversions)."""
     args = get_args(hint)
-    if dataclasses.is_dataclass(hint):
+    if isinstance(hint, type) and dataclasses.is_dataclass(hint):
         return _build(hint, value, f"{name}.")
     if args and type(None) in args:
         if value is None:

@@ -45,7 +45,7 @@ def save_recording(path: str | Path, recording: Mapping[str, Any]) -> Path:
         if k not in ("states", "acts", "rews")
     }
     with path.open("wb") as fh:
-        np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
+        np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)  # type: ignore[arg-type]
     return path
 
 

@@ -150,6 +150,9 @@ class PCAIL(AdversarialMethod):
         "progress_signal",
     )
 
+    anchors: torch.Tensor
+    _targets: torch.Tensor
+
     def prepare(self) -> dict[str, float]:
         p, d = self.params, self.demos
         if len(d.pairs) == 0:
@@ -233,13 +236,13 @@ class PCAIL(AdversarialMethod):
             )
         elif self.with_promise:
             metrics["schedule/alpha"] = self._alpha
-        c, pr = self.trainer.scores(
+        conf, promise = self.trainer.scores(
             torch.arange(len(self.demos), device=self.demos.obs.device)
         )
-        y = self.targets(c, pr)
-        metrics["assess/conf_mean"] = float(c.mean())
-        if pr is not None:
-            metrics["assess/promise_mean"] = float(pr.mean())
+        y = self.targets(conf, promise)
+        metrics["assess/conf_mean"] = float(conf.mean())
+        if promise is not None:
+            metrics["assess/promise_mean"] = float(promise.mean())
         metrics["assess/target_mean"] = float(y.mean())
         self._targets = y
         return metrics

@@ -26,6 +26,7 @@ class TwoIWIL(AdversarialMethod):
     uses_params = (*AdversarialMethod.uses_params, "classifier_steps")
 
     conf: torch.Tensor
+    weight: torch.Tensor
 
     def prepare(self) -> dict[str, float]:
         conf = estimate_confidence(

@@ -198,10 +198,13 @@ class AdversarialTrainer:
         def policy(obs: np.ndarray) -> np.ndarray:
             return self.model.predict(obs, deterministic=True)[0]
 
+        def normalize(obs: np.ndarray) -> np.ndarray:
+            return np.asarray(self.venv.normalize_obs(obs))
+
         result = evaluate(
             self.config.env_id,
             policy,
-            self.venv.normalize_obs,
+            normalize,
             self.config.eval_episodes,
             self.config.seed,
         )
