@@ -54,6 +54,8 @@ NOISE_CORRELATION = 1.0
 """Correlation time of the thumb noise in s."""
 N_VIAS = 3
 """Via points of an operator's route, evenly along the straight line."""
+MAX_SWITCHES = 3
+"""Waypoints an operator may pass in one control step."""
 
 
 def _lerp(novice: float, expert: float, skill: float) -> float:
@@ -191,12 +193,10 @@ class Helm:
 
     def act(self, pose: np.ndarray, yaw_rate: np.ndarray) -> np.ndarray:
         """Commands (B, 2) for the boats' ``pose`` (B, 3) and ``yaw_rate`` (B,) now."""
-        depth = len(self.history)
+        depth, rows = len(self.history), np.arange(len(pose))
         self.history[self.t % depth] = np.column_stack([pose, yaw_rate])
-        seen_step = np.maximum(self.t - self.delay, 0) % depth
-        seen = self.history[seen_step, np.arange(len(pose))]
-        rows = np.arange(len(pose))
-        for _ in range(3):
+        seen = self.history[np.maximum(self.t - self.delay, 0) % depth, rows]
+        for _ in range(MAX_SWITCHES):
             gap = np.hypot(*(self.waypoints[rows, self.current] - seen[:, :2]).T)
             near = (gap < self.switch_radius) & (self.current < self.last_waypoint)
             self.current += near
