@@ -41,3 +41,11 @@ def test_compose_file_is_valid_and_complete() -> None:
     assert "ports" not in services["worker"]
     assert services["setup"]["environment"]["PCAIL_ADMIN_PASSWORD"] == "not-a-default"
     assert (ROOT / services["api"]["build"]["dockerfile"]).is_file()
+
+
+def test_deploy_doc_lists_every_setting() -> None:
+    from backend.settings import Settings
+
+    text = (ROOT / "docs" / "deploy.md").read_text()
+    missing = [n for n in Settings.model_fields if f"`PCAIL_{n.upper()}`" not in text]
+    assert missing == []

@@ -64,9 +64,14 @@ def me(user: CurrentUser) -> User:
     "/tokens", response_model=ApiTokenSecret, status_code=status.HTTP_201_CREATED
 )
 def create_token(
-    body: ApiTokenCreate, session: SessionDep, user: CurrentUser
+    body: ApiTokenCreate, session: SessionDep, settings: SettingsDep, user: CurrentUser
 ) -> ApiTokenSecret:
     """Make a named API token; its secret is shown only in this answer."""
+    if body.expires_in_days > settings.api_token_days_max:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"expires_in_days: at most {settings.api_token_days_max}",
+        )
     expires = datetime.now(UTC) + timedelta(days=body.expires_in_days)
     row, secret = _issue(session, user, body.name, expires)
     return ApiTokenSecret(
