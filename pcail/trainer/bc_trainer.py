@@ -1,6 +1,7 @@
 """Behavioural cloning run: no environment interaction, periodic evaluation.
 
-``bc_steps`` Adam steps of :class:`~pcail.algorithms.bc.BCLearner`; an
+``bc_steps`` Adam steps of :class:`~pcail.algorithms.bc.BCLearner` (``bc``) or
+:class:`~pcail.algorithms.bc_conf.ConfidenceWeightedBC` (``bc-conf``); an
 "iteration" is ``bc_eval_every`` steps, after which the policy is evaluated
 with the shared protocol. Observations are normalised with the
 demonstrations' statistics (frozen).
@@ -18,6 +19,7 @@ import torch
 from stable_baselines3.common.policies import ActorCriticPolicy
 
 from pcail.algorithms.bc import BCLearner
+from pcail.algorithms.bc_conf import ConfidenceWeightedBC, confidence_weights
 from pcail.algorithms.demos import DemoTensors
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
@@ -51,18 +53,17 @@ class BCTrainer:
         ).to(device)
         self.mean = demos.obs.mean(0)
         self.std = demos.obs.std(0).clamp_min(1e-3)
-        p = config.params
-        self.learner = BCLearner(
-            self.policy,
-            (demos.obs - self.mean) / self.std,
-            demos.acts,
-            p.bc_lr,
-            p.bc_batch_size,
-            rng,
-        )
+        self.learner = self.make_learner((demos.obs - self.mean) / self.std, demos)
         self.iteration = 0
         self.eval_returns: list[float] = []
         self.wall_s = 0.0
+
+    def make_learner(self, obs: torch.Tensor, demos: DemoTensors) -> BCLearner:
+        """The learner over normalised ``obs``; variants override this."""
+        p = self.config.params
+        return BCLearner(
+            self.policy, obs, demos.acts, p.bc_lr, p.bc_batch_size, self.rng
+        )
 
     def prepare(self) -> dict[str, float]:
         return {}
@@ -150,3 +151,19 @@ class BCTrainer:
             mean=self.mean.cpu().numpy(),
             std=self.std.cpu().numpy(),
         )
+
+
+class ConfidenceBCTrainer(BCTrainer):
+    """``bc-conf``: BC weighted by the 2IWIL confidence (:mod:`~pcail.algorithms.bc_conf`)."""
+
+    learner: ConfidenceWeightedBC
+
+    def make_learner(self, obs: torch.Tensor, demos: DemoTensors) -> BCLearner:
+        p = self.config.params
+        conf = confidence_weights(demos, self.config.label_fraction, p, self.rng)
+        return ConfidenceWeightedBC(
+            self.policy, obs, demos.acts, conf, p.bc_lr, p.bc_batch_size, self.rng
+        )
+
+    def prepare(self) -> dict[str, float]:
+        return {"assess/conf_mean": float(self.learner.confidence.mean())}

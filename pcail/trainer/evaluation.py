@@ -40,11 +40,10 @@ class EvalResult:
         if env_id == USV_ENV_ID:
             from pcail.envs.usv import usv_metrics
 
+            task = usv_metrics(self.final_infos)
+            # path efficiency is undefined (NaN) when no episode succeeded
             out.update(
-                {
-                    f"eval/{k}": float(v)
-                    for k, v in usv_metrics(self.final_infos).items()
-                }
+                {f"eval/{k}": float(v) for k, v in task.items() if np.isfinite(v)}
             )
         return out
 

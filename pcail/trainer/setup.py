@@ -43,7 +43,7 @@ def make_vec_env(env_id: str, n_envs: int, seed: int) -> VecEnv:
     """``n_envs`` training envs (the batched simulator for the USV), monitored."""
     venv: VecEnv
     if env_id == USV_ENV_ID:
-        from pcail.envs.usv import USVVecEnv
+        from pcail.envs.usv.vec_env import USVVecEnv
 
         venv = USVVecEnv(n_envs, seed=seed)
     else:

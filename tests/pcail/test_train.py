@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -258,3 +259,27 @@ def test_dataset_without_confidence_needs_a_label_file(peer_demos, tmp_path):
     )
     with pytest.raises(ConfigError, match="label_file"):
         run(config, out_dir=tmp_path / "run")
+
+
+def test_pcail_on_the_usv_task_reports_task_metrics(tmp_path):
+    from pcail.data.generators import generate
+
+    path = generate("usv-operators", seed=0, n_trajectories=20).save(
+        tmp_path / "usv.npz"
+    )
+    config = TrainConfig(
+        algo="pcail",
+        env_id="pcail/USVRecon-v0",
+        dataset=str(path),
+        total_timesteps=1024,
+        eval_every=1,
+        eval_episodes=2,
+        ppo=PPOParams(n_envs=4, n_steps=128, n_epochs=2),
+        params=TINY,
+    )
+    run(config, out_dir=tmp_path / "run")
+    last = read_metrics(tmp_path / "run/metrics.jsonl")[-1]
+    assert 0.0 <= last["eval/success_rate"] <= 1.0
+    assert 0.0 <= last["eval/safety_rate"] <= 1.0
+    assert all(math.isfinite(v) for v in last.values())
+    assert (tmp_path / "run/rollouts").is_dir()
