@@ -57,7 +57,8 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
 
     if config.label_file:
         return LabelSet.load(config.label_file).to_step_labels(dataset)
-    if config.label_fraction == 0 or not needs_labels(config):
+    uses_labels = needs_labels(config) or config.algo == "bc-conf"
+    if config.label_fraction == 0 or not uses_labels:
         return np.full(len(dataset), np.nan, dtype=np.float32)
     if dataset.confidence is None:
         raise ConfigError(
@@ -92,7 +93,7 @@ def run(
     from pcail.data.loading import load_dataset, validate_for_env
     from pcail.trainer import checkpoint as ckpt
     from pcail.trainer.adversarial import AdversarialTrainer
-    from pcail.trainer.bc_trainer import BCTrainer
+    from pcail.trainer.bc_trainer import BCTrainer, ConfidenceBCTrainer
     from pcail.trainer.setup import (
         demo_tensors,
         resolve_device,
@@ -127,7 +128,9 @@ def run(
     demos = demo_tensors(dataset, labels, act_space, device)
     files = RunDirReporter(out_dir)
     sink: Reporter = files if reporter is None else MultiReporter([files, reporter])
-    trainer_cls = BCTrainer if config.algo == "bc" else AdversarialTrainer
+    trainer_cls = {"bc": BCTrainer, "bc-conf": ConfidenceBCTrainer}.get(
+        config.algo, AdversarialTrainer
+    )
     trainer = trainer_cls(config, demos, rng, out_dir, sink, device, log=run_log.info)
     prep = trainer.prepare()
     run_log.info("prepared: %s", json.dumps(prep))

@@ -154,7 +154,7 @@ class BCTrainer:
 
 
 class ConfidenceBCTrainer(BCTrainer):
-    """``bc-conf``: BC weighted by the 2IWIL confidence (:mod:`~pcail.algorithms.bc_conf`)."""
+    """``bc-conf``: BC weighted by the 2IWIL confidence (see ``bc_conf``)."""
 
     learner: ConfidenceWeightedBC
 
