@@ -1,7 +1,9 @@
 """PCAIL, its ablations and the baselines, on one adversarial trainer.
 
-``METHODS`` maps each adversarial method's name to its class; ``bc`` has no
-discriminator and is trained by :class:`pcail.algorithms.bc.BCLearner`.
+``METHODS`` maps each adversarial method's name to its class; ``bc`` and
+``bc-conf`` have no discriminator and are trained by
+:class:`pcail.algorithms.bc.BCLearner` and
+:class:`pcail.algorithms.bc_conf.ConfidenceWeightedBC`.
 """
 
 from __future__ import annotations
@@ -9,6 +11,7 @@ from __future__ import annotations
 from pcail.algorithms.airl import AIRL
 from pcail.algorithms.base import AdversarialMethod, MethodContext, MethodError
 from pcail.algorithms.bc import BCLearner
+from pcail.algorithms.bc_conf import ConfidenceWeightedBC
 from pcail.algorithms.gail import GAIL
 from pcail.algorithms.icgail import ICGAIL
 from pcail.algorithms.pcail import PCAIL, PCAILWithoutDualScore, PCAILWithoutScheduler
@@ -34,7 +37,11 @@ METHODS: dict[str, type[AdversarialMethod]] = {
 
 def params_used(algo: str) -> tuple[str, ...]:
     """Names of the AlgoParams fields a method reads."""
-    return BCLearner.uses_params if algo == "bc" else METHODS[algo].uses_params
+    if algo == "bc":
+        return BCLearner.uses_params
+    if algo == "bc-conf":
+        return ConfidenceWeightedBC.uses_params
+    return METHODS[algo].uses_params
 
 
 __all__ = [
