@@ -29,6 +29,7 @@ ALGORITHMS = (
     "wgail",
     "pngail",
     "bc",
+    "bc-conf",
 )
 """Every training method, in the order ``pcail algos`` lists them."""
 
