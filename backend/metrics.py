@@ -5,12 +5,20 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
-from sqlalchemy import Select, func, select
+from sqlalchemy import Select, func, select, text
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.orm import Session
 
 from backend.models import Metric, MetricKey
 from backend.schemas.runs import MetricSeries
+
+_PG_UPSERT = text(
+    "INSERT INTO metrics (run_id, key_id, step, value) "
+    "SELECT :run, * FROM unnest(CAST(:keys AS integer[]), CAST(:steps AS integer[]), "
+    "CAST(:values AS double precision[])) "
+    "ON CONFLICT (run_id, key_id, step) DO UPDATE SET value = EXCLUDED.value"
+)
+"""PostgreSQL upsert of a whole batch as three arrays: one statement, no row loop."""
 
 Point = tuple[int, str, float]
 """``(step, key, value)``."""
@@ -22,21 +30,31 @@ def _insert(session: Session, table: type) -> postgresql.Insert | sqlite.Insert:
     return module.insert(table)
 
 
+_known: dict[str, dict[str, int]] = {}
+"""Key ids already seen, per database URL (keys are never deleted or renamed)."""
+
+
 def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     """The ids of metric names, adding the new ones."""
+    known = _known.setdefault(str(session.get_bind().url), {})
     wanted = set(names)
-    if not wanted:
-        return {}
-    stmt = _insert(session, MetricKey).on_conflict_do_nothing(index_elements=["name"])
-    session.execute(stmt, [{"name": n} for n in sorted(wanted)])
-    rows = session.execute(
-        select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(wanted))
-    )
-    return {name: key_id for name, key_id in rows}
+    missing = wanted - known.keys()
+    if missing:
+        stmt = _insert(session, MetricKey).on_conflict_do_nothing(
+            index_elements=["name"]
+        )
+        session.execute(stmt, [{"name": n} for n in sorted(missing)])
+        rows = session.execute(
+            select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(missing))
+        )
+        known.update(dict(rows.all()))
+    return {name: known[name] for name in wanted}
 
 
 def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     """Upsert points of one run (a resumed run rewrites steps it had).
+
+    SQLite gets one executemany; PostgreSQL one statement over arrays.
 
     Non-finite values are dropped: neither JSON nor SQLite can carry them.
 
@@ -56,12 +74,27 @@ def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
         }
         for step, key, value in finite
     }
-    stmt = _insert(session, Metric)
-    stmt = stmt.on_conflict_do_update(
-        index_elements=["run_id", "key_id", "step"],
-        set_={"value": stmt.excluded.value},
-    )
-    session.execute(stmt, list(rows.values()))
+    if session.get_bind().dialect.name == "postgresql":
+        picked = list(rows.values())
+        columns = {
+            name: [r[name] for r in picked] for name in ("key_id", "step", "value")
+        }
+        session.execute(
+            _PG_UPSERT,
+            {
+                "run": run_id,
+                "keys": columns["key_id"],
+                "steps": columns["step"],
+                "values": columns["value"],
+            },
+        )
+    else:
+        stmt = _insert(session, Metric)
+        stmt = stmt.on_conflict_do_update(
+            index_elements=["run_id", "key_id", "step"],
+            set_={"value": stmt.excluded.value},
+        )
+        session.execute(stmt, list(rows.values()))
     return len(rows)
 
 

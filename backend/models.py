@@ -343,9 +343,9 @@ class Metric(Base):
     run_id: Mapped[int] = mapped_column(
         ForeignKey("runs.id", ondelete="CASCADE"), primary_key=True
     )
-    key_id: Mapped[int] = mapped_column(
-        ForeignKey("metric_keys.id", ondelete="CASCADE"), primary_key=True
-    )
+    key_id: Mapped[int] = mapped_column(Integer, primary_key=True)
+    """A ``metric_keys.id``; no foreign key: keys are never deleted, and the
+    per-row check would cost a third of the ingestion rate."""
     step: Mapped[int] = mapped_column(Integer, primary_key=True)
     value: Mapped[float] = mapped_column(Float)
 

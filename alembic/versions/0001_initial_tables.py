@@ -295,12 +295,6 @@ def upgrade() -> None:
         sa.Column("step", sa.Integer(), nullable=False),
         sa.Column("value", sa.Float(), nullable=False),
         sa.ForeignKeyConstraint(
-            ["key_id"],
-            ["metric_keys.id"],
-            name=op.f("fk_metrics_key_id_metric_keys"),
-            ondelete="CASCADE",
-        ),
-        sa.ForeignKeyConstraint(
             ["run_id"],
             ["runs.id"],
             name=op.f("fk_metrics_run_id_runs"),

@@ -9,6 +9,7 @@ from backend.api.routes import (
     envs,
     health,
     labels,
+    replays,
     runs,
     sweeps,
     users,
@@ -17,3 +18,4 @@ from backend.api.routes import (
 api_router = APIRouter()
 for module in (health, auth, users, datasets, labels, runs, sweeps, algorithms, envs):
     api_router.include_router(module.router)
+api_router.include_router(replays.router)
