@@ -1,0 +1,111 @@
+"""``pcail bench``: run suites, write their report, measure training speed.
+
+Subcommands::
+
+    pcail bench run --suite NAME [--jobs N] [--out DIR] [--remote URL] [--token T]
+    pcail bench report [--suite NAME] [--root DIR] [--out DIR] [--speed FILE]
+    pcail bench speed [--out DIR] [--timesteps N] [--no-imitation]
+    pcail bench list
+
+``--out``/``--root`` default to ``runs/bench/<suite>``; speed results go to
+``runs/bench/speed`` and the report picks them up from there. The main CLI
+calls :func:`register`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from pcail.bench.suites import SUITES, get_suite
+
+DEFAULT_ROOT = Path("runs/bench")
+
+
+def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    """Add the ``bench`` command to a CLI's subparsers (each sets ``func``)."""
+    bench = subparsers.add_parser(
+        "bench", help="benchmark suites, their report, training speed"
+    )
+    sub = bench.add_subparsers(dest="bench_command", required=True)
+
+    run = sub.add_parser("run", help="run a suite's missing runs (resumable)")
+    run.add_argument("--suite", required=True, choices=list(SUITES))
+    run.add_argument("--jobs", type=int, default=2, help="worker processes")
+    run.add_argument("--out", help="suite folder (default runs/bench/<suite>)")
+    run.add_argument("--remote", help="submit to the run service at this URL")
+    run.add_argument("--token", default=os.environ.get("PCAIL_TOKEN"))
+    run.set_defaults(func=_run)
+
+    report = sub.add_parser("report", help="write report.md and figures")
+    report.add_argument("--suite", default="cpu", choices=list(SUITES))
+    report.add_argument("--root", help="suite folder (default runs/bench/<suite>)")
+    report.add_argument("--out", help="where report.md goes (default: --root)")
+    report.add_argument(
+        "--speed",
+        default=str(DEFAULT_ROOT / "speed" / "speed.json"),
+        help="speed results to include",
+    )
+    report.set_defaults(func=_report)
+
+    speed = sub.add_parser("speed", help="timesteps/s of every method, vs imitation")
+    speed.add_argument("--out", default=str(DEFAULT_ROOT / "speed"))
+    speed.add_argument("--timesteps", type=int, default=20_480)
+    speed.add_argument(
+        "--no-imitation", action="store_true", help="skip the imitation library"
+    )
+    speed.set_defaults(func=_speed)
+
+    listing = sub.add_parser("list", help="the suites and their sizes")
+    listing.set_defaults(func=_list)
+    return bench
+
+
+def _root(suite: str, given: str | None) -> Path:
+    return Path(given) if given else DEFAULT_ROOT / suite
+
+
+def _run(args: argparse.Namespace) -> int:
+    suite = get_suite(args.suite)
+    root = _root(suite.name, args.out)
+    if args.remote:
+        from pcail.bench.remote import submit_suite
+
+        outcome = submit_suite(suite, root, args.remote, args.token)
+    else:
+        from pcail.bench.runner import run_suite
+
+        outcome = run_suite(suite, root, jobs=args.jobs)
+    print(
+        f"{suite.name}: {outcome.done_before} of {outcome.total} were done, "
+        f"ran {outcome.ran} ({outcome.failed} failed), "
+        f"{outcome.unavailable} unavailable; results in {root}/"
+    )
+    return 1 if outcome.failed else 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from pcail.bench.report import write_report
+
+    suite = get_suite(args.suite)
+    path = write_report(
+        suite, _root(suite.name, args.root), out_dir=args.out, speed_path=args.speed
+    )
+    print(f"report: {path}")
+    return 0
+
+
+def _speed(args: argparse.Namespace) -> int:
+    from pcail.bench.speed import measure, speed_markdown
+
+    data = measure(args.out, timesteps=args.timesteps, imitation=not args.no_imitation)
+    print("\n".join(speed_markdown(data)))
+    print(f"written: {Path(args.out) / 'speed.json'}")
+    return 0
+
+
+def _list(args: argparse.Namespace) -> int:
+    for suite in SUITES.values():
+        print(f"{suite.name}: {len(suite.runs())} runs; {suite.description}")
+    return 0

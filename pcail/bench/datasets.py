@@ -1,0 +1,68 @@
+"""Where a suite's datasets come from, resolved to files.
+
+- ``peer``: a public file under the peer-demos folder, taken from the
+  ``PCAIL_PEER_DEMOS`` variable (default ``../shared/data/peer-demos`` from
+  the repository root); read in place, never copied;
+- ``bundled``: a dataset shipped with the package
+  (:func:`pcail.data.bundle.bundled_dataset_path`);
+- ``generated``: made once by the generator registry
+  (:func:`pcail.data.generators.generate`) and cached as
+  ``<suite folder>/datasets/<key>-s<seed>.npz``.
+
+A dataset that cannot be had (a missing peer folder, a generator whose
+expert is not committed yet) raises :class:`DatasetUnavailable`; the runner
+marks its runs unavailable and the report says they are not yet measured.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from pcail.bench.suites import DatasetSpec
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+
+
+class DatasetUnavailable(RuntimeError):
+    """A suite dataset that cannot be read or made here; the message says why."""
+
+
+def peer_demos_root() -> Path:
+    """The peer-demos folder: ``$PCAIL_PEER_DEMOS`` or ``../shared/data/peer-demos``."""
+    default = REPO_ROOT.parent / "shared" / "data" / "peer-demos"
+    return Path(os.environ.get("PCAIL_PEER_DEMOS", default))
+
+
+def dataset_path(spec: DatasetSpec, suite_dir: Path) -> Path:
+    """The file of ``spec``, generating and caching it if needed.
+
+    Raises:
+        DatasetUnavailable: When the file is missing or cannot be generated.
+    """
+    if spec.source == "peer":
+        path = peer_demos_root() / spec.ref
+        if not path.is_file():
+            raise DatasetUnavailable(
+                f"{spec.key}: {path} not found; set PCAIL_PEER_DEMOS to the "
+                "peer-demos folder"
+            )
+        return path
+    if spec.source == "bundled":
+        from pcail.data.bundle import bundled_dataset_path
+
+        return bundled_dataset_path(spec.ref)
+    path = suite_dir / "datasets" / f"{spec.key}-s{spec.seed}.npz"
+    if not path.is_file():
+        from pcail.data.dataset import DatasetError
+        from pcail.data.generators import generate
+
+        try:
+            dataset = generate(spec.ref, seed=spec.seed, **dict(spec.options))
+        except (DatasetError, FileNotFoundError, KeyError) as exc:
+            raise DatasetUnavailable(f"{spec.key}: cannot generate: {exc}") from exc
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp.npz")
+        dataset.save(tmp)
+        tmp.replace(path)
+    return path

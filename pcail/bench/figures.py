@@ -1,0 +1,155 @@
+"""The report's PNG figures (matplotlib, Agg backend).
+
+- :func:`learning_curves`: eval return against timesteps for one dataset,
+  the mean over seeds as a line and mean +- std as a band per method (Fig. 3's
+  shape); BC methods, which never step the environment, as dashed lines at
+  their mean score.
+- :func:`robustness`: final score against labeled fraction (log axis), mean
+  +- std per label-using method; label-free methods as dashed lines (Fig. 6/8).
+- :func:`usv_bars`: success rate, path efficiency and safety rate per method
+  with the demonstrators' own figures as a grey bar (Fig. 7).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from pcail.bench.records import RunRecord
+from pcail.bench.stats import CellStats
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _colors(methods: Sequence[str]) -> dict[str, tuple[float, ...]]:
+    plt = _pyplot()
+    cmap = plt.get_cmap("tab20")
+    return {m: cmap(i % 20) for i, m in enumerate(methods)}
+
+
+def learning_curves(
+    records: Sequence[RunRecord],
+    methods: Sequence[str],
+    title: str,
+    path: Path,
+) -> Path:
+    """Eval return vs timesteps per method (records of one dataset and fraction)."""
+    plt = _pyplot()
+    colors = _colors(methods)
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    for method in methods:
+        runs = [r for r in records if r.method == method and r.curve]
+        if not runs:
+            continue
+        if all(t == 0 for r in runs for t, _ in r.curve):
+            ax.axhline(
+                float(np.mean([r.score for r in runs])),
+                color=colors[method],
+                linestyle="--",
+                label=f"{method} (no env steps)",
+            )
+            continue
+        grid = np.array(sorted({t for r in runs for t, _ in r.curve}))
+        ys = np.array(
+            [np.interp(grid, *np.array(r.curve).T) for r in runs], dtype=float
+        )
+        mean, std = ys.mean(0), ys.std(0)
+        ax.plot(grid, mean, color=colors[method], label=method)
+        ax.fill_between(grid, mean - std, mean + std, color=colors[method], alpha=0.15)
+    ax.set_xlabel("timesteps")
+    ax.set_ylabel("eval return")
+    ax.set_title(title)
+    ax.legend(fontsize=7, bbox_to_anchor=(1.01, 1), loc="upper left")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def robustness(
+    table: Mapping[str, Mapping[float | None, CellStats]], title: str, path: Path
+) -> Path:
+    """Final score vs labeled fraction per method (see module docstring)."""
+    plt = _pyplot()
+    colors = _colors(list(table))
+    fig, ax = plt.subplots(figsize=(8, 4.2))
+    for method, cells in table.items():
+        if None in cells:
+            ax.axhline(
+                cells[None].mean, color=colors[method], linestyle="--", label=method
+            )
+            continue
+        xs = sorted(f for f in cells if f is not None)
+        mean = np.array([cells[f].mean for f in xs])
+        std = np.array([cells[f].std for f in xs])
+        ax.errorbar(
+            [100 * f for f in xs],
+            mean,
+            yerr=std,
+            marker="o",
+            capsize=3,
+            color=colors[method],
+            label=method,
+        )
+    ax.set_xscale("log")
+    ticks = sorted({100 * f for c in table.values() for f in c if f is not None})
+    ax.set_xticks(ticks, [f"{t:g}" for t in ticks])
+    ax.minorticks_off()
+    ax.set_xlabel("labeled transitions (%)")
+    ax.set_ylabel("final eval return")
+    ax.set_title(title)
+    ax.legend(fontsize=7, bbox_to_anchor=(1.01, 1), loc="upper left")
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def usv_bars(
+    table: Mapping[str, Mapping[str, CellStats]],
+    demonstrators: Mapping[str, float],
+    path: Path,
+) -> Path:
+    """USV task metrics per method beside the demonstrators' (Fig. 7's shape)."""
+    plt = _pyplot()
+    names = ("success_rate", "path_efficiency", "safety_rate")
+    methods = list(table)
+    colors = _colors(methods)
+    fig, axes = plt.subplots(1, 3, figsize=(11, 3.6))
+    for ax, name in zip(axes, names, strict=True):
+        labels = ["demonstrators", *methods]
+        values = [demonstrators.get(name, np.nan)] + [
+            table[m][name].mean if name in table[m] else np.nan for m in methods
+        ]
+        errors = [0.0] + [
+            table[m][name].std if name in table[m] else 0.0 for m in methods
+        ]
+        ax.bar(
+            range(len(labels)),
+            values,
+            yerr=errors,
+            color=["0.6"] + [colors[m] for m in methods],
+            capsize=2,
+        )
+        ax.set_xticks(range(len(labels)), labels, rotation=60, fontsize=7, ha="right")
+        ax.set_title(
+            name.replace("_", " ")
+            + (" (lower is better)" if name == "path_efficiency" else ""),
+            fontsize=9,
+        )
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

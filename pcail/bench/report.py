@@ -1,0 +1,390 @@
+"""``report.md`` and its figures from a suite's stored runs (and speed results).
+
+Sections: set-up (datasets, budgets, iterations, runs done), claims in plain
+words (reproduced / not reproduced / not yet measured), learning curves,
+the baseline table with the paper's numbers beside ours, the ablation table
+(Table I's shape), which methods beat confidence-weighted BC, label-fraction
+robustness, the USV task metrics against the demonstrators, training speed,
+and the runs that failed or could not run. Numbers come from
+:mod:`pcail.bench.tables`; this module only lays them out.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+from pcail.bench import figures, tables
+from pcail.bench.paper import (
+    ISSUE_REFERENCES,
+    PAPER_BUDGET,
+    PAPER_SCORES,
+    PAPER_USV_OPERATORS,
+)
+from pcail.bench.records import TASK_METRICS, RunRecord, load_records
+from pcail.bench.stats import CellStats
+from pcail.bench.store import SuiteStore
+from pcail.bench.suites import Suite, TaskSpec, applies
+from pcail.envs import USV_ENV_ID
+
+NA = "not available here"
+
+
+def _cell(s: CellStats | None) -> str:
+    return "-" if s is None else f"{s.mean:.1f} ± {s.std:.1f} (n={s.n})"
+
+
+def _iqm(s: CellStats | None) -> str:
+    return "-" if s is None else f"{s.iqm:.1f} [{s.ci_low:.1f}, {s.ci_high:.1f}]"
+
+
+def _row(cells: Sequence[str]) -> str:
+    return "| " + " | ".join(cells) + " |"
+
+
+def _header(cells: Sequence[str]) -> list[str]:
+    return [_row(cells), _row(["---"] * len(cells))]
+
+
+def demonstrator_metrics(path: Path) -> dict[str, float]:
+    """The USV metrics of the demonstrations themselves (their ``traj_meta``)."""
+    from pcail.data.loading import load_dataset
+    from pcail.envs.usv import usv_metrics
+
+    return usv_metrics(load_dataset(path).traj_meta)
+
+
+def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> list[str]:
+    total = len(suite.runs())
+    lines = [
+        f"Suite `{suite.name}`: {suite.description}.",
+        "",
+        f"{len(records)} of {total} runs finished; seeds {list(suite.seeds)}; "
+        f"score = mean eval return of the last 5 evaluations "
+        f"({suite.eval_episodes} deterministic episodes every "
+        f"{suite.eval_every} iterations).",
+        "",
+        *_header(
+            ["dataset", "task", "data", "timesteps", "iterations", "labeled", "done"]
+        ),
+    ]
+    for task in suite.tasks:
+        key = task.dataset.key
+        done = sum(r.dataset == key for r in records)
+        cells = sum(s.task.dataset.key == key for s in suite.runs())
+        lines.append(
+            _row(
+                [
+                    key,
+                    task.dataset.env_id,
+                    task.dataset.title,
+                    str(task.total_timesteps),
+                    str(task.iterations),
+                    ", ".join(f"{100 * f:g} %" for f in task.label_fractions),
+                    f"{done}/{cells}",
+                ]
+            )
+        )
+    lines += [
+        "",
+        "PCAIL's phase-aware scheduler moves alpha only after `window` = "
+        f"{suite.params.window} iterations; a task with fewer iterations measures "
+        "promise-only PCAIL.",
+        "",
+        f"Reproduce: `pcail bench run --suite {suite.name}` then "
+        f"`pcail bench report --suite {suite.name}` (results in `{store.root}`).",
+    ]
+    return lines
+
+
+def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:
+    lines = [
+        f"Each verdict compares means over the seeds finished (the suite has "
+        f"{len(suite.seeds)}) at this suite's budgets; the IQM intervals below "
+        "say how firm it is. A suite far below the paper's budget (1M timesteps) "
+        "tests the claims at that budget only.",
+        "",
+    ]
+    by_claim: dict[str, list[tables.ClaimRow]] = {}
+    for row in rows:
+        by_claim.setdefault(row.claim, []).append(row)
+    for claim, group in by_claim.items():
+        lines.append(f"- **{claim}**: {tables.overall(group)}.")
+        lines += [f"  - {r.dataset}: {r.verdict} ({r.evidence})" for r in group]
+    return lines
+
+
+def _baselines(
+    table: tables.Table, datasets: Sequence[str], methods: Sequence[str]
+) -> list[str]:
+    lines = ["Final return, mean ± std over seeds (n seeds):", ""]
+    lines += _header(["method", *datasets])
+    for m in methods:
+        lines.append(_row([m, *(_cell(table.get((d, m))) for d in datasets)]))
+    lines.append(
+        _row(
+            [
+                "paper (pcail)",
+                *(
+                    f"{PAPER_SCORES[(d, 'pcail')]:g}"
+                    if (d, "pcail") in PAPER_SCORES
+                    else NA
+                    for d in datasets
+                ),
+            ]
+        )
+    )
+    lines += ["", "Interquartile mean over seeds [95 % bootstrap CI] (rliable):", ""]
+    lines += _header(["method", *datasets])
+    for m in methods:
+        lines.append(_row([m, *(_iqm(table.get((d, m))) for d in datasets)]))
+    lines += [
+        "",
+        f"The paper's numbers for the baselines and for the other tasks: {NA}. "
+        "The paper's MuJoCo figures are after 1M timesteps.",
+    ]
+    return lines
+
+
+def _ablation(table: tables.Table, datasets: Sequence[str]) -> list[str]:
+    lines = _header(
+        ["dataset", *tables.ABLATIONS, *(f"paper {m}" for m in tables.ABLATIONS)]
+    )
+    for d in datasets:
+        paper = [
+            f"{PAPER_SCORES[(d, m)]:g}" if (d, m) in PAPER_SCORES else NA
+            for m in tables.ABLATIONS
+        ]
+        lines.append(
+            _row([d, *(_cell(table.get((d, m))) for m in tables.ABLATIONS), *paper])
+        )
+    return lines
+
+
+def _versus(
+    table: tables.Table, datasets: Sequence[str], methods: Sequence[str]
+) -> list[str]:
+    versus = tables.versus_bc_conf(table, datasets, methods)
+    lines = _header(["method", "measured", "mean above bc-conf", "IQM CI above"])
+    for m, v in versus.items():
+        lines.append(
+            _row(
+                [
+                    m,
+                    str(len(v.measured)),
+                    ", ".join(v.higher) or "none",
+                    ", ".join(v.clearly) or "none",
+                ]
+            )
+        )
+    winners = [m for m, v in versus.items() if v.measured and v.higher == v.measured]
+    lines += [
+        "",
+        "Methods above confidence-weighted BC on every dataset measured: "
+        + (", ".join(winners) if winners else "none")
+        + ".",
+        "",
+        "For reference, measured with the `imitation` library (issue 4): "
+        + "; ".join(ISSUE_REFERENCES)
+        + ".",
+    ]
+    return lines
+
+
+def _robustness(
+    suite: Suite, records: Sequence[RunRecord], fig_dir: Path, rel: str
+) -> tuple[list[str], list[str]]:
+    lines: list[str] = []
+    swept = [t.dataset.key for t in suite.tasks if len(t.label_fractions) > 1]
+    for key in swept:
+        cells = tables.robustness_table(records, key, suite.methods)
+        if not cells:
+            lines.append(f"{key}: not yet measured.")
+            continue
+        figures.robustness(cells, key, fig_dir / f"robustness_{key}.png")
+        lines += [f"![{key}]({rel}/robustness_{key}.png)", ""]
+        fractions = sorted({f for c in cells.values() for f in c if f is not None})
+        lines += _header(["method", *(f"{100 * f:g} %" for f in fractions)])
+        for m, c in cells.items():
+            row = (
+                [_cell(c[None])] * len(fractions)
+                if None in c
+                else [_cell(c.get(f)) for f in fractions]
+            )
+            lines.append(_row([m + (" (no labels)" if None in c else ""), *row]))
+        lines.append("")
+    if not swept:
+        lines.append("Not yet measured: this suite has no label-fraction sweep.")
+    return lines, swept
+
+
+def _usv(
+    suite: Suite,
+    store: SuiteStore,
+    records: Sequence[RunRecord],
+    fig_dir: Path,
+    rel: str,
+) -> tuple[list[str], list[tables.ClaimRow]]:
+    usv = [t for t in suite.tasks if t.dataset.env_id == USV_ENV_ID]
+    if not usv:
+        return ["Not yet measured: this suite has no USV task."], []
+    task: TaskSpec = usv[0]
+    key = task.dataset.key
+    table = tables.metric_table(
+        records, key, task.label_fractions[0], suite.methods, TASK_METRICS
+    )
+    path = store.root / "datasets" / f"{key}-s{task.dataset.seed}.npz"
+    demo = demonstrator_metrics(path) if path.is_file() else {}
+    lines = _header(["method", *TASK_METRICS])
+    lines.append(
+        _row(
+            [
+                "demonstrators (this data)",
+                *(f"{demo.get(n, math.nan):.2f}" for n in TASK_METRICS),
+            ]
+        )
+    )
+    lines.append(
+        _row(
+            [
+                "paper's human operators",
+                *(f"{PAPER_USV_OPERATORS[n]:.2f}" for n in TASK_METRICS),
+            ]
+        )
+    )
+    for m, row in table.items():
+        lines.append(
+            _row(
+                [
+                    m,
+                    *(
+                        f"{row[n].mean:.2f} ± {row[n].std:.2f}" if n in row else "-"
+                        for n in TASK_METRICS
+                    ),
+                ]
+            )
+        )
+    if table:
+        figures.usv_bars(table, demo, fig_dir / "usv.png")
+        lines += ["", f"![USV]({rel}/usv.png)"]
+    lines += [
+        "",
+        "Success and safety: fraction of evaluation episodes; path efficiency: "
+        "path length over the straight line, successful episodes only, lower "
+        f"is better. The paper's figures for the methods: {NA}.",
+    ]
+    return lines, tables.metric_claim(table, key, demo)
+
+
+def _speed(path: Path | None) -> list[str]:
+    if path is None or not path.is_file():
+        return ["Not yet measured: run `pcail bench speed`."]
+    from pcail.bench.speed import speed_markdown
+
+    return speed_markdown(json.loads(path.read_text()))
+
+
+def _problems(suite: Suite, store: SuiteStore) -> list[str]:
+    index = store.index()
+    ids = {s.run_id for s in suite.runs()}
+    bad = {k: v for k, v in index.items() if k in ids and v["status"] != "done"}
+    if not bad:
+        return ["None."]
+    return [
+        f"- `{k}`: {v['status']}: {v.get('error') or v.get('reason', '')}"
+        for k, v in sorted(bad.items())
+    ]
+
+
+def write_report(
+    suite: Suite,
+    root: str | Path,
+    *,
+    out_dir: str | Path | None = None,
+    speed_path: str | Path | None = None,
+) -> Path:
+    """Write ``report.md`` and ``figures/`` into ``out_dir`` (default ``root``)."""
+    store = SuiteStore(root, suite.name)
+    out = Path(out_dir) if out_dir is not None else store.root
+    fig_dir, rel = out / "figures", "figures"
+    records = load_records(suite, store.root)
+    main = {t.dataset.key: t.label_fractions[0] for t in suite.tasks}
+    datasets = list(main)
+    table = tables.score_table(records, main, suite.methods)
+    baselines = [m for m in suite.methods if m not in tables.ABLATIONS]
+    timesteps = {t.dataset.key: t.total_timesteps for t in suite.tasks}
+
+    curves: list[str] = []
+    for task in suite.tasks:
+        key = task.dataset.key
+        runs = [
+            r
+            for r in records
+            if r.dataset == key and r.label_fraction in (None, main[key])
+        ]
+        if not runs:
+            curves.append(f"{key}: not yet measured.")
+            continue
+        figures.learning_curves(
+            runs,
+            suite.methods,
+            f"{key} ({task.dataset.env_id})",
+            fig_dir / f"curves_{key}.png",
+        )
+        curves += [f"![{key}]({rel}/curves_{key}.png)", ""]
+
+    robustness, _ = _robustness(suite, records, fig_dir, rel)
+    usv, usv_claims = _usv(suite, store, records, fig_dir, rel)
+    claims = [
+        *(
+            row
+            for task in suite.tasks
+            for row in tables.best_method_claim(
+                table,
+                [task.dataset.key],
+                "pcail",
+                [m for m in baselines if applies(m, task)],
+                "PCAIL beats every baseline (Fig. 3, 7)",
+            )
+        ),
+        *tables.best_method_claim(
+            table,
+            datasets,
+            "pcail",
+            ["pcail-d", "pcail-s"],
+            "Both parts of PCAIL matter: PCAIL beats PCAIL\\D and PCAIL\\S (Table I)",
+        ),
+        *tables.robustness_claim(records, datasets, suite.methods),
+        *usv_claims,
+        *tables.best_method_claim(
+            table,
+            datasets,
+            "pcail",
+            ["bc-conf"],
+            "PCAIL beats confidence-weighted BC (issue 4)",
+        ),
+        *tables.paper_claim(table, timesteps, PAPER_SCORES, PAPER_BUDGET),
+    ]
+    now = dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    sections: list[tuple[str, list[str]]] = [
+        ("Set-up", _setup(suite, store, records)),
+        ("Claims", _claims(suite, claims)),
+        ("Learning curves", curves),
+        ("Baselines", _baselines(table, datasets, suite.methods)),
+        ("Ablation (Table I)", _ablation(table, datasets)),
+        ("Against confidence-weighted BC", _versus(table, datasets, suite.methods)),
+        ("Label-fraction robustness (Fig. 6/8)", robustness),
+        ("USV task (Fig. 7)", usv),
+        ("Training speed", _speed(Path(speed_path) if speed_path else None)),
+        ("Runs that failed or could not run", _problems(suite, store)),
+    ]
+    text = [f"# pcail bench: suite `{suite.name}`", "", f"Written {now}.", ""]
+    for title, body in sections:
+        text += [f"## {title}", "", *body, ""]
+    out.mkdir(parents=True, exist_ok=True)
+    report = out / "report.md"
+    report.write_text("\n".join(text))
+    return report

@@ -1,0 +1,219 @@
+"""``pcail bench speed``: training timesteps per second of every method.
+
+On Hopper-v5 (the 2IWIL pairs, 20 % labeled) and on the USV task (the
+simulated operators), each method trains for the same fixed budget with the
+task's default PPO settings, one torch thread, one after another in this
+process; the rate is ``timesteps / training-loop wall time`` (collection,
+learned reward, discriminator and score updates, PPO; set-up such as the
+confidence pre-training is reported apart). ``gail`` and ``pcail`` run twice,
+first and last (ABBA), so that a drift of the machine's load hits both alike;
+their rate is the mean of the two. The raw environment step rate (random
+actions through the same vectorised env, no learning) is the ceiling. BC
+methods take no environment steps; their gradient steps per second are shown.
+
+PCAIL's overhead over GAIL is ``rate_gail / rate_pcail - 1`` (budget: 15 %).
+The ``imitation`` library's GAIL runs on the same pairs and budget in a
+virtual environment of its own (:mod:`pcail.bench.imitation_peer`).
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import tempfile
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pcail.bench.datasets import dataset_path
+from pcail.bench.suites import USV_OPERATORS, DatasetSpec, pairs_dataset
+from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, TrainConfig
+
+HOPPER = pairs_dataset("hopper", "Hopper-v5")
+TASKS: tuple[DatasetSpec, ...] = (HOPPER, USV_OPERATORS)
+BC_STEPS = 2000
+"""Gradient steps of the BC methods in a speed run."""
+
+
+def env_step_rate(env_id: str, steps: int, seed: int = 0) -> float:
+    """Transitions per second of the task's training vec env under random actions."""
+    from pcail.trainer.setup import make_vec_env
+
+    n_envs = PPO_DEFAULTS[env_id].n_envs
+    venv = make_vec_env(env_id, n_envs, seed)
+    rng = np.random.default_rng(seed)
+    low, high = venv.action_space.low, venv.action_space.high
+    venv.reset()
+    calls = max(1, steps // n_envs)
+    start = time.perf_counter()
+    for _ in range(calls):
+        venv.step(rng.uniform(low, high, (n_envs, *low.shape)).astype(np.float32))
+    elapsed = time.perf_counter() - start
+    venv.close()
+    return calls * n_envs / elapsed
+
+
+def method_rate(
+    algo: str, env_id: str, dataset: Path, timesteps: int
+) -> dict[str, Any]:
+    """One speed run: loop rate, set-up seconds, or the error that stopped it."""
+    from pcail.algorithms.base import MethodError
+    from pcail.train import run
+
+    config = TrainConfig(
+        algo=algo,
+        env_id=env_id,
+        dataset=str(dataset),
+        total_timesteps=timesteps,
+        eval_every=10_000,
+        eval_episodes=1,
+        checkpoint_every=0,
+        device="cpu",
+        params=AlgoParams(bc_steps=BC_STEPS, bc_eval_every=BC_STEPS),
+    )
+    with tempfile.TemporaryDirectory() as out:
+        start = time.perf_counter()
+        try:
+            result = run(config, out_dir=out)
+        except MethodError as exc:
+            return {"error": str(exc)}
+        total = time.perf_counter() - start
+    if result.timesteps == 0:
+        return {"grad_steps_per_s": BC_STEPS / result.wall_s, "setup_s": total}
+    return {
+        "steps_per_s": result.timesteps / result.wall_s,
+        "setup_s": total - result.wall_s,
+        "timesteps": result.timesteps,
+        "iterations": result.iterations,
+        "score": result.score,
+    }
+
+
+def _order(methods: Sequence[str]) -> list[str]:
+    middle = [m for m in methods if m not in ("gail", "pcail")]
+    return ["gail", "pcail", *middle, "pcail", "gail"]
+
+
+def _merge(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    if len(runs) == 1 or "steps_per_s" not in runs[0]:
+        return runs[0]
+    return {
+        **runs[-1],
+        "steps_per_s": float(np.mean([r["steps_per_s"] for r in runs])),
+        "runs": [r["steps_per_s"] for r in runs],
+    }
+
+
+def measure(
+    root: str | Path,
+    *,
+    timesteps: int = 20_480,
+    methods: Sequence[str] = ALGORITHMS,
+    imitation: bool = True,
+    log: Any = print,
+) -> dict[str, Any]:
+    """Measure everything (module docstring); write ``speed.json`` and ``speed.md``."""
+    root = Path(root)
+    out: dict[str, Any] = {
+        "measured_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+        "timesteps": timesteps,
+        "env_rate": {},
+        "methods": {},
+        "pcail_overhead": {},
+    }
+    for spec in TASKS:
+        env_id, path = spec.env_id, dataset_path(spec, root)
+        out["env_rate"][env_id] = env_step_rate(env_id, timesteps)
+        log(f"{env_id}: environment {out['env_rate'][env_id]:.0f} steps/s")
+        runs: dict[str, list[dict[str, Any]]] = {}
+        for algo in _order(methods):
+            res = method_rate(algo, env_id, path, timesteps)
+            runs.setdefault(algo, []).append(res)
+            log(f"{env_id} {algo}: {json.dumps(res)}")
+        merged = {m: _merge(runs[m]) for m in methods if m in runs}
+        out["methods"][env_id] = merged
+        gail, pcail = merged.get("gail", {}), merged.get("pcail", {})
+        if "steps_per_s" in gail and "steps_per_s" in pcail:
+            out["pcail_overhead"][env_id] = (
+                gail["steps_per_s"] / pcail["steps_per_s"] - 1
+            )
+    if imitation:
+        from pcail.bench.imitation_peer import compare
+
+        ours = out["methods"][HOPPER.env_id].get("gail", {})
+        out["imitation"] = compare(
+            root / "imitation-venv",
+            dataset_path(HOPPER, root),
+            timesteps,
+            ours,
+            log=log,
+        )
+    root.mkdir(parents=True, exist_ok=True)
+    (root / "speed.json").write_text(json.dumps(out, indent=1))
+    (root / "speed.md").write_text("\n".join(speed_markdown(out)) + "\n")
+    return out
+
+
+def _num(x: Any, digits: int = 0) -> str:
+    return "-" if x is None else f"{x:.{digits}f}"
+
+
+def speed_markdown(data: dict[str, Any]) -> list[str]:
+    """The speed results as report lines."""
+    envs = list(data["methods"])
+    lines = [
+        f"Measured {data['measured_at']}, {data['timesteps']} timesteps per run, "
+        "one torch thread, runs one after another; timesteps/s of the training "
+        "loop (set-up apart). BC: gradient steps/s (it takes no environment steps).",
+        "",
+        "| method | " + " | ".join(f"{e} steps/s | set-up s" for e in envs) + " |",
+        "|---|" + "---|---|" * len(envs),
+        "| environment alone (ceiling) | "
+        + " | ".join(f"{_num(data['env_rate'][e])} | -" for e in envs)
+        + " |",
+    ]
+    methods = list(dict.fromkeys(m for e in envs for m in data["methods"][e]))
+    for m in methods:
+        cells = []
+        for e in envs:
+            r = data["methods"][e].get(m, {})
+            if "error" in r:
+                cells += ["not applicable", "-"]
+            elif "grad_steps_per_s" in r:
+                cells += [
+                    f"{_num(r['grad_steps_per_s'])} grad/s",
+                    _num(r["setup_s"], 1),
+                ]
+            else:
+                cells += [_num(r.get("steps_per_s")), _num(r.get("setup_s"), 1)]
+        lines.append(f"| {m} | " + " | ".join(cells) + " |")
+    lines.append("")
+    for e, o in data["pcail_overhead"].items():
+        lines.append(
+            f"- PCAIL overhead over GAIL on {e}: {100 * o:+.1f} % (budget +15 %)."
+        )
+    peer = data.get("imitation")
+    if peer is not None:
+        lines += ["", *imitation_lines(peer)]
+    return lines
+
+
+def imitation_lines(peer: dict[str, Any]) -> list[str]:
+    """The ``imitation`` comparison in words."""
+    if peer.get("status") != "ok":
+        return [
+            "- `imitation` library's GAIL: not measured: "
+            f"{peer.get('error', 'unknown error')}"
+        ]
+    ours = peer.get("ours", {})
+    return [
+        f"- `imitation` {peer['version']} GAIL ({peer['env_id']}, "
+        f"gymnasium {peer['gymnasium']}, SB3 {peer['sb3']}) on the same pairs and "
+        f"budget: {peer['steps_per_s']:.0f} timesteps/s, eval return "
+        f"{peer['eval_return']:.1f}; ours (Hopper-v5): "
+        f"{_num(ours.get('steps_per_s'))} timesteps/s, eval return "
+        f"{_num(ours.get('score'), 1)}.",
+    ]

@@ -1,0 +1,84 @@
+"""Per-cell statistics over seeds: mean, std, IQM and its bootstrap CI (rliable).
+
+For the scores ``x_1..x_n`` of one (dataset, method, label fraction) cell:
+
+- ``mean = (1/n) sum x_i``; ``std`` the sample standard deviation
+  ``sqrt(sum (x_i - mean)^2 / (n - 1))`` (0 for one seed);
+- ``iqm`` the interquartile mean: the mean of the scores left after cutting
+  ``floor(0.25 n)`` from each end of the sorted list (``scipy.stats.trim_mean``
+  with 0.25, rliable's ``aggregate_iqm``); for n < 4 nothing is cut;
+- ``ci``: the 95 % percentile interval of the IQM over ``reps`` bootstrap
+  resamples of the seeds (rliable's stratified bootstrap, one stratum).
+  With a single seed the interval is that one score.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import warnings
+from collections.abc import Sequence
+
+import numpy as np
+
+CI_REPS = 2000
+"""Bootstrap resamples per interval."""
+
+
+@dataclasses.dataclass(frozen=True)
+class CellStats:
+    """Statistics of one cell's scores (see the module docstring)."""
+
+    n: int
+    mean: float
+    std: float
+    iqm: float
+    ci_low: float
+    ci_high: float
+
+
+def iqm(values: Sequence[float]) -> float:
+    """The interquartile mean (rliable's ``aggregate_iqm``)."""
+    from rliable import metrics
+
+    return float(metrics.aggregate_iqm(np.asarray(values, dtype=float)))
+
+
+def iqm_ci(
+    values: Sequence[float], reps: int = CI_REPS, seed: int = 0
+) -> tuple[float, float]:
+    """95 % bootstrap percentile interval of the IQM over seeds (rliable)."""
+    scores = np.asarray(values, dtype=float)
+    if len(scores) < 2:
+        return float(scores[0]), float(scores[0])
+    from rliable import library, metrics
+
+    with warnings.catch_warnings():  # arch's notice about its random_state argument
+        warnings.simplefilter("ignore", FutureWarning)
+        _, intervals = library.get_interval_estimates(
+            {"cell": scores[:, None]},
+            lambda s: np.array([metrics.aggregate_iqm(s)]),
+            reps=reps,
+            random_state=np.random.RandomState(seed),
+        )
+    low, high = intervals["cell"][:, 0]
+    return float(low), float(high)
+
+
+def cell_stats(values: Sequence[float], reps: int = CI_REPS) -> CellStats:
+    """Mean, std, IQM and IQM interval of one cell's scores.
+
+    Raises:
+        ValueError: When there are no scores.
+    """
+    scores = [float(v) for v in values]
+    if not scores:
+        raise ValueError("cell_stats: no scores")
+    mean = sum(scores) / len(scores)
+    std = (
+        math.sqrt(sum((x - mean) ** 2 for x in scores) / (len(scores) - 1))
+        if len(scores) > 1
+        else 0.0
+    )
+    low, high = iqm_ci(scores, reps)
+    return CellStats(len(scores), mean, std, iqm(scores), low, high)

@@ -1,0 +1,93 @@
+"""The suite folder: run folders, the suite index, and what is left to run.
+
+Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
+
+    index.json                 {"suite": name, "runs": {run_id: entry}}
+    runs/<run_id>/             one pcail.train.run folder per cell
+                               (config.json, metrics.jsonl, result.json, ...)
+    datasets/                  generated datasets, cached
+    report.md, figures/        pcail bench report
+
+A cell is *done* when its folder holds ``result.json`` of a run that was not
+stopped and its ``config.json`` equals the cell's config (the dataset path
+aside, so that moving the peer-demos folder does not void results). A cell
+whose folder holds the same config but no final result was interrupted and
+*resumes* from its checkpoint; anything else starts *fresh*. The index
+records every cell's last outcome (``done``, ``failed`` with the error,
+``unavailable`` with the reason); only the runner's main process writes it,
+atomically.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import json
+import os
+from pathlib import Path
+from typing import Any, Literal
+
+from pcail.config import TrainConfig
+
+State = Literal["done", "resume", "fresh"]
+
+
+def comparable(config: dict[str, Any]) -> dict[str, Any]:
+    """A config as plain JSON data without its dataset path."""
+    return {k: v for k, v in json.loads(json.dumps(config)).items() if k != "dataset"}
+
+
+class SuiteStore:
+    """Reads and writes one suite folder (see the module docstring)."""
+
+    def __init__(self, root: str | Path, suite: str) -> None:
+        self.root = Path(root)
+        self.suite = suite
+        self.index_path = self.root / "index.json"
+
+    def run_dir(self, run_id: str) -> Path:
+        """The folder of one cell."""
+        return self.root / "runs" / run_id
+
+    def state(self, run_id: str, config: TrainConfig) -> State:
+        """Whether a cell is done, resumes from a checkpoint, or starts fresh."""
+        folder = self.run_dir(run_id)
+        try:
+            stored = json.loads((folder / "config.json").read_text())
+        except (OSError, ValueError):
+            return "fresh"
+        if comparable(stored) != comparable(config.to_dict()):
+            return "fresh"
+        result = self.result(run_id)
+        if result is not None and not result.get("stopped", False):
+            return "done"
+        return "resume"
+
+    def result(self, run_id: str) -> dict[str, Any] | None:
+        """A cell's ``result.json``, or None."""
+        try:
+            return json.loads((self.run_dir(run_id) / "result.json").read_text())
+        except (OSError, ValueError):
+            return None
+
+    def index(self) -> dict[str, dict[str, Any]]:
+        """Every cell's last recorded outcome, by run id."""
+        try:
+            data = json.loads(self.index_path.read_text())
+        except (OSError, ValueError):
+            return {}
+        return dict(data.get("runs", {}))
+
+    def record(self, run_id: str, status: str, **fields: Any) -> None:
+        """Set a cell's outcome in the index (atomic rewrite)."""
+        runs = self.index()
+        runs[run_id] = {
+            "status": status,
+            "updated": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+            **fields,
+        }
+        self.root.mkdir(parents=True, exist_ok=True)
+        tmp = self.index_path.with_suffix(f".tmp{os.getpid()}")
+        tmp.write_text(
+            json.dumps({"suite": self.suite, "runs": runs}, indent=1, sort_keys=True)
+        )
+        tmp.replace(self.index_path)

@@ -1,0 +1,344 @@
+"""The benchmark suites, declared as data.
+
+A :class:`Suite` is a set of :class:`TaskSpec` (one dataset on one task, with
+its budget and label fractions), a list of methods and a list of seeds. Its
+matrix (:meth:`Suite.runs`) is every (method, task, label fraction, seed)
+with two rules:
+
+- a method that reads no labels (``gail``, ``airl``, ``wgail``, ``bc``) runs
+  once per task and seed, whatever the label fractions (its ``label_fraction``
+  is ``None`` in the matrix, and the report draws it as a reference line);
+- ``airl`` needs next states, so it is left out on datasets of bare pairs
+  (the 2IWIL files).
+
+Budgets are per task; the iteration count of each task is in the report,
+because PCAIL's scheduler only acts after ``window`` (100) iterations.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from typing import Any, Literal
+
+from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, PPOParams, TrainConfig
+
+Source = Literal["peer", "bundled", "generated"]
+
+
+@dataclasses.dataclass(frozen=True)
+class DatasetSpec:
+    """Where a suite dataset comes from.
+
+    Attributes:
+        key: short name, ``<task>-<origin>``, e.g. ``hopper-2iwil``; the run
+            folders and the report use it.
+        env_id: the task.
+        source: ``peer`` (a file under the peer-demos folder,
+            ``PCAIL_PEER_DEMOS``), ``bundled`` (a dataset shipped with the
+            package) or ``generated`` (made by a registered generator and
+            cached under the suite folder).
+        ref: the path under the peer-demos folder, the bundled name or the
+            generator name.
+        title: a few words for the report.
+        pairs_only: rows are bare state-action pairs (no next states).
+        seed: the generator's seed.
+        options: the generator's keyword options.
+    """
+
+    key: str
+    env_id: str
+    source: Source
+    ref: str
+    title: str
+    pairs_only: bool = False
+    seed: int = 0
+    options: tuple[tuple[str, Any], ...] = ()
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskSpec:
+    """One dataset on its task with a budget.
+
+    Attributes:
+        dataset: the demonstrations.
+        total_timesteps: generator timesteps of every adversarial run.
+        ppo: PPO hyper-parameters (``None``: the task's defaults).
+        label_fractions: labeled fractions of the label-using methods; the
+            first is the one of the main tables.
+    """
+
+    dataset: DatasetSpec
+    total_timesteps: int
+    ppo: PPOParams | None = None
+    label_fractions: tuple[float, ...] = (0.2,)
+
+    @property
+    def iterations(self) -> int:
+        ppo = self.ppo or PPO_DEFAULTS[self.dataset.env_id]
+        return -(-self.total_timesteps // (ppo.n_envs * ppo.n_steps))
+
+
+@dataclasses.dataclass(frozen=True)
+class RunSpec:
+    """One cell of a suite's matrix."""
+
+    method: str
+    task: TaskSpec
+    label_fraction: float | None
+    seed: int
+
+    @property
+    def run_id(self) -> str:
+        """``<dataset>/<method>/<lf>/s<seed>``, ``lf`` as ``lf020`` (per mille) or
+        ``nolabels``; also the run's folder under the suite's ``runs/``."""
+        lf = (
+            "nolabels"
+            if self.label_fraction is None
+            else f"lf{round(1000 * self.label_fraction):03d}"
+        )
+        return f"{self.task.dataset.key}/{self.method}/{lf}/s{self.seed}"
+
+
+@dataclasses.dataclass(frozen=True)
+class Suite:
+    """A named matrix of runs (see the module docstring).
+
+    Attributes:
+        name: the suite's name (``pcail bench run --suite NAME``).
+        description: one line for ``--help`` and the report.
+        tasks: datasets with budgets.
+        methods: methods, in the order of the tables.
+        seeds: seeds of every cell.
+        params: method hyper-parameters of every run.
+        eval_every: iterations between evaluations.
+        eval_episodes: episodes per evaluation.
+        checkpoint_every: iterations between checkpoints.
+    """
+
+    name: str
+    description: str
+    tasks: tuple[TaskSpec, ...]
+    methods: tuple[str, ...] = ALGORITHMS
+    seeds: tuple[int, ...] = (0, 1, 2)
+    params: AlgoParams = dataclasses.field(default_factory=AlgoParams)
+    eval_every: int = 10
+    eval_episodes: int = 5
+    checkpoint_every: int = 10
+
+    def runs(self) -> list[RunSpec]:
+        """The matrix, seed-major: every cell at seed 0 first, then seed 1, ..."""
+        out = []
+        for seed in self.seeds:
+            for task in self.tasks:
+                for method in self.methods:
+                    if not applies(method, task):
+                        continue
+                    fractions: tuple[float | None, ...] = (
+                        task.label_fractions if uses_labels(method) else (None,)
+                    )
+                    out += [RunSpec(method, task, lf, seed) for lf in fractions]
+        return out
+
+    def config(self, spec: RunSpec, dataset_path: str) -> TrainConfig:
+        """The :class:`TrainConfig` of one cell, on the resolved dataset path."""
+        task = spec.task
+        return TrainConfig(
+            algo=spec.method,
+            env_id=task.dataset.env_id,
+            dataset=dataset_path,
+            label_fraction=task.label_fractions[0]
+            if spec.label_fraction is None
+            else spec.label_fraction,
+            seed=spec.seed,
+            total_timesteps=task.total_timesteps,
+            eval_every=self.eval_every,
+            eval_episodes=self.eval_episodes,
+            checkpoint_every=self.checkpoint_every,
+            device="cpu",
+            ppo=task.ppo,
+            params=self.params,
+            tags=("bench", f"suite:{self.name}", spec.run_id),
+        )
+
+
+def applies(method: str, task: TaskSpec) -> bool:
+    """Whether a method can run on a task's data (AIRL needs next states)."""
+    return not (method == "airl" and task.dataset.pairs_only)
+
+
+@functools.cache
+def uses_labels(method: str) -> bool:
+    """Whether a method reads labels (and so is swept over label fractions)."""
+    from pcail.algorithms import METHODS
+
+    return method == "bc-conf" or (method in METHODS and METHODS[method].needs_labels)
+
+
+# -- datasets ------------------------------------------------------------------
+
+PENDULUM_PNGAIL = DatasetSpec(
+    "pendulum-pngail",
+    "Pendulum-v1",
+    "peer",
+    "pn-gail/Pendulum-v1_mixture.npy",
+    "PN-GAIL 1:4 mixture (5 trajectories)",
+)
+PENDULUM_BUNDLED = DatasetSpec(
+    "pendulum-bundled",
+    "Pendulum-v1",
+    "bundled",
+    "pendulum_mixture",
+    "project's bundled 1:4 mixture",
+)
+USV_OPERATORS = DatasetSpec(
+    "usv-operators",
+    "pcail/USVRecon-v0",
+    "generated",
+    "usv-operators",
+    "simulated operators, 200 trajectories",
+)
+
+
+def pairs_dataset(task: str, env_id: str) -> DatasetSpec:
+    return DatasetSpec(
+        f"{task}-2iwil",
+        env_id,
+        "peer",
+        f"2iwil/{env_id.split('-')[0]}-v2_mixture.npy",
+        "2IWIL pairs (optimal + non-optimal)",
+        pairs_only=True,
+    )
+
+
+def progression_dataset(task: str, env_id: str) -> DatasetSpec:
+    return DatasetSpec(
+        f"{task}-progression",
+        env_id,
+        "generated",
+        f"{task}-progression",
+        "project's expert-training progression",
+    )
+
+
+# -- suites --------------------------------------------------------------------
+
+_TINY = AlgoParams(
+    assess_pretrain_steps=20,
+    assess_updates=2,
+    classifier_steps=20,
+    disc_updates=2,
+    wgail_every=1,
+    bc_steps=40,
+    bc_eval_every=20,
+)
+
+SMOKE = Suite(
+    name="smoke",
+    description="every method on Pendulum and Hopper pairs, two iterations: minutes",
+    tasks=(
+        TaskSpec(
+            PENDULUM_PNGAIL,
+            total_timesteps=512,
+            ppo=dataclasses.replace(
+                PPO_DEFAULTS["Pendulum-v1"], n_envs=2, n_steps=128, n_epochs=2
+            ),
+            label_fractions=(0.2, 0.05),
+        ),
+        TaskSpec(
+            pairs_dataset("hopper", "Hopper-v5"),
+            total_timesteps=256,
+            ppo=PPOParams(n_steps=128, n_epochs=2),
+        ),
+    ),
+    seeds=(0,),
+    params=_TINY,
+    eval_every=1,
+    eval_episodes=1,
+    checkpoint_every=1,
+)
+
+_CPU_MUJOCO = PPOParams(n_steps=512)
+_CPU_STEPS = 100_000
+CPU = Suite(
+    name="cpu",
+    description=(
+        "Pendulum, USV, Hopper, HalfCheetah at 100k timesteps (about 196 "
+        "iterations), every method, 3 seeds: hours on 2 cores"
+    ),
+    tasks=(
+        TaskSpec(
+            PENDULUM_PNGAIL,
+            _CPU_STEPS,
+            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
+            label_fractions=(0.2, 0.05, 0.01),
+        ),
+        TaskSpec(
+            PENDULUM_BUNDLED,
+            _CPU_STEPS,
+            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
+        ),
+        TaskSpec(
+            USV_OPERATORS,
+            _CPU_STEPS,
+            ppo=dataclasses.replace(PPO_DEFAULTS["pcail/USVRecon-v0"], n_steps=64),
+        ),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO),
+        TaskSpec(
+            progression_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO
+        ),
+        TaskSpec(
+            pairs_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO
+        ),
+        TaskSpec(
+            progression_dataset("halfcheetah", "HalfCheetah-v5"),
+            _CPU_STEPS,
+            ppo=_CPU_MUJOCO,
+        ),
+    ),
+)
+
+_SWEEP = (0.15, 0.10, 0.05, 0.03, 0.01)
+PAPER = Suite(
+    name="paper",
+    description=(
+        "all seven tasks at 1M timesteps, label fractions 15/10/5/3/1 %, "
+        "5 seeds: a cluster's work"
+    ),
+    tasks=(
+        TaskSpec(PENDULUM_PNGAIL, 1_000_000, label_fractions=_SWEEP),
+        TaskSpec(
+            pairs_dataset("hopper", "Hopper-v5"), 1_000_000, label_fractions=_SWEEP
+        ),
+        TaskSpec(
+            pairs_dataset("walker2d", "Walker2d-v5"), 1_000_000, label_fractions=_SWEEP
+        ),
+        TaskSpec(
+            pairs_dataset("halfcheetah", "HalfCheetah-v5"),
+            1_000_000,
+            label_fractions=_SWEEP,
+        ),
+        TaskSpec(
+            pairs_dataset("swimmer", "Swimmer-v5"), 1_000_000, label_fractions=_SWEEP
+        ),
+        TaskSpec(
+            progression_dataset("ant", "Ant-v5"), 1_000_000, label_fractions=_SWEEP
+        ),
+        TaskSpec(USV_OPERATORS, 1_000_000, label_fractions=_SWEEP),
+    ),
+    seeds=(0, 1, 2, 3, 4),
+)
+
+SUITES: dict[str, Suite] = {s.name: s for s in (SMOKE, CPU, PAPER)}
+"""Every suite by name."""
+
+
+def get_suite(name: str) -> Suite:
+    """The suite called ``name``.
+
+    Raises:
+        KeyError: With the known names, when there is no such suite.
+    """
+    if name not in SUITES:
+        raise KeyError(f"no suite {name!r}; known: {', '.join(SUITES)}")
+    return SUITES[name]

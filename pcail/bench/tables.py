@@ -1,0 +1,308 @@
+"""The report's tables and verdicts: pure functions of :class:`RunRecord` lists.
+
+A *cell* is (dataset, method, label fraction); its statistics come from
+:func:`pcail.bench.stats.cell_stats` over the seeds that finished. A method
+that reads no labels has one cell per dataset that stands for every label
+fraction. A claim is judged per dataset by comparing cell means:
+
+- *reproduced*: the claim holds on the means over seeds;
+- *not reproduced*: it fails on them;
+- *not yet measured*: a cell it needs has no finished run.
+
+Means over 3 seeds decide; the IQM intervals beside them say how firm the
+decision is. Nothing here reads files.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping, Sequence
+from typing import Literal
+
+from pcail.bench.records import RunRecord
+from pcail.bench.stats import CellStats, cell_stats
+
+Verdict = Literal["reproduced", "not reproduced", "not yet measured"]
+Table = dict[tuple[str, str], CellStats]
+"""(dataset, method) -> statistics of the cell at the dataset's main fraction."""
+
+ABLATIONS = ("pcail", "pcail-d", "pcail-s")
+"""PCAIL and its two ablations (Table I)."""
+
+
+@dataclasses.dataclass(frozen=True)
+class ClaimRow:
+    """One claim on one dataset, with its verdict and the numbers behind it."""
+
+    claim: str
+    dataset: str
+    verdict: Verdict
+    evidence: str
+
+
+def select(
+    records: Sequence[RunRecord],
+    dataset: str,
+    method: str,
+    label_fraction: float | None,
+) -> list[RunRecord]:
+    """The runs of one cell; a label-free method's runs fit every fraction."""
+    return [
+        r
+        for r in records
+        if r.dataset == dataset
+        and r.method == method
+        and (r.label_fraction is None or r.label_fraction == label_fraction)
+    ]
+
+
+def score_table(
+    records: Sequence[RunRecord],
+    main_fraction: Mapping[str, float],
+    methods: Sequence[str],
+) -> Table:
+    """Statistics of the final scores per (dataset, method) at the main fraction."""
+    table: Table = {}
+    for dataset, fraction in main_fraction.items():
+        for method in methods:
+            runs = select(records, dataset, method, fraction)
+            if runs:
+                table[(dataset, method)] = cell_stats([r.score for r in runs])
+    return table
+
+
+def robustness_table(
+    records: Sequence[RunRecord], dataset: str, methods: Sequence[str]
+) -> dict[str, dict[float | None, CellStats]]:
+    """Per method, statistics by label fraction (``None``: a label-free method)."""
+    out: dict[str, dict[float | None, CellStats]] = {}
+    for method in methods:
+        runs = [r for r in records if r.dataset == dataset and r.method == method]
+        fractions = sorted(
+            {r.label_fraction for r in runs}, key=lambda f: -1.0 if f is None else f
+        )
+        if fractions:
+            out[method] = {
+                f: cell_stats([r.score for r in runs if r.label_fraction == f])
+                for f in fractions
+            }
+    return out
+
+
+def metric_table(
+    records: Sequence[RunRecord],
+    dataset: str,
+    fraction: float,
+    methods: Sequence[str],
+    metrics: Sequence[str],
+) -> dict[str, dict[str, CellStats]]:
+    """Per method and task metric, statistics over the seeds where it is defined."""
+    out: dict[str, dict[str, CellStats]] = {}
+    for method in methods:
+        runs = select(records, dataset, method, fraction)
+        row = {}
+        for name in metrics:
+            values = [
+                r.task_metrics[name]
+                for r in runs
+                if not math.isnan(r.task_metrics.get(name, math.nan))
+            ]
+            if values:
+                row[name] = cell_stats(values)
+        if row:
+            out[method] = row
+    return out
+
+
+def _fmt(x: float) -> str:
+    return f"{x:.1f}"
+
+
+def best_method_claim(
+    table: Table,
+    datasets: Sequence[str],
+    candidate: str,
+    rivals: Sequence[str],
+    claim: str,
+) -> list[ClaimRow]:
+    """``candidate``'s mean is above every rival's, per dataset."""
+    rows = []
+    for dataset in datasets:
+        mine = table.get((dataset, candidate))
+        theirs = {m: table[(dataset, m)] for m in rivals if (dataset, m) in table}
+        missing = [m for m in rivals if m not in theirs]
+        if mine is None or not theirs:
+            rows.append(
+                ClaimRow(claim, dataset, "not yet measured", "no finished runs yet")
+            )
+            continue
+        best = max(theirs, key=lambda m: theirs[m].mean)
+        holds = mine.mean > theirs[best].mean
+        evidence = (
+            f"{candidate} {_fmt(mine.mean)} vs best other {best} "
+            f"{_fmt(theirs[best].mean)}"
+        )
+        if missing:
+            evidence += f"; not yet measured: {', '.join(missing)}"
+        rows.append(
+            ClaimRow(
+                claim, dataset, "reproduced" if holds else "not reproduced", evidence
+            )
+        )
+    return rows
+
+
+def robustness_claim(
+    records: Sequence[RunRecord],
+    datasets: Sequence[str],
+    methods: Sequence[str],
+    candidate: str = "pcail",
+) -> list[ClaimRow]:
+    """At the smallest label fraction of a sweep, ``candidate`` is above the rest."""
+    claim = "PCAIL holds up with few labels (Fig. 6/8)"
+    rows = []
+    for dataset in datasets:
+        fractions = sorted(
+            {
+                r.label_fraction
+                for r in records
+                if r.dataset == dataset and r.label_fraction is not None
+            }
+        )
+        if len(fractions) < 2:
+            rows.append(
+                ClaimRow(claim, dataset, "not yet measured", "no label sweep here")
+            )
+            continue
+        smallest = fractions[0]
+        table = score_table(records, {dataset: smallest}, methods)
+        (row,) = best_method_claim(
+            table, [dataset], candidate, [m for m in methods if m != candidate], claim
+        )
+        rows.append(
+            dataclasses.replace(
+                row, evidence=f"at {100 * smallest:g} % labeled: {row.evidence}"
+            )
+        )
+    return rows
+
+
+def paper_claim(
+    table: Table,
+    timesteps: Mapping[str, int],
+    paper: Mapping[tuple[str, str], float],
+    budget: int,
+) -> list[ClaimRow]:
+    """Our cell against the paper's number; judged only at the paper's budget.
+
+    Reproduced when our mean reaches 90 % of the paper's figure (or more).
+    """
+    rows = []
+    for (dataset, method), theirs in paper.items():
+        claim = f"{method} reaches the paper's {theirs:g}"
+        mine = table.get((dataset, method))
+        if mine is None:
+            rows.append(ClaimRow(claim, dataset, "not yet measured", "no runs yet"))
+        elif timesteps.get(dataset, 0) < budget:
+            rows.append(
+                ClaimRow(
+                    claim,
+                    dataset,
+                    "not yet measured",
+                    f"ours {_fmt(mine.mean)} after {timesteps[dataset]} timesteps; "
+                    f"the paper's figure is after {budget}",
+                )
+            )
+        else:
+            verdict: Verdict = (
+                "reproduced" if mine.mean >= 0.9 * theirs else "not reproduced"
+            )
+            rows.append(ClaimRow(claim, dataset, verdict, f"ours {_fmt(mine.mean)}"))
+    return rows
+
+
+def metric_claim(
+    table: Mapping[str, Mapping[str, CellStats]],
+    dataset: str,
+    reference: Mapping[str, float],
+    candidate: str = "pcail",
+) -> list[ClaimRow]:
+    """USV (Fig. 7): ``candidate`` has the best success, path efficiency and
+    safety among the methods, and is at least as good as the demonstrators.
+
+    Path efficiency is better when lower (path length over straight line).
+    """
+    rows = []
+    for name in ("success_rate", "path_efficiency", "safety_rate"):
+        claim = f"PCAIL has the best USV {name.replace('_', ' ')} (Fig. 7)"
+        mine = table.get(candidate, {}).get(name)
+        others = {
+            m: row[name] for m, row in table.items() if m != candidate and name in row
+        }
+        if mine is None or not others:
+            rows.append(ClaimRow(claim, dataset, "not yet measured", "no runs yet"))
+            continue
+        sign = -1.0 if name == "path_efficiency" else 1.0
+        best = max(others, key=lambda m: sign * others[m].mean)
+        demo = reference.get(name, math.nan)
+        holds = sign * mine.mean > sign * others[best].mean and not (
+            sign * mine.mean < sign * demo
+        )
+        rows.append(
+            ClaimRow(
+                claim,
+                dataset,
+                "reproduced" if holds else "not reproduced",
+                f"{candidate} {mine.mean:.2f} vs best other {best} "
+                f"{others[best].mean:.2f}, demonstrators {demo:.2f}",
+            )
+        )
+    return rows
+
+
+@dataclasses.dataclass(frozen=True)
+class Versus:
+    """One method against ``bc-conf`` over the datasets where both have runs.
+
+    Attributes:
+        measured: datasets with both cells.
+        higher: datasets where the method's mean is above bc-conf's.
+        clearly: datasets where its IQM interval lies wholly above bc-conf's.
+    """
+
+    measured: tuple[str, ...]
+    higher: tuple[str, ...]
+    clearly: tuple[str, ...]
+
+
+def versus_bc_conf(
+    table: Table, datasets: Sequence[str], methods: Sequence[str]
+) -> dict[str, Versus]:
+    """Every method (but bc-conf) against bc-conf, per dataset."""
+    out = {}
+    for method in methods:
+        if method == "bc-conf":
+            continue
+        pairs = [
+            (d, table[(d, method)], table[(d, "bc-conf")])
+            for d in datasets
+            if (d, method) in table and (d, "bc-conf") in table
+        ]
+        out[method] = Versus(
+            measured=tuple(d for d, _, _ in pairs),
+            higher=tuple(d for d, a, b in pairs if a.mean > b.mean),
+            clearly=tuple(d for d, a, b in pairs if a.ci_low > b.ci_high),
+        )
+    return out
+
+
+def overall(rows: Sequence[ClaimRow]) -> Verdict:
+    """A claim over datasets: not reproduced if it fails on one measured dataset,
+    reproduced if it holds on all measured ones, not yet measured if none is."""
+    measured = [r for r in rows if r.verdict != "not yet measured"]
+    if not measured:
+        return "not yet measured"
+    if any(r.verdict == "not reproduced" for r in measured):
+        return "not reproduced"
+    return "reproduced"

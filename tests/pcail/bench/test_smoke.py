@@ -1,0 +1,158 @@
+"""The smoke suite end to end: runs, skips what is done, resumes, reports."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from pcail.bench.runner import plan, run_suite
+from pcail.bench.store import SuiteStore
+from pcail.bench.suites import SMOKE, uses_labels
+from pcail.cli.main import main
+from pcail.config import ALGORITHMS
+
+SECTIONS = (
+    "Set-up",
+    "Claims",
+    "Learning curves",
+    "Baselines",
+    "Ablation (Table I)",
+    "Against confidence-weighted BC",
+    "Label-fraction robustness (Fig. 6/8)",
+    "USV task (Fig. 7)",
+    "Training speed",
+    "Runs that failed or could not run",
+)
+
+
+def sections(text: str) -> dict[str, str]:
+    out: dict[str, list[str]] = {}
+    title = None
+    for line in text.splitlines():
+        if line.startswith("## "):
+            title = line[3:]
+            out[title] = []
+        elif title is not None:
+            out[title].append(line)
+    return {k: "\n".join(v).strip() for k, v in out.items()}
+
+
+SPEED = {
+    "measured_at": "2026-01-01T00:00:00+00:00",
+    "timesteps": 2048,
+    "env_rate": {"Hopper-v5": 5000.0},
+    "methods": {
+        "Hopper-v5": {
+            "gail": {"steps_per_s": 500.0, "setup_s": 1.0, "score": 10.0},
+            "pcail": {"steps_per_s": 450.0, "setup_s": 3.0},
+            "airl": {"error": "needs next states"},
+            "bc": {"grad_steps_per_s": 900.0, "setup_s": 2.0},
+        }
+    },
+    "pcail_overhead": {"Hopper-v5": 500 / 450 - 1},
+    "imitation": {"status": "failed", "error": "install: no network"},
+}
+
+
+@pytest.fixture(scope="module")
+def suite_dir(tmp_path_factory, peer_demos) -> Path:
+    root = tmp_path_factory.mktemp("bench") / "smoke"
+    outcome = run_suite(SMOKE, root, jobs=2, progress=False)
+    assert (outcome.ran, outcome.failed, outcome.unavailable) == (28, 0, 0)
+    return root
+
+
+def test_matrix_covers_every_method_once_per_label_fraction():
+    runs = SMOKE.runs()
+    assert {r.method for r in runs} == set(ALGORITHMS)
+    assert len({r.run_id for r in runs}) == len(runs) == 28
+    pendulum = [r for r in runs if r.task.dataset.key == "pendulum-pngail"]
+    for method in ALGORITHMS:
+        fractions = {r.label_fraction for r in pendulum if r.method == method}
+        assert fractions == ({0.2, 0.05} if uses_labels(method) else {None})
+    hopper = {r.method for r in runs if r.task.dataset.key == "hopper-2iwil"}
+    assert "airl" not in hopper  # the 2IWIL pairs have no next states
+
+
+def test_every_run_is_stored_and_indexed(suite_dir):
+    store = SuiteStore(suite_dir, "smoke")
+    index = store.index()
+    assert len(index) == 28 and {e["status"] for e in index.values()} == {"done"}
+    for spec in SMOKE.runs():
+        result = json.loads((store.run_dir(spec.run_id) / "result.json").read_text())
+        assert result["algo"] == spec.method and result["iterations"] == 2
+
+
+def test_second_invocation_runs_nothing(suite_dir, capsys):
+    assert main(["bench", "run", "--suite", "smoke", "--out", str(suite_dir)]) == 0
+    assert "28 of 28 were done, ran 0" in capsys.readouterr().out
+
+
+def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
+    store = SuiteStore(suite_dir, "smoke")
+    run_id = "pendulum-pngail/pcail/lf200/s0"
+    folder = store.run_dir(run_id)
+    lines = (folder / "metrics.jsonl").read_text()
+    (folder / "result.json").unlink()  # as if killed after its last checkpoint
+    todo = plan(SMOKE, store)
+    assert [(j.run_id, j.resume) for j in todo.jobs] == [(run_id, True)]
+    outcome = run_suite(SMOKE, suite_dir, jobs=1, progress=False)
+    assert (outcome.done_before, outcome.ran, outcome.failed) == (27, 1, 0)
+    assert (folder / "metrics.jsonl").read_text() == lines
+    config = json.loads((folder / "config.json").read_text())
+    config["total_timesteps"] = 4096
+    (folder / "config.json").write_text(json.dumps(config))
+    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
+    config["total_timesteps"] = 512
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
+
+
+def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
+    speed = tmp_path / "speed.json"
+    speed.write_text(json.dumps(SPEED))
+    out = tmp_path / "report"
+    assert (
+        main(
+            [
+                "bench",
+                "report",
+                "--suite",
+                "smoke",
+                "--root",
+                str(suite_dir),
+                "--out",
+                str(out),
+                "--speed",
+                str(speed),
+            ]
+        )
+        == 0
+    )
+    text = (out / "report.md").read_text()
+    parts = sections(text)
+    assert tuple(parts) == SECTIONS
+    assert "28 of 28 runs finished" in parts["Set-up"]
+    for claim in ("every baseline", "Table I", "few labels", "confidence-weighted BC"):
+        assert claim in parts["Claims"]
+    assert "not yet measured (no label sweep here)" in parts["Claims"]
+    for key in ("pendulum-pngail", "hopper-2iwil"):
+        assert (out / "figures" / f"curves_{key}.png").stat().st_size > 1000
+        assert f"figures/curves_{key}.png" in parts["Learning curves"]
+    table = parts["Baselines"]
+    for method in ALGORITHMS:
+        assert f"| {method} | " in table
+    assert "| paper (pcail) | not available here | 3150 |" in table
+    assert "(n=1)" in parts["Ablation (Table I)"]
+    assert (
+        "Methods above confidence-weighted BC"
+        in parts["Against confidence-weighted BC"]
+    )
+    assert (out / "figures" / "robustness_pendulum-pngail.png").is_file()
+    assert "| 5 % | 20 % |" in parts["Label-fraction robustness (Fig. 6/8)"]
+    assert "no USV task" in parts["USV task (Fig. 7)"]
+    assert "+11.1 %" in parts["Training speed"]
+    assert "not measured: install: no network" in parts["Training speed"]
+    assert parts["Runs that failed or could not run"] == "None."

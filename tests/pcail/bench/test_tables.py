@@ -1,0 +1,159 @@
+"""The report's numbers from a fixed set of hand-made results."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from pcail.bench import tables
+from pcail.bench.records import RunRecord
+from pcail.bench.stats import cell_stats, iqm, iqm_ci
+
+SCORES = {
+    ("hop", "pcail"): [10.0, 20.0, 30.0, 100.0],
+    ("hop", "pcail-d"): [5.0, 6.0, 7.0, 8.0],
+    ("hop", "pcail-s"): [40.0, 40.0, 40.0, 40.0],
+    ("hop", "gail"): [1.0, 2.0, 3.0, 4.0],
+    ("hop", "bc-conf"): [20.0, 21.0, 22.0, 23.0],
+    ("pen", "pcail"): [-100.0, -110.0],
+    ("pen", "gail"): [-300.0, -200.0],
+    ("pen", "bc-conf"): [-120.0, -130.0],
+}
+LABEL_FREE = {"gail"}
+
+
+def record(dataset: str, method: str, seed: int, score: float, lf=0.2, **kw):
+    return RunRecord(
+        run_id=f"{dataset}/{method}/{lf}/s{seed}",
+        dataset=dataset,
+        env_id="Hopper-v5",
+        method=method,
+        label_fraction=None if method in LABEL_FREE else lf,
+        seed=seed,
+        score=score,
+        iterations=10,
+        timesteps=1000,
+        wall_s=1.0,
+        **kw,
+    )
+
+
+@pytest.fixture(scope="module")
+def records() -> list[RunRecord]:
+    out = [
+        record(d, m, s, x) for (d, m), xs in SCORES.items() for s, x in enumerate(xs)
+    ]
+    # a sweep on "pen": pcail and bc-conf at 1 %
+    out += [record("pen", "pcail", s, x, lf=0.01) for s, x in enumerate([-150, -160])]
+    out += [record("pen", "bc-conf", s, x, lf=0.01) for s, x in enumerate([-140, -90])]
+    return out
+
+
+@pytest.fixture(scope="module")
+def table(records) -> tables.Table:
+    return tables.score_table(
+        records,
+        {"hop": 0.2, "pen": 0.2},
+        ["pcail", "pcail-d", "pcail-s", "gail", "bc-conf"],
+    )
+
+
+def test_mean_std_and_iqm_by_hand(table):
+    s = table[("hop", "pcail")]
+    assert s.n == 4
+    assert s.mean == pytest.approx(40.0)
+    assert s.std == pytest.approx(math.sqrt((900 + 400 + 100 + 3600) / 3))
+    assert s.iqm == pytest.approx(25.0)  # one cut from each end: mean(20, 30)
+    assert table[("pen", "gail")].std == pytest.approx(math.sqrt(5000))
+    assert table[("pen", "pcail")].iqm == pytest.approx(-105.0)  # n < 4: nothing cut
+
+
+def test_iqm_interval_is_deterministic_and_brackets_the_iqm():
+    values = [10.0, 20.0, 30.0, 100.0]
+    low, high = iqm_ci(values)
+    assert (low, high) == iqm_ci(values)
+    assert 10.0 <= low <= iqm(values) <= high <= 100.0
+    assert iqm_ci([5.0]) == (5.0, 5.0)
+    constant = cell_stats([40.0] * 4)
+    assert (constant.ci_low, constant.ci_high, constant.std) == (40.0, 40.0, 0.0)
+
+
+def test_label_free_methods_fill_every_fraction(records):
+    at_one = tables.select(records, "pen", "gail", 0.01)
+    assert [r.score for r in at_one] == [-300.0, -200.0]
+    assert len(tables.select(records, "pen", "pcail", 0.01)) == 2
+    sweep = tables.robustness_table(records, "pen", ["pcail", "gail"])
+    assert set(sweep["pcail"]) == {0.01, 0.2}
+    assert set(sweep["gail"]) == {None}
+    assert sweep["pcail"][0.01].mean == pytest.approx(-155.0)
+
+
+def test_claims(records, table):
+    rows = tables.best_method_claim(
+        table, ["hop", "pen", "nowhere"], "pcail", ["gail", "bc-conf"], "best"
+    )
+    assert [r.verdict for r in rows] == [
+        "reproduced",
+        "reproduced",
+        "not yet measured",
+    ]
+    ablation = tables.best_method_claim(
+        table, ["hop"], "pcail", ["pcail-d", "pcail-s"], "ablation"
+    )
+    assert ablation[0].verdict == "not reproduced"  # equal means do not beat
+    assert "pcail-s 40.0" in ablation[0].evidence
+    assert tables.overall(rows) == "reproduced"
+    sweep = tables.robustness_claim(
+        records, ["pen", "hop"], ["pcail", "gail", "bc-conf"]
+    )
+    assert [r.verdict for r in sweep] == ["not reproduced", "not yet measured"]
+    assert "1 % labeled" in sweep[0].evidence and "bc-conf -115.0" in sweep[0].evidence
+    assert tables.overall(sweep) == "not reproduced"
+    assert tables.overall(rows[2:]) == "not yet measured"
+
+
+def test_equal_means_do_not_count_as_beating():
+    table = {("d", "a"): cell_stats([1.0]), ("d", "b"): cell_stats([1.0])}
+    (row,) = tables.best_method_claim(table, ["d"], "a", ["b"], "c")
+    assert row.verdict == "not reproduced"
+
+
+def test_versus_bc_conf(table):
+    versus = tables.versus_bc_conf(
+        table, ["hop", "pen"], ["pcail", "pcail-s", "gail", "bc-conf"]
+    )
+    assert "bc-conf" not in versus
+    assert versus["pcail"].measured == ("hop", "pen")
+    assert versus["pcail"].higher == ("hop", "pen")
+    assert versus["pcail-s"].higher == versus["pcail-s"].clearly == ("hop",)
+    assert versus["pcail"].clearly == ("pen",)  # on hop its IQM interval overlaps
+    assert versus["gail"].higher == ()
+
+
+def test_paper_numbers_only_at_the_paper_budget(table):
+    paper = {("hop", "pcail"): 44.0, ("pen", "pcail-d"): 1.0}
+    short = tables.paper_claim(table, {"hop": 1000}, paper, budget=10**6)
+    assert [r.verdict for r in short] == ["not yet measured", "not yet measured"]
+    full = tables.paper_claim(table, {"hop": 10**6}, paper, budget=10**6)
+    assert full[0].verdict == "reproduced"  # 40 >= 0.9 * 44
+    low = tables.paper_claim(table, {"hop": 10**6}, {("hop", "pcail"): 50.0}, 10**6)
+    assert low[0].verdict == "not reproduced"
+
+
+def test_usv_metrics_skip_undefined_seeds_and_lower_path_is_better():
+    metrics = [
+        {"success_rate": 0.8, "path_efficiency": 1.2, "safety_rate": 0.9},
+        {"success_rate": 0.6, "path_efficiency": math.nan, "safety_rate": 1.0},
+    ]
+    rivals = [{"success_rate": 0.5, "path_efficiency": 1.1, "safety_rate": 0.7}]
+    records = [
+        record("usv", "pcail", s, 0.0, task_metrics=m) for s, m in enumerate(metrics)
+    ] + [record("usv", "gail", 0, 0.0, task_metrics=rivals[0])]
+    names = ("success_rate", "path_efficiency", "safety_rate")
+    table = tables.metric_table(records, "usv", 0.2, ["pcail", "gail"], names)
+    assert table["pcail"]["success_rate"].mean == pytest.approx(0.7)
+    assert table["pcail"]["path_efficiency"].n == 1
+    demo = {"success_rate": 0.62, "path_efficiency": 1.48, "safety_rate": 0.82}
+    rows = tables.metric_claim(table, "usv", demo)
+    assert [r.verdict for r in rows] == ["reproduced", "not reproduced", "reproduced"]
