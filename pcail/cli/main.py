@@ -129,6 +129,9 @@ def build_parser() -> argparse.ArgumentParser:
     from pcail.cli import data as data_cli
 
     data_cli.register(sub)
+    from pcail.bench import cli as bench_cli
+
+    bench_cli.register(sub)
     return parser
 
 
