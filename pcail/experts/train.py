@@ -12,7 +12,8 @@ progression of the imperfect datasets. Training stops early once a checkpoint
 reaches ``--stop-return``. ``DIR`` also receives the full SB3 model, the
 VecNormalize statistics and ``summary.json`` (settings, command, wall time,
 checkpoint returns), which :mod:`pcail.experts.publish` turns into committed
-weights.
+weights. SIGTERM ends a run cleanly after its last checkpoint; its summary
+then records the command that stops there.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import argparse
 import dataclasses
 import json
 import shlex
+import signal
 import time
 from pathlib import Path
 from typing import Any
@@ -137,6 +139,11 @@ class CheckpointCallback(BaseCallback):
         self.records: list[dict[str, Any]] = []
         self._next = every
         self._bar: tqdm | None = None
+        self.interrupted = False
+
+    def request_stop(self, *_: Any) -> None:
+        """Stop at the next step (a signal handler: SIGTERM ends a run cleanly)."""
+        self.interrupted = True
 
     def _on_training_start(self) -> None:
         self._bar = tqdm(
@@ -146,6 +153,8 @@ class CheckpointCallback(BaseCallback):
     def _on_step(self) -> bool:
         assert self._bar is not None
         self._bar.update(self.training_env.num_envs)
+        if self.interrupted:
+            return False
         if self.num_timesteps < self._next:
             return True
         self._next += self.every
@@ -201,9 +210,11 @@ def train(
     callback = CheckpointCallback(
         env_id, out_dir, checkpoint_every, n_eval, stop_return, timesteps
     )
+    signal.signal(signal.SIGTERM, callback.request_stop)
     start = time.perf_counter()
     model.learn(total_timesteps=timesteps, callback=callback)
-    if not callback.records or callback.records[-1]["step"] != model.num_timesteps:
+    last = callback.records[-1]["step"] if callback.records else None
+    if not callback.interrupted and last != model.num_timesteps:
         callback.checkpoint()
     wall = time.perf_counter() - start
     model.save(out_dir / "model.zip")
@@ -219,9 +230,20 @@ def train(
         "command": command,
         "wall_time_s": round(wall, 1),
         "checkpoints": callback.records,
+        "interrupted_at": model.num_timesteps if callback.interrupted else None,
     }
     (out_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     return summary
+
+
+def _command(args: argparse.Namespace, timesteps: int) -> str:
+    return shlex.join(
+        ["python", "-m", "pcail.experts.train", args.env_id]
+        + [f"--timesteps={timesteps}", f"--seed={args.seed}"]
+        + [f"--out={args.out}", f"--checkpoint-every={args.checkpoint_every}"]
+        + [f"--n-eval={args.n_eval}"]
+        + ([f"--stop-return={args.stop_return}"] if args.stop_return else [])
+    )
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -234,13 +256,6 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--n-eval", type=int, default=5)
     parser.add_argument("--stop-return", type=float, default=None)
     args = parser.parse_args(argv)
-    command = shlex.join(
-        ["python", "-m", "pcail.experts.train", args.env_id]
-        + [f"--timesteps={args.timesteps}", f"--seed={args.seed}"]
-        + [f"--out={args.out}", f"--checkpoint-every={args.checkpoint_every}"]
-        + [f"--n-eval={args.n_eval}"]
-        + ([f"--stop-return={args.stop_return}"] if args.stop_return else [])
-    )
     summary = train(
         args.env_id,
         timesteps=args.timesteps,
@@ -249,8 +264,13 @@ def main(argv: list[str] | None = None) -> None:
         checkpoint_every=args.checkpoint_every,
         n_eval=args.n_eval,
         stop_return=args.stop_return,
-        command=command,
+        command=_command(args, args.timesteps),
     )
+    if summary["interrupted_at"] is not None and summary["checkpoints"]:
+        # Constant schedules: a run told to stop at its last checkpoint
+        # reproduces every checkpoint of the interrupted one.
+        summary["command"] = _command(args, summary["checkpoints"][-1]["step"])
+        (args.out / "summary.json").write_text(json.dumps(summary, indent=2))
     print(json.dumps({k: summary[k] for k in ("env_id", "timesteps", "wall_time_s")}))
 
 
