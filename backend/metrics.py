@@ -5,11 +5,11 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 
-from sqlalchemy import Select, func, select, text
+from sqlalchemy import func, select, text
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.orm import Session
 
-from backend.models import Metric, MetricKey
+from backend.models import Metric, MetricKey, RunMetricKey
 from backend.schemas.runs import MetricSeries
 
 _PG_UPSERT = text(
@@ -51,6 +51,19 @@ def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     return {name: known[name] for name in wanted}
 
 
+_linked: dict[tuple[str, int], set[int]] = {}
+"""Key ids already linked to a run, per database URL and run."""
+
+
+def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
+    linked = _linked.setdefault((str(session.get_bind().url), run_id), set())
+    new = set(key_ids) - linked
+    if new:
+        stmt = _insert(session, RunMetricKey).on_conflict_do_nothing()
+        session.execute(stmt, [{"run_id": run_id, "key_id": k} for k in sorted(new)])
+        linked.update(new)
+
+
 def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     """Upsert points of one run (a resumed run rewrites steps it had).
 
@@ -65,6 +78,7 @@ def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     if not finite:
         return 0
     ids = intern_keys(session, (p[1] for p in finite))
+    _link_keys(session, run_id, ids.values())
     rows = {
         (ids[key], step): {
             "run_id": run_id,
@@ -102,11 +116,8 @@ def run_keys(session: Session, run_id: int) -> list[str]:
     """The names of every metric a run has points for."""
     stmt = (
         select(MetricKey.name)
-        .where(
-            MetricKey.id.in_(
-                select(Metric.key_id).where(Metric.run_id == run_id).distinct()
-            )
-        )
+        .join(RunMetricKey, RunMetricKey.key_id == MetricKey.id)
+        .where(RunMetricKey.run_id == run_id)
         .order_by(MetricKey.name)
     )
     return list(session.scalars(stmt))
@@ -127,30 +138,82 @@ def resolve_keys(session: Session, run_id: int, patterns: Sequence[str]) -> list
 
 
 def read_series(
-    session: Session, run_id: int, key: str, since: int | None, max_points: int
-) -> MetricSeries:
-    """One metric's points with ``step > since``, at most ``max_points`` of them.
+    session: Session,
+    run_id: int,
+    keys: Sequence[str],
+    since: int | None,
+    max_points: int,
+) -> list[MetricSeries]:
+    """Each key's points with ``step > since``, at most ``max_points`` per key.
 
-    Longer series are cut into equal step buckets inside the database; each
-    bucket gives its last step, mean, minimum and maximum.
+    Short series come back whole from one query; a longer one is cut into
+    equal step buckets inside the database, each giving its last step, mean,
+    minimum and maximum.
     """
-    key_id = session.scalar(select(MetricKey.id).where(MetricKey.name == key))
+    ids = dict(
+        session.execute(
+            select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(keys))
+        ).all()
+    )
+    where = [Metric.run_id == run_id, Metric.key_id.in_(ids.values())]
+    if since is not None:
+        where.append(Metric.step > since)
+    spans = {
+        key_id: (count, first, last)
+        for key_id, count, first, last in session.execute(
+            select(
+                Metric.key_id,
+                func.count(),
+                func.min(Metric.step),
+                func.max(Metric.step),
+            )
+            .where(*where)
+            .group_by(Metric.key_id)
+        )
+    }
+    short = [k for k, (count, _, _) in spans.items() if count <= max_points]
+    whole: dict[int, tuple[list[int], list[float]]] = {k: ([], []) for k in short}
+    if short:
+        rows = session.execute(
+            select(Metric.key_id, Metric.step, Metric.value)
+            .where(*where[:1], Metric.key_id.in_(short), *where[2:])
+            .order_by(Metric.key_id, Metric.step)
+        )
+        for key_id, step, value in rows:
+            whole[key_id][0].append(step)
+            whole[key_id][1].append(value)
+    out = []
+    for key in keys:
+        key_id = ids.get(key)
+        if key_id in whole:
+            steps, values = whole[key_id]
+            out.append(MetricSeries(key=key, steps=steps, values=values))
+        elif key_id in spans:
+            out.append(
+                _downsampled(
+                    session, run_id, key, key_id, since, spans[key_id], max_points
+                )
+            )
+        else:
+            out.append(MetricSeries(key=key, steps=[], values=[]))
+    return out
+
+
+def _downsampled(
+    session: Session,
+    run_id: int,
+    key: str,
+    key_id: int,
+    since: int | None,
+    span: tuple[int, int, int],
+    max_points: int,
+) -> MetricSeries:
+    _, first, last = span
+    width = math.ceil((last - first + 1) / max_points)
+    bucket = (Metric.step - first) // width
     where = [Metric.run_id == run_id, Metric.key_id == key_id]
     if since is not None:
         where.append(Metric.step > since)
-    count, first, last = session.execute(
-        select(func.count(), func.min(Metric.step), func.max(Metric.step)).where(*where)
-    ).one()
-    if count <= max_points:
-        raw: Select = (
-            select(Metric.step, Metric.value).where(*where).order_by(Metric.step)
-        )
-        rows = session.execute(raw).all()
-        return MetricSeries(
-            key=key, steps=[r[0] for r in rows], values=[r[1] for r in rows]
-        )
-    width = math.ceil((last - first + 1) / max_points)
-    bucket = (Metric.step - first) // width
     stmt = (
         select(
             func.max(Metric.step),

@@ -350,6 +350,19 @@ class Metric(Base):
     value: Mapped[float] = mapped_column(Float)
 
 
+class RunMetricKey(Base):
+    """Which keys a run has points for (so listing them never scans its points)."""
+
+    __tablename__ = "run_metric_keys"
+
+    run_id: Mapped[int] = mapped_column(
+        ForeignKey("runs.id", ondelete="CASCADE"), primary_key=True
+    )
+    key_id: Mapped[int] = mapped_column(
+        ForeignKey("metric_keys.id", ondelete="CASCADE"), primary_key=True
+    )
+
+
 class Rollout(Base):
     """A recorded evaluation episode of a run; the recording is an artifact."""
 

@@ -47,9 +47,9 @@ def measure(kind: str, steps: int, per_tx_steps: int) -> dict[str, float]:
         elapsed = time.perf_counter() - start
         with factory() as session:
             t0 = time.perf_counter()
-            full = metrics.read_series(session, run_id, KEYS[0], None, 10**7)
+            full = metrics.read_series(session, run_id, KEYS[:1], None, 10**7)[0]
             t1 = time.perf_counter()
-            small = metrics.read_series(session, run_id, KEYS[0], None, 2000)
+            small = metrics.read_series(session, run_id, KEYS[:1], None, 2000)[0]
             t2 = time.perf_counter()
             size = _size(session, kind, url)
         assert len(full.steps) == steps and len(small.steps) <= 2000

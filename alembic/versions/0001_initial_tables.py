@@ -304,6 +304,24 @@ def upgrade() -> None:
         sqlite_with_rowid=False,
     )
     op.create_table(
+        "run_metric_keys",
+        sa.Column("run_id", sa.Integer(), nullable=False),
+        sa.Column("key_id", sa.Integer(), nullable=False),
+        sa.ForeignKeyConstraint(
+            ["key_id"],
+            ["metric_keys.id"],
+            name=op.f("fk_run_metric_keys_key_id_metric_keys"),
+            ondelete="CASCADE",
+        ),
+        sa.ForeignKeyConstraint(
+            ["run_id"],
+            ["runs.id"],
+            name=op.f("fk_run_metric_keys_run_id_runs"),
+            ondelete="CASCADE",
+        ),
+        sa.PrimaryKeyConstraint("run_id", "key_id", name=op.f("pk_run_metric_keys")),
+    )
+    op.create_table(
         "rollouts",
         sa.Column("id", sa.Integer(), nullable=False),
         sa.Column("run_id", sa.Integer(), nullable=False),
@@ -370,6 +388,7 @@ def downgrade() -> None:
 
     op.drop_table("rollouts")
     op.drop_table("metrics")
+    op.drop_table("run_metric_keys")
     with op.batch_alter_table("runs", schema=None) as batch_op:
         batch_op.drop_index(batch_op.f("ix_runs_sweep_id"))
         batch_op.drop_index("ix_runs_status_created")

@@ -202,7 +202,7 @@ def _series(
     session: Any, run_id: int, patterns: list[str], since: int | None, max_points: int
 ) -> RunMetrics:
     names = metrics.resolve_keys(session, run_id, patterns)
-    series = [metrics.read_series(session, run_id, k, since, max_points) for k in names]
+    series = metrics.read_series(session, run_id, names, since, max_points)
     steps = [s.steps[-1] for s in series if s.steps]
     return RunMetrics(run_id=run_id, series=series, last_step=max(steps, default=since))
 
@@ -286,11 +286,20 @@ class _Poller:
             self.status = run.status
             self.finished = run.status in TERMINAL
             series = []
-            for key in metrics.run_keys(session, self.run_id):
-                since = self.cursors.get(key, self.since)
-                found = metrics.read_series(session, self.run_id, key, since, 100_000)
+            keys = metrics.run_keys(session, self.run_id)
+            floor = min(
+                (self.cursors.get(k, self.since) or -1 for k in keys), default=None
+            )
+            for found in metrics.read_series(
+                session, self.run_id, keys, floor, 100_000
+            ):
+                cursor = self.cursors.get(found.key, self.since)
+                if cursor is not None:
+                    kept = [i for i, s in enumerate(found.steps) if s > cursor]
+                    found.steps = [found.steps[i] for i in kept]
+                    found.values = [found.values[i] for i in kept]
                 if found.steps:
-                    self.cursors[key] = found.steps[-1]
+                    self.cursors[found.key] = found.steps[-1]
                     series.append(found)
             last = max((s.steps[-1] for s in series), default=None)
             batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
