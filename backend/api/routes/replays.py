@@ -35,7 +35,9 @@ router = APIRouter(tags=["replays"])
 
 REPLAY_FORMAT = 1
 """Bumped when replays of the same recording change; old cached files are ignored."""
-VISER_FILE = {200: {"content": {"application/octet-stream": {}}}}
+VISER_FILE: dict[int | str, dict[str, Any]] = {
+    200: {"content": {"application/octet-stream": {}}}
+}
 GhostDataset = Annotated[
     int | None,
     Query(ge=1, le=2**31 - 1, description="Overlay a trajectory of this dataset."),
