@@ -11,7 +11,9 @@ SB3's ``predict(obs, deterministic=True)`` does for PPO.
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -20,7 +22,10 @@ WEIGHTS_DIR = Path(__file__).resolve().parent / "weights"
 EXPERTS_JSON = WEIGHTS_DIR / "experts.json"
 """Training record and measured returns of every committed expert."""
 
-_ACTIVATIONS = {"tanh": np.tanh, "relu": lambda x: np.maximum(x, 0.0)}
+_ACTIVATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "tanh": np.tanh,
+    "relu": lambda x: np.maximum(x, 0.0),
+}
 
 
 def weights_dir(env_id: str) -> Path:
@@ -92,22 +97,20 @@ class ExpertPolicy:
         """Write the policy as one compressed ``.npz`` export."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        arrays: dict[str, np.ndarray] = {}
+        arrays: dict[str, Any] = {
+            "activation": np.array(self.activation),
+            "obs_mean": self.obs_mean,
+            "obs_var": self.obs_var,
+            "clip_obs": np.array(self.clip_obs),
+            "epsilon": np.array(self.epsilon),
+            "act_low": self.act_low,
+            "act_high": self.act_high,
+        }
         for i, (w, b) in enumerate(self.layers):
             arrays[f"w{i}"] = w.astype(np.float32)
             arrays[f"b{i}"] = b.astype(np.float32)
         with path.open("wb") as fh:
-            np.savez_compressed(
-                fh,
-                activation=np.array(self.activation),
-                obs_mean=self.obs_mean,
-                obs_var=self.obs_var,
-                clip_obs=np.array(self.clip_obs),
-                epsilon=np.array(self.epsilon),
-                act_low=self.act_low,
-                act_high=self.act_high,
-                **arrays,
-            )
+            np.savez_compressed(fh, **arrays)
         return path
 
     @classmethod

@@ -54,6 +54,7 @@ def run_episode(
             executed action is clipped to the action space and recorded).
     """
     space = env.action_space
+    assert isinstance(space, gym.spaces.Box)
     low, high = space.low, space.high
     obs, info = env.reset(seed=seed)
     state = info["state"]
@@ -64,10 +65,9 @@ def run_episode(
         if policy is None:
             act = rng.uniform(low, high).astype(np.float32)
         else:
-            act = policy(obs)
-            if noise_std > 0:
-                act = act + noise_std * rng.standard_normal(act.shape)
-            act = np.clip(act, low, high).astype(np.float32)
+            mean = policy(obs)
+            noise = noise_std * rng.standard_normal(mean.shape) if noise_std > 0 else 0
+            act = np.clip(mean + noise, low, high).astype(np.float32)
         qpos.append(state["qpos"])
         qvel.append(state["qvel"])
         next_obs, rew, terminated, truncated, info = env.step(act)

@@ -24,14 +24,19 @@ import json
 import shlex
 import signal
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import gymnasium as gym
 import numpy as np
 import torch
 from stable_baselines3 import PPO
+from stable_baselines3.common.base_class import BaseAlgorithm
 from stable_baselines3.common.callbacks import BaseCallback
 from stable_baselines3.common.monitor import Monitor
+from stable_baselines3.common.policies import ActorCriticPolicy
+from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 from tqdm import tqdm
 
@@ -49,8 +54,8 @@ _TORCH_ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 def build_model(env_id: str, config: ExpertConfig, seed: int) -> PPO:
     """The PPO learner on a normalised vector of ``config.n_envs`` envs."""
 
-    def factory(rank: int):
-        def thunk():
+    def factory(rank: int) -> Callable[[], gym.Env]:
+        def thunk() -> gym.Env:
             env = Monitor(make_env(env_id))
             env.reset(seed=seed * 1_000 + rank)
             env.action_space.seed(seed * 1_000 + rank)
@@ -58,9 +63,8 @@ def build_model(env_id: str, config: ExpertConfig, seed: int) -> PPO:
 
         return thunk
 
-    venv = DummyVecEnv([factory(i) for i in range(config.n_envs)])
     venv = VecNormalize(
-        venv,
+        DummyVecEnv([factory(i) for i in range(config.n_envs)]),
         norm_obs=True,
         norm_reward=config.norm_reward,
         gamma=config.ppo.get("gamma", 0.99),
@@ -81,16 +85,21 @@ def build_model(env_id: str, config: ExpertConfig, seed: int) -> PPO:
     )
 
 
-def export_policy(model: PPO) -> ExpertPolicy:
-    """The deterministic actor of ``model`` with its VecNormalize statistics."""
+def export_policy(model: BaseAlgorithm) -> ExpertPolicy:
+    """The deterministic actor of a PPO ``model`` with its VecNormalize statistics."""
     policy = model.policy
+    assert isinstance(policy, ActorCriticPolicy)
+    assert isinstance(policy.action_net, torch.nn.Linear)
     linears = [
         m for m in policy.mlp_extractor.policy_net if isinstance(m, torch.nn.Linear)
     ]
     linears.append(policy.action_net)
     venv = model.get_env()
     assert isinstance(venv, VecNormalize)
+    obs_rms = venv.obs_rms
+    assert isinstance(obs_rms, RunningMeanStd)
     space = venv.action_space
+    assert isinstance(space, gym.spaces.Box)
     return ExpertPolicy(
         layers=[
             (m.weight.detach().numpy().copy(), m.bias.detach().numpy().copy())
@@ -99,8 +108,8 @@ def export_policy(model: PPO) -> ExpertPolicy:
         activation="relu"
         if isinstance(policy.activation_fn(), torch.nn.ReLU)
         else "tanh",
-        obs_mean=venv.obs_rms.mean.copy(),
-        obs_var=venv.obs_rms.var.copy(),
+        obs_mean=obs_rms.mean.copy(),
+        obs_var=obs_rms.var.copy(),
         clip_obs=venv.clip_obs,
         epsilon=venv.epsilon,
         act_low=space.low,
