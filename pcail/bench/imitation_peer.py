@@ -22,7 +22,12 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-PACKAGES = ("imitation==1.0.1", "gymnasium==0.29.1", "mujoco==2.3.7", "numpy<2")
+PACKAGES = (
+    "imitation==1.0.1",
+    "gymnasium[mujoco]==0.29.1",
+    "mujoco==2.3.7",
+    "numpy<2",
+)
 """What the peer environment installs (torch comes from this environment)."""
 INSTALL_TIMEOUT_S = 1800
 RUN_TIMEOUT_S = 1800
