@@ -81,6 +81,8 @@ class PPOParams:
     """Gradient clipping norm."""
     use_sde: bool = False
     """State-dependent exploration (helps Pendulum)."""
+    sde_sample_freq: int = -1
+    """With use_sde: steps between noise resamplings (-1: once per rollout)."""
 
 
 PPO_DEFAULTS: dict[str, PPOParams] = {
@@ -93,6 +95,7 @@ PPO_DEFAULTS: dict[str, PPOParams] = {
         gamma=0.9,
         gae_lambda=0.95,
         use_sde=True,
+        sde_sample_freq=4,
     ),
     "Hopper-v5": PPOParams(),
     "Walker2d-v5": PPOParams(),
@@ -263,6 +266,7 @@ class TrainConfig:
 
 
 _PROBABILITIES = {"alpha0", "alpha_fixed", "ema", "gae_lambda", "gamma"}
+_SIGNED = {"sde_sample_freq"}
 _MAY_BE_ZERO = {
     "ent_coef",
     "eps",
@@ -280,7 +284,7 @@ def _check_positive(obj: Any, prefix: str) -> None:
     for field in dataclasses.fields(obj):
         value = getattr(obj, field.name)
         name = f"{prefix}.{field.name}"
-        if isinstance(value, bool | str):
+        if isinstance(value, bool | str) or field.name in _SIGNED:
             continue
         if field.name in _PROBABILITIES:
             if not 0.0 <= value <= 1.0:

@@ -87,6 +87,7 @@ def make_ppo(venv: VecEnv, ppo: PPOParams, seed: int, device: torch.device) -> P
         vf_coef=ppo.vf_coef,
         max_grad_norm=ppo.max_grad_norm,
         use_sde=ppo.use_sde,
+        sde_sample_freq=ppo.sde_sample_freq,
         policy_kwargs=policy_kwargs(),
         seed=seed,
         device=device,
