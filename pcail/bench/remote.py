@@ -89,9 +89,8 @@ def submit_suite(
         for job in todo.jobs:
             entry = index.get(job.run_id, {})
             remote_id = entry.get("remote_id")
-            if entry.get("status") != "submitted" or entry.get("config") != comparable(
-                job.config
-            ):
+            same = entry.get("config") == comparable(job.config)
+            if entry.get("status") != "submitted" or not same or remote_id is None:
                 run = client.submit(job.config, name=f"bench/{suite.name}/{job.run_id}")
                 remote_id = run.id
                 store.record(

@@ -23,7 +23,7 @@ from typing import Any
 
 from pcail.bench.datasets import DatasetUnavailable, dataset_path
 from pcail.bench.store import SuiteStore
-from pcail.bench.suites import RunSpec, Suite
+from pcail.bench.suites import Suite
 
 
 @dataclasses.dataclass(frozen=True)
@@ -160,8 +160,3 @@ def _record(store: SuiteStore, out: dict[str, Any], bar: Any) -> int:
     store.record(run_id, "failed", error=out["error"], traceback=out["traceback"])
     bar.write(f"failed: {run_id}: {out['error']}")
     return 1
-
-
-def specs_by_id(suite: Suite) -> dict[str, RunSpec]:
-    """The suite's cells by run id."""
-    return {spec.run_id: spec for spec in suite.runs()}

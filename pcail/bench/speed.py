@@ -40,12 +40,16 @@ BC_STEPS = 2000
 
 def env_step_rate(env_id: str, steps: int, seed: int = 0) -> float:
     """Transitions per second of the task's training vec env under random actions."""
+    import gymnasium as gym
+
     from pcail.trainer.setup import make_vec_env
 
     n_envs = PPO_DEFAULTS[env_id].n_envs
     venv = make_vec_env(env_id, n_envs, seed)
     rng = np.random.default_rng(seed)
-    low, high = venv.action_space.low, venv.action_space.high
+    space = venv.action_space
+    assert isinstance(space, gym.spaces.Box)
+    low, high = space.low, space.high
     venv.reset()
     calls = max(1, steps // n_envs)
     start = time.perf_counter()
