@@ -21,6 +21,9 @@ def _sqlite_pragmas(dbapi_connection: Any, _record: Any) -> None:
     cursor.close()
 
 
+_engine_urls: set[str] = set()
+
+
 @lru_cache(maxsize=8)
 def get_engine(url: str) -> Engine:
     """The engine of a database URL, made once per process.
@@ -31,6 +34,7 @@ def get_engine(url: str) -> Engine:
     Returns:
         The engine; SQLite connections get WAL, a busy timeout and foreign keys.
     """
+    _engine_urls.add(url)
     if url.startswith("sqlite"):
         engine = create_engine(
             url, connect_args={"check_same_thread": False, "timeout": 30}
@@ -51,3 +55,16 @@ def session_scope(url: str) -> Iterator[Session]:
     """A session that commits on success and rolls back on error."""
     with session_factory(url)() as session, session.begin():
         yield session
+
+
+def forget_engines() -> None:
+    """Drop inherited engines in a forked child, leaving the parent's connections.
+
+    A forked worker process must neither use nor close the connections (and
+    locks) it inherited: it starts with fresh engines.
+    """
+    for url in list(_engine_urls):
+        get_engine(url).dispose(close=False)
+    _engine_urls.clear()
+    get_engine.cache_clear()
+    session_factory.cache_clear()

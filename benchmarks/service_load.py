@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import os
 import statistics
 import sys
 import tempfile
@@ -140,6 +141,9 @@ def main() -> None:
         f"{args.clients} concurrent clients x {args.requests} rounds on loopback, one "
         "uvicorn process; each round: create a run, read two downsampled series, "
         "poll with since.",
+        "",
+        f"Machine load average when run: {os.getloadavg()[0]:.1f} on "
+        f"{os.cpu_count()} cores (shared).",
         "",
         "| stack | request | n | p50 (ms) | p99 (ms) | mean (ms) |",
         "|---|---|---|---|---|---|",

@@ -13,6 +13,7 @@ from typing import Any
 
 from celery.signals import worker_process_init, worker_ready, worker_shutdown
 
+from backend.db import forget_engines
 from backend.queue import make_celery
 from backend.settings import get_settings
 from workers.presence import Presence
@@ -27,9 +28,11 @@ _presence: Presence | None = None
 
 
 @worker_process_init.connect
-def _one_torch_thread(**_: Any) -> None:
+def _fresh_child(**_: Any) -> None:
+    """New database engines and one torch thread in each forked pool process."""
     import torch
 
+    forget_engines()
     torch.set_num_threads(1)
     torch.set_num_interop_threads(1)
 
