@@ -130,3 +130,28 @@ def distributed(tmp_path, pg_url) -> Iterator[Stack]:  # noqa: F811
     yield from _stack(
         tmp_path, pg_url, broker_url=broker, task_queue=f"pcail-{uuid.uuid4().hex[:8]}"
     )
+
+
+@pytest.fixture
+def moto_s3(monkeypatch) -> Iterator[str]:
+    """An S3 endpoint on loopback (moto's server) with a bucket ``pcail``."""
+    import boto3
+    from moto.server import ThreadedMotoServer
+
+    for var in ("AWS_ACCESS_KEY_ID", "AWS_SECRET_ACCESS_KEY"):
+        monkeypatch.setenv(var, "testing")
+    server = ThreadedMotoServer(ip_address="127.0.0.1", port=0, verbose=False)
+    server.start()
+    host, port = server.get_host_and_port()
+    endpoint = f"http://{host}:{port}"
+    boto3.client("s3", endpoint_url=endpoint, region_name="us-east-1").create_bucket(
+        Bucket="pcail"
+    )
+    yield endpoint
+    server.stop()
+
+
+@pytest.fixture
+def embedded_s3(tmp_path, sqlite_url, moto_s3) -> Iterator[Stack]:  # noqa: F811
+    """The embedded stack with artifacts in S3 instead of on local disk."""
+    yield from _stack(tmp_path, sqlite_url, s3_bucket="pcail", s3_endpoint_url=moto_s3)

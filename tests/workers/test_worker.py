@@ -145,3 +145,47 @@ def test_events_stream_ends_with_final_status(embedded, pendulum_file) -> None:
         s["key"]: s["steps"] for n, e in events if n == "metrics" for s in e["series"]
     }
     assert metric_steps["time/iteration"][-1] == 1
+
+
+def test_s3_artifacts_uploaded_dataset_outputs_and_recordings(
+    embedded_s3, pendulum_file
+) -> None:
+    import boto3
+
+    stack = embedded_s3
+    stack.start_worker()
+    with open(pendulum_file, "rb") as fh:
+        up = stack.api.call(
+            "POST",
+            "/datasets/upload",
+            files={"file": ("Pendulum-v1_mixture.npy", fh.read())},
+            data={"name": "pendulum-up", "env_id": "Pendulum-v1"},
+        )
+    assert up.status_code == 201, up.text
+    assert up.json()["path"].startswith("artifact:datasets/")
+    config = {
+        **TINY_PCAIL,
+        "algo": "bc",
+        "params": {"bc_steps": 50, "bc_eval_every": 25},
+    }
+    r = stack.api.call(
+        "POST", "/runs", json={"config": config, "dataset_id": up.json()["id"]}
+    )
+    assert r.status_code == 202, r.text
+    done = stack.wait_status(r.json()["id"], "succeeded", "failed", "errored")
+    assert done["status"] == "succeeded", done["traceback"]
+    s3 = boto3.client(
+        "s3", endpoint_url=stack.api.settings.s3_endpoint_url, region_name="us-east-1"
+    )
+    keys = [
+        o["Key"]
+        for o in s3.list_objects_v2(Bucket="pcail", Prefix="pcail/")["Contents"]
+    ]
+    run_id = done["id"]
+    assert f"pcail/runs/{run_id}/result.json" in keys
+    assert any(k.startswith(f"pcail/runs/{run_id}/checkpoints/") for k in keys)
+    rollouts = stack.api.call("GET", f"/runs/{run_id}/rollouts").json()
+    recording = stack.api.call(
+        "GET", f"/runs/{run_id}/rollouts/{rollouts[0]['id']}/recording"
+    )
+    assert recording.status_code == 200 and recording.json()["env_id"] == "Pendulum-v1"
