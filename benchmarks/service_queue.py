@@ -2,7 +2,7 @@
 
 For each stack (SQLite + kombu's filesystem broker; PostgreSQL + Redis) it
 starts the API and one worker, then submits tiny BC runs one after another
-(each after the previous ended, so the worker is idle) and reads the
+(each after the previous ended) and reads the
 server's timestamps: ``started_at - created_at`` (commit, enqueue, broker
 delivery, claim). Writes ``benchmarks/results/service_queue.md``.
 
@@ -41,8 +41,8 @@ CONFIG = {
 }
 
 
-def measure(kind: str, runs: int) -> list[float]:
-    """Submit-to-start seconds of ``runs`` sequential runs."""
+def measure(kind: str, runs: int) -> dict[str, list[float]]:
+    """Submit-to-start seconds of sequential runs, idle and back to back."""
     with tempfile.TemporaryDirectory() as tmp, database(kind) as db_url:
         broker = "" if kind == "sqlite" else REDIS
         port = free_port()
@@ -63,19 +63,28 @@ def measure(kind: str, runs: int) -> list[float]:
                 "/datasets", json={"name": "pendulum", "path": str(PENDULUM)}
             ).raise_for_status()
             _wait_for_worker(client)
-            delays = []
-            for _ in range(runs + 1):
-                run = client.post("/runs", json={"config": CONFIG}).json()
-                while run["status"] in ("pending", "running"):
-                    time.sleep(0.2)
-                    run = client.get(f"/runs/{run['id']}").json()
-                assert run["status"] == "succeeded", run
-                start = datetime.fromisoformat(run["started_at"])
-                delays.append(
-                    (start - datetime.fromisoformat(run["created_at"])).total_seconds()
-                )
-                time.sleep(2.0)
-            return delays[1:]
+            out: dict[str, list[float]] = {}
+            for mode, pause in (("idle", IDLE_S), ("back to back", 0.0)):
+                delays = []
+                for _ in range(runs + 1):
+                    delays.append(_one(client))
+                    time.sleep(pause)
+                out[mode] = delays[1:]
+            return out
+
+
+def _one(client: httpx.Client) -> float:
+    run = client.post("/runs", json={"config": CONFIG}).json()
+    while run["status"] in ("pending", "running"):
+        time.sleep(0.05)
+        run = client.get(f"/runs/{run['id']}").json()
+    assert run["status"] == "succeeded", run
+    start = datetime.fromisoformat(run["started_at"])
+    return (start - datetime.fromisoformat(run["created_at"])).total_seconds()
+
+
+IDLE_S = 10.0
+"""Pause before an idle submission: the worker has replaced its pool process."""
 
 
 def _wait_for_worker(client: httpx.Client, timeout: float = 120) -> None:
@@ -96,18 +105,23 @@ def main() -> None:
         f"{args.runs} sequential runs per stack on an idle worker (the first, warm-up "
         "run is not counted); server timestamps, started_at - created_at.",
         "",
-        "| stack | median (s) | min (s) | max (s) |",
-        "|---|---|---|---|",
+        "Idle: submitted 10 s after the previous run ended, when the worker's fresh",
+        "pool process (one per run) is ready; back to back: submitted as soon as the",
+        "previous run ended, so the time includes forking that process.",
+        "",
+        "| stack | submitted | median (s) | min (s) | max (s) |",
+        "|---|---|---|---|---|",
     ]
     for kind, label in (
         ("sqlite", "SQLite + filesystem broker (poll 0.2 s)"),
         ("postgresql", "PostgreSQL + Redis"),
     ):
-        d = measure(kind, args.runs)
-        lines.append(
-            f"| {label} | {statistics.median(d):.2f} | {min(d):.2f} | {max(d):.2f} |"
-        )
-        print(lines[-1], flush=True)
+        for mode, d in measure(kind, args.runs).items():
+            lines.append(
+                f"| {label} | {mode} | {statistics.median(d):.2f} | {min(d):.2f} "
+                f"| {max(d):.2f} |"
+            )
+            print(lines[-1], flush=True)
     path = ROOT / "benchmarks/results/service_queue.md"
     path.write_text("\n".join(lines) + "\n")
     print(path.read_text())
