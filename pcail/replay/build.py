@@ -113,7 +113,7 @@ def _initial_camera(server: viser.ViserServer, episode: Episode) -> None:
         node = focus_node(episode)
         assert node is not None
         look_at = episode_poser(episode)(0)[node][0]
-        offset = np.array([0.0, -1.0, 0.3]) * camera_distance(episode)
+        offset = np.array([0.3, -1.0, 0.3]) * camera_distance(episode)
     server.initial_camera.look_at = look_at
     server.initial_camera.position = look_at + offset
 
@@ -127,7 +127,7 @@ def camera_distance(episode: Episode) -> float:
     poses = episode_poser(episode)(0)
     points = np.array([p for p, _ in poses.values()])
     spread = float(np.max(np.linalg.norm(points - points[0], axis=1)))
-    return 1.8 * spread + 1.5
+    return 1.4 * spread + 1.2
 
 
 def build_replay(

@@ -5,6 +5,11 @@ node ``<prefix>/<body>`` holding its geoms merged into meshes in the body's
 frame (``mjviser.conversions.merge_geoms``, split where textures differ);
 the world body's planes become a grid and its other geoms static meshes. A
 ghost draws the moving bodies only, translucent in one colour.
+
+MuJoCo shows a textured material as its colour times the texture; mjviser
+keeps only the material colour for primitive geoms (no texture coordinates),
+which turns Hopper and Swimmer white. Such geoms are tinted with their
+texture's mean colour (:func:`texture_tint`).
 """
 
 from __future__ import annotations
@@ -42,6 +47,9 @@ def draw_mujoco(
         groups = group_geoms_by_visual_compat(model, list(node.geom_ids))
         for i, geom_ids in enumerate(groups):
             mesh = merge_geoms(model, geom_ids)
+            tint = texture_tint(model, geom_ids)
+            if tint is not None:
+                mesh.visual.vertex_colors = tint
             name = f"{frame.name}/geoms{i}"
             if ghost:
                 scene.add_mesh_simple(
@@ -79,3 +87,23 @@ def _draw_world(scene: viser.SceneApi, model: mujoco.MjModel) -> None:
             static.append(g)
     if static:
         scene.add_mesh_trimesh("/world/static", merge_geoms(model, static))
+
+
+def texture_tint(model: mujoco.MjModel, geom_ids: list[int]) -> np.ndarray | None:
+    """RGBA (0-255) of textured primitive geoms sharing one material, else None."""
+    materials = {int(model.geom_matid[g]) for g in geom_ids}
+    if len(materials) != 1 or any(
+        model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH for g in geom_ids
+    ):
+        return None
+    material = materials.pop()
+    role = int(mujoco.mjtTextureRole.mjTEXROLE_RGB)
+    texture = int(model.mat_texid[material, role]) if material >= 0 else -1
+    if texture < 0:
+        return None
+    start, channels = int(model.tex_adr[texture]), int(model.tex_nchannel[texture])
+    count = int(model.tex_width[texture] * model.tex_height[texture])
+    texels = model.tex_data[start : start + count * channels].reshape(count, channels)
+    rgba = np.array(model.mat_rgba[material])
+    rgba[:3] *= texels[:, :3].mean(axis=0) / 255.0
+    return (np.clip(rgba, 0, 1) * 255).astype(np.uint8)

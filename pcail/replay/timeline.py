@@ -4,6 +4,7 @@
 
     {"version": 1, "env_id": ..., "frames": n, "dt": seconds per frame,
      "follow": {"node": "/main/torso", "distance": m} or null,
+     "nodes": [names of the nodes posed per frame],
      "info": {...}, "ghost_info": {...} or null,
      "series": [{"key": "return", "label": "Return so far", "values": [...]},
                 ...]}
@@ -25,7 +26,7 @@ import numpy as np
 
 from pcail.replay.build import Source, camera_distance
 from pcail.replay.episode import SERIES, Episode, as_episode
-from pcail.replay.poses import MAIN, focus_node
+from pcail.replay.poses import GHOST, MAIN, episode_poser, focus_node
 from pcail.replay.tasks import frame_period
 
 TIMELINE_VERSION = 1
@@ -85,6 +86,12 @@ def timeline(recording: Source, *, ghost: Source | None = None) -> dict[str, Any
         "follow": None
         if node is None
         else {"node": node, "distance": camera_distance(main)},
+        "nodes": sorted(
+            name
+            for episode, prefix in ((main, MAIN), (other, GHOST))
+            if episode is not None
+            for name in episode_poser(episode, prefix)(0)
+        ),
         "info": dict(main.info),
         "ghost_info": None if other is None else dict(other.info),
         "series": series,

@@ -137,6 +137,7 @@
         await this._openClient(this._blobUrl);
         this._layoutTimeline();
         this.seek(0);
+        await this._sceneBuilt();
         this.loadMs = performance.now() - started;
         this._setState("ready");
         this._loadListeners.forEach((cb) => cb(timeline));
@@ -288,6 +289,17 @@
       this._valueSetter = Object.getOwnPropertyDescriptor(
         win.HTMLInputElement.prototype, "value").set;
       this._client = findViserContext(win);
+    }
+
+    /** Resolves once the client has made the posed nodes (when it can be asked). */
+    async _sceneBuilt() {
+      const deadline = performance.now() + READY_TIMEOUT_MS;
+      const made = () => (this.timeline.nodes || []).every(
+        (name) => this._client.nodeRefFromName[name]);
+      while (this._client && !made()) {
+        if (performance.now() > deadline) throw new Error("the 3D scene did not build");
+        await new Promise((r) => setTimeout(r, 25));
+      }
     }
 
     _canFollow() {

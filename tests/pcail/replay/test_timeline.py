@@ -34,6 +34,7 @@ def test_return_so_far_and_step_values_per_frame() -> None:
     assert line["frames"] == 4
     assert line["dt"] == pytest.approx(0.05)
     assert line["follow"] is None
+    assert line["nodes"] == ["/main/arm"]
     assert line["info"] == {"iteration": 7}
     values = series(line)
     assert values["return"] == [0.0, 1.0, 3.0, 7.0]
@@ -64,6 +65,7 @@ def test_a_policy_episode_with_a_demonstration_ghost(demo) -> None:
     line = timeline(main, ghost=demo)
     assert line["frames"] == n
     assert line["follow"]["node"] == "/main/boat"
+    assert line["nodes"] == ["/ghost/boat", "/main/boat"]
     values = series(line)
     assert values["return"][-1] == pytest.approx(float(np.sum(recording["rews"])))
     # A demonstration has no state after its last step: its return stops short.
