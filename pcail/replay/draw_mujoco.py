@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import mujoco
 import numpy as np
+import trimesh
 import viser
 from mjviser.conversions import group_geoms_by_visual_compat, merge_geoms
 
@@ -49,7 +50,9 @@ def draw_mujoco(
             mesh = merge_geoms(model, geom_ids)
             tint = texture_tint(model, geom_ids)
             if tint is not None:
-                mesh.visual.vertex_colors = tint
+                mesh.visual = trimesh.visual.ColorVisuals(
+                    mesh, vertex_colors=np.tile(tint, (len(mesh.vertices), 1))
+                )
             name = f"{frame.name}/geoms{i}"
             if ghost:
                 scene.add_mesh_simple(
