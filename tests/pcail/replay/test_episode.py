@@ -12,8 +12,10 @@ from pcail.data.dataset import Dataset
 from pcail.envs import USV_ENV_ID
 from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.recordings import load_recording, save_recording
+from pcail.replay.build import save_replay
 from pcail.replay.episode import Episode, from_recording, from_trajectory
 from pcail.replay.poses import frame_poses
+from pcail.replay.scene_file import read_replay
 from pcail.replay.tasks import ReplayError
 from tests.pcail.replay.recorded import record
 
@@ -43,6 +45,15 @@ def test_npz_and_json_recordings_replay_the_same(env_id, tmp_path) -> None:
             episodes[2].layout
             == as_stored_by_the_worker(recording)["reset_info"]["layout"]
         )
+
+
+def test_a_replay_saved_from_a_recording_file(tmp_path) -> None:
+    recording, _ = record("Swimmer-v5", 10, seed=4)
+    npz = save_recording(tmp_path / "rollouts/iter_000001.npz", recording)
+    path = save_replay(tmp_path / "replays/iter_000001.viser", load_recording(npz))
+    scene = read_replay(path.read_bytes())
+    assert {"/main/torso", "/main/mid", "/main/back"} <= scene.node_names()
+    assert scene.viser_version
 
 
 def test_a_usv_demonstration_replays_its_poses_and_layout() -> None:
