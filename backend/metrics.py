@@ -24,6 +24,10 @@ Point = tuple[int, str, float]
 """``(step, key, value)``."""
 
 
+def _url(session: Session) -> str:
+    return str(session.get_bind().engine.url)
+
+
 def _insert(session: Session, table: type) -> postgresql.Insert | sqlite.Insert:
     dialect = session.get_bind().dialect.name
     module = postgresql if dialect == "postgresql" else sqlite
@@ -36,7 +40,7 @@ _known: dict[str, dict[str, int]] = {}
 
 def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     """The ids of metric names, adding the new ones."""
-    known = _known.setdefault(str(session.get_bind().url), {})
+    known = _known.setdefault(_url(session), {})
     wanted = set(names)
     missing = wanted - known.keys()
     if missing:
@@ -56,7 +60,7 @@ _linked: dict[tuple[str, int], set[int]] = {}
 
 
 def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
-    linked = _linked.setdefault((str(session.get_bind().url), run_id), set())
+    linked = _linked.setdefault((_url(session), run_id), set())
     new = set(key_ids) - linked
     if new:
         stmt = _insert(session, RunMetricKey).on_conflict_do_nothing()
@@ -184,7 +188,7 @@ def read_series(
             whole[key_id][1].append(value)
     out = []
     for key in keys:
-        key_id = ids.get(key)
+        key_id = ids.get(key, -1)
         if key_id in whole:
             steps, values = whole[key_id]
             out.append(MetricSeries(key=key, steps=steps, values=values))

@@ -20,7 +20,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import update
+from sqlalchemy import CursorResult, update
 from sqlalchemy.orm import Session, sessionmaker
 
 from backend import datasets, labels
@@ -45,7 +45,7 @@ def claim(
     """Take a pending attempt for this worker; False when it is not pending."""
     now = utcnow()
     with factory() as session, session.begin():
-        taken = session.execute(
+        taken: CursorResult = session.execute(  # type: ignore[assignment]
             update(Run)
             .where(
                 Run.id == run_id,
@@ -58,12 +58,12 @@ def claim(
                 heartbeat_at=now,
                 worker=worker,
             )
-        ).rowcount
-        if taken:
+        )
+        if taken.rowcount:
             session.execute(
                 update(Worker).where(Worker.hostname == worker).values(run_id=run_id)
             )
-    return bool(taken)
+    return bool(taken.rowcount)
 
 
 def finish(
@@ -71,7 +71,7 @@ def finish(
 ) -> bool:
     """Store the outcome, unless the attempt was taken away (lost, retried)."""
     with factory() as session, session.begin():
-        done = session.execute(
+        done: CursorResult = session.execute(  # type: ignore[assignment]
             update(Run)
             .where(
                 Run.id == run.id,
@@ -79,11 +79,11 @@ def finish(
                 Run.status == RunStatus.running.value,
             )
             .values(status=state.value, finished_at=utcnow(), **values)
-        ).rowcount
+        )
         session.execute(
             update(Worker).where(Worker.run_id == run.id).values(run_id=None)
         )
-    return bool(done)
+    return bool(done.rowcount)
 
 
 def prepare(

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from celery import Task
+
 from backend.queue import TRAIN_TASK
 from workers.celery_app import app, settings
 from workers.execution import execute
@@ -16,6 +18,6 @@ from workers.execution import execute
     max_retries=0,
     ignore_result=True,
 )
-def train_run(self, run_id: int, attempt: int) -> str:  # type: ignore[no-untyped-def]
+def train_run(self: Task, run_id: int, attempt: int) -> str:
     """Run one attempt of a run (a stale or repeated message is skipped)."""
     return execute(settings, run_id, attempt, self.request.hostname or "worker")

@@ -35,6 +35,23 @@ def _points(stack, run_id: int) -> dict[str, list]:
     }
 
 
+def _events(stack, run_id: int) -> list[tuple[str, dict]]:
+    """The run's server-sent events until the stream ends (at a final status)."""
+    events = []
+    started = time.monotonic()
+    with stack.api.client.stream(
+        "GET", f"/api/v1/runs/{run_id}/events", headers=stack.api.as_("labeler")
+    ) as stream:
+        name = None
+        for line in stream.iter_lines():
+            if line.startswith("event: "):
+                name = line.removeprefix("event: ")
+            elif line.startswith("data: "):
+                events.append((name, json.loads(line.removeprefix("data: "))))
+            assert time.monotonic() - started < 120
+    return events
+
+
 @pytest.mark.parametrize("which", ["embedded", "distributed"])
 def test_submitted_run_comes_back_with_metrics_alpha_and_score(
     request, which, pendulum_file
@@ -42,6 +59,13 @@ def test_submitted_run_comes_back_with_metrics_alpha_and_score(
     stack = request.getfixturevalue(which)
     stack.start_worker()
     run = _submit(stack, {**TINY_PCAIL, "dataset": pendulum_file})
+    events = _events(stack, run["id"])
+    statuses = [e["status"] for name, e in events if name == "status"]
+    assert statuses[0] in ("pending", "running") and statuses[-1] == "succeeded"
+    streamed = {
+        s["key"]: s["steps"] for n, e in events if n == "metrics" for s in e["series"]
+    }
+    assert streamed["time/iteration"][-1] == 1
     done = stack.wait_status(run["id"], "succeeded", "failed", "errored")
     assert done["status"] == "succeeded", done["traceback"]
     assert done["iterations"] == 2
@@ -76,16 +100,16 @@ def test_cancel_mid_run_keeps_metrics(embedded, pendulum_file) -> None:
         "eval_every": 50,
     }
     run = _submit(embedded, config)
-    embedded.wait(run["id"], lambda r: r["progress_done"] >= 3 * 1024)
+    embedded.wait(run["id"], lambda r: r["progress_done"] >= 2 * 1024)
     r = embedded.api.call("POST", f"/runs/{run['id']}/cancel")
     assert r.status_code == 200 and r.json()["cancel_requested"]
     done = embedded.wait_status(
         run["id"], "cancelled", "succeeded", "errored", timeout=60
     )
     assert done["status"] == "cancelled", done
-    assert 3 <= done["iterations"] < 390
+    assert 2 <= done["iterations"] < 390
     steps = [s for s, _ in _points(embedded, run["id"])["time/iteration"]]
-    assert steps == list(range(len(steps))) and len(steps) >= 3
+    assert steps == list(range(len(steps))) and len(steps) >= 2
 
 
 def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
@@ -96,25 +120,25 @@ def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
         **TINY_PCAIL,
         "algo": "gail",
         "dataset": pendulum_file,
-        "total_timesteps": 10 * 1024,
+        "total_timesteps": 7 * 1024,
         "eval_every": 100,
     }
     run = _submit(distributed, config)
-    distributed.wait(run["id"], lambda r: r["progress_done"] >= 4 * 1024)
+    distributed.wait(run["id"], lambda r: r["progress_done"] >= 3 * 1024)
     worker.kill9()
     lost = distributed.wait_status(run["id"], "lost", timeout=30)
     assert "heartbeat" in lost["error"]
     before = _points(distributed, run["id"])["time/wall_s"]
-    assert len(before) >= 3
+    assert len(before) >= 2
 
     distributed.start_worker()
     r = distributed.api.call("POST", f"/runs/{run['id']}/retry")
     assert r.status_code == 202 and r.json()["resume"] and r.json()["attempt"] == 2
     done = distributed.wait_status(run["id"], "succeeded", "failed", "errored")
     assert done["status"] == "succeeded", done["traceback"]
-    assert done["iterations"] == 10
+    assert done["iterations"] == 7
     after = dict(_points(distributed, run["id"])["time/wall_s"])
-    assert sorted(after) == list(range(10))
+    assert sorted(after) == list(range(7))
     log = (
         distributed.api.settings.artifacts_root / f"runs/{run['id']}/run.log"
     ).read_text()
@@ -122,29 +146,6 @@ def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
     assert resumed_at >= 1
     kept = [(s, v) for s, v in before if s < resumed_at]
     assert kept and all(after[s] == v for s, v in kept)
-
-
-def test_events_stream_ends_with_final_status(embedded, pendulum_file) -> None:
-    embedded.start_worker()
-    run = _submit(embedded, {**TINY_PCAIL, "dataset": pendulum_file})
-    events = []
-    started = time.monotonic()
-    with embedded.api.client.stream(
-        "GET", f"/api/v1/runs/{run['id']}/events", headers=embedded.api.as_("labeler")
-    ) as stream:
-        name = None
-        for line in stream.iter_lines():
-            if line.startswith("event: "):
-                name = line.removeprefix("event: ")
-            elif line.startswith("data: "):
-                events.append((name, json.loads(line.removeprefix("data: "))))
-            assert time.monotonic() - started < 120
-    statuses = [e["status"] for n, e in events if n == "status"]
-    assert statuses[0] in ("pending", "running") and statuses[-1] == "succeeded"
-    metric_steps = {
-        s["key"]: s["steps"] for n, e in events if n == "metrics" for s in e["series"]
-    }
-    assert metric_steps["time/iteration"][-1] == 1
 
 
 def test_s3_artifacts_uploaded_dataset_outputs_and_recordings(

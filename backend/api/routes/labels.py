@@ -173,7 +173,7 @@ def edit_segment(
         t1=old.t1 if body.t1 is None else body.t1,
         label=old.label if body.label is None else body.label,
     )
-    _check_span(session, session.get(LabelSet, old.label_set_id), changed, old.id)
+    _check_span(session, _set(session, old.label_set_id), changed, old.id)
     service.supersede(old, user.id)
     row = LabelSegment(
         label_set_id=old.label_set_id,
