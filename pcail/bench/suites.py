@@ -127,17 +127,22 @@ class Suite:
     checkpoint_every: int = 10
 
     def runs(self) -> list[RunSpec]:
-        """The matrix, seed-major: every cell at seed 0 first, then seed 1, ..."""
+        """The matrix, seed-major: every cell at seed 0 first, then seed 1, ...;
+        within a seed, every task at its main label fraction before the sweeps."""
         out = []
         for seed in self.seeds:
-            for task in self.tasks:
-                for method in self.methods:
-                    if not applies(method, task):
-                        continue
-                    fractions: tuple[float | None, ...] = (
-                        task.label_fractions if uses_labels(method) else (None,)
-                    )
-                    out += [RunSpec(method, task, lf, seed) for lf in fractions]
+            for sweep in (False, True):
+                for task in self.tasks:
+                    main, rest = task.label_fractions[:1], task.label_fractions[1:]
+                    for method in self.methods:
+                        if not applies(method, task):
+                            continue
+                        fractions: tuple[float | None, ...] = (
+                            (rest if sweep else main)
+                            if uses_labels(method)
+                            else (() if sweep else (None,))
+                        )
+                        out += [RunSpec(method, task, lf, seed) for lf in fractions]
         return out
 
     def config(self, spec: RunSpec, dataset_path: str) -> TrainConfig:
