@@ -12,6 +12,7 @@ series and its downsampled read (2,000 points). Writes
 from __future__ import annotations
 
 import argparse
+import os
 import time
 from pathlib import Path
 
@@ -73,6 +74,7 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=25_000)
     args = parser.parse_args()
     rows = []
+    load = os.getloadavg()[0]
     for kind in ("sqlite", "postgresql"):
         for per_tx in (1, 25):
             r = measure(kind, args.steps if per_tx > 1 else args.steps // 5, per_tx)
@@ -88,6 +90,8 @@ def main() -> None:
         "",
         f"{len(KEYS)} keys; one run; {args.steps} steps for 1,000-point transactions "
         f"({args.steps * len(KEYS):,} points), a fifth of that for per-iteration ones.",
+        f"Machine load average at the start: {load:.1f} "
+        f"on {os.cpu_count()} shared cores.",
         "",
         "| database | points per transaction | points/s | read 1 series, full (ms) "
         "| read downsampled to 2,000 (ms) | database size (MB) |",

@@ -148,22 +148,23 @@ def main() -> None:
         "| stack | request | n | p50 (ms) | p99 (ms) | mean (ms) |",
         "|---|---|---|---|---|---|",
     ]
-    for kind, label in (
-        ("sqlite", "SQLite + filesystem broker"),
-        ("postgresql", "PostgreSQL + Redis"),
-    ):
-        out = measure(kind, args.clients, args.requests)
-        wall = out.pop("_wall")[0]
-        for name, values in out.items():
+    stacks = (("sqlite", "SQLite + filesystem"), ("postgresql", "PostgreSQL + Redis"))
+    for kind, label in stacks:
+        for clients, rounds in ((1, 30), (args.clients, args.requests)):
+            out = measure(kind, clients, rounds)
+            wall = out.pop("_wall")[0]
+            where = f"{label}, {clients} client{'s' if clients > 1 else ''}"
+            for name, values in out.items():
+                mean = statistics.mean(values) * 1000
+                lines.append(
+                    f"| {where} | {name} | {len(values)} | {pct(values, 0.5):.0f} "
+                    f"| {pct(values, 0.99):.0f} | {mean:.0f} |"
+                )
+            total = sum(len(v) for v in out.values())
             lines.append(
-                f"| {label} | {name} | {len(values)} | {pct(values, 0.5):.0f} "
-                f"| {pct(values, 0.99):.0f} | {statistics.mean(values) * 1000:.0f} |"
+                f"| {where} | all: {total / wall:.0f} requests/s | {total} | | | |"
             )
-        total = sum(len(v) for v in out.values())
-        lines.append(
-            f"| {label} | all ({total / wall:.0f} requests/s) | {total} | | | |"
-        )
-        print("\n".join(lines[-4:]), flush=True)
+            print("\n".join(lines[-4:]), flush=True)
     path = ROOT / "benchmarks/results/service_load.md"
     path.write_text("\n".join(lines) + "\n")
     print(path.read_text())
