@@ -13,16 +13,15 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 run: $(STAMP)
-	$(VENV)/bin/pcail demo
+	$(PY) -m backend serve
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check pcail tests benchmarks
-	$(VENV)/bin/lint-imports
+	$(VENV)/bin/ruff check pcail backend workers tests benchmarks
 	$(PY) -m pytest -q -p no:cacheprovider
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pcail tests benchmarks
-	$(VENV)/bin/ruff format --check pcail tests benchmarks
+	$(VENV)/bin/ruff check pcail backend workers tests benchmarks
+	$(VENV)/bin/ruff format --check pcail backend workers tests benchmarks
 	$(VENV)/bin/mypy
 
 clean:

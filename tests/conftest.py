@@ -8,7 +8,9 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-PEER_DEMOS = Path(os.environ.get("PCAIL_PEER_DEMOS", ROOT.parent / "shared/data/peer-demos"))
+PEER_DEMOS = Path(
+    os.environ.get("PCAIL_PEER_DEMOS", ROOT.parent / "shared/data/peer-demos")
+)
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 

@@ -19,7 +19,11 @@ def test_import_contracts_hold():
 
 
 def test_import_pcail_stays_light():
-    code = "import sys, pcail, pcail.config; print(sorted(m for m in ('torch', 'gymnasium', 'stable_baselines3', 'mujoco') if m in sys.modules))"
+    heavy = "('torch', 'gymnasium', 'stable_baselines3', 'mujoco')"
+    code = (
+        "import sys, pcail, pcail.config; "
+        f"print(sorted(m for m in {heavy} if m in sys.modules))"
+    )
     out = subprocess.run(
         [sys.executable, "-c", code],
         capture_output=True,
