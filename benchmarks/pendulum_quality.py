@@ -46,8 +46,8 @@ def main() -> None:
     args = parser.parse_args()
     out = Path(args.out)
     jobs, results = [], {}
-    for algo in ALGOS:
-        for seed in SEEDS:
+    for seed in SEEDS:  # seed-major: every method gets its first seeds early
+        for algo in ALGOS:
             run_dir = out / f"{algo}-s{seed}"
             done = run_dir / "result.json"
             if (
