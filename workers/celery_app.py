@@ -1,17 +1,25 @@
 """The worker's Celery app: ``celery -A workers.celery_app worker``.
 
-Each worker process gets one torch thread (set when the process starts,
-before any task), and the worker heartbeats its own row in ``workers`` so
-that ``/health`` can list live workers on any broker.
+The main process imports the training stack (torch, SB3, the trainers)
+before it forks its pool process, so the fresh process each run gets starts
+in milliseconds instead of seconds. Each pool process gets one torch thread
+and its own database engines, and the worker heartbeats its own row in
+``workers`` so that ``/health`` can list live workers on any broker.
 """
 
 from __future__ import annotations
 
+import importlib
 import os
 import socket
 from typing import Any
 
-from celery.signals import worker_process_init, worker_ready, worker_shutdown
+from celery.signals import (
+    worker_init,
+    worker_process_init,
+    worker_ready,
+    worker_shutdown,
+)
 
 from backend.db import forget_engines
 from backend.queue import make_celery
@@ -21,10 +29,24 @@ from workers.presence import Presence
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 os.environ.setdefault("MKL_NUM_THREADS", "1")
 
+PRELOAD = (
+    "torch",
+    "stable_baselines3",
+    "pcail.trainer.adversarial",
+    "pcail.trainer.bc_trainer",
+)
+"""Modules ``pcail.train.run`` imports lazily; imported once, before forking."""
+
 settings = get_settings()
 app = make_celery(settings)
 app.conf.include = ["workers.tasks"]
 _presence: Presence | None = None
+
+
+@worker_init.connect
+def _preload(**_: Any) -> None:
+    for name in PRELOAD:
+        importlib.import_module(name)
 
 
 @worker_process_init.connect
