@@ -40,6 +40,10 @@ def get_current_user(
     session: SessionDep, token: Annotated[str | None, Depends(oauth2)]
 ) -> User:
     """The active user whose unexpired, unrevoked token came with the request."""
+    return _user_of(session, token)
+
+
+def _user_of(session: Session, token: str | None) -> User:
     unauthorized = HTTPException(
         status.HTTP_401_UNAUTHORIZED,
         "missing, invalid or expired token",
@@ -61,6 +65,25 @@ def get_current_user(
 
 
 CurrentUser = Annotated[User, Depends(get_current_user)]
+
+
+def get_stream_user(
+    session: SessionDep,
+    token: Annotated[str | None, Depends(oauth2)],
+    access_token: Annotated[
+        str | None,
+        Query(
+            description="The bearer token, for clients that cannot send headers "
+            "(a browser's EventSource)."
+        ),
+    ] = None,
+) -> User:
+    """Like :func:`get_current_user`, also taking the token from the query."""
+    return _user_of(session, token or access_token)
+
+
+StreamUser = Annotated[User, Depends(get_stream_user)]
+"""Any role may read a stream; the token may come as ``?access_token=``."""
 
 _GRANTS: dict[Role, frozenset[Role]] = {
     Role.admin: frozenset({Role.admin, Role.researcher, Role.labeler}),

@@ -162,3 +162,12 @@ def test_metrics_since_downsampling_and_alpha(api, pendulum_file) -> None:
     assert series["steps"][-1] == 999
     assert series["maxs"][0] == 1.0
     assert abs(series["values"][0] - (1 - 4.5 / 1000)) < 1e-9
+
+
+def test_event_stream_needs_a_token_and_a_run(api) -> None:
+    assert api.client.get("/api/v1/runs/1/events").status_code == 401
+    r = api.client.get("/api/v1/runs/1/events", params={"access_token": "pcail_bad"})
+    assert r.status_code == 401
+    token = api.tokens["labeler"]
+    r = api.client.get("/api/v1/runs/999/events", params={"access_token": token})
+    assert r.status_code == 404

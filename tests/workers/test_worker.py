@@ -39,8 +39,9 @@ def _events(stack, run_id: int) -> list[tuple[str, dict]]:
     """The run's server-sent events until the stream ends (at a final status)."""
     events = []
     started = time.monotonic()
+    token = stack.api.tokens["labeler"]
     with stack.api.client.stream(
-        "GET", f"/api/v1/runs/{run_id}/events", headers=stack.api.as_("labeler")
+        "GET", f"/api/v1/runs/{run_id}/events", params={"access_token": token}
     ) as stream:
         name = None
         for line in stream.iter_lines():

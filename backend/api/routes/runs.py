@@ -8,7 +8,15 @@ import json
 from collections.abc import AsyncIterator
 from typing import Annotated, Any
 
-from fastapi import APIRouter, HTTPException, Query, Request, Response, status
+from fastapi import (
+    APIRouter,
+    Depends,
+    HTTPException,
+    Query,
+    Request,
+    Response,
+    status,
+)
 from fastapi.concurrency import run_in_threadpool
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 from sqlalchemy import func, select
@@ -17,7 +25,15 @@ from backend import metrics
 from backend import runs as service
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
-from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep, SettingsDep
+from backend.deps import (
+    Labeler,
+    Limit,
+    Offset,
+    Researcher,
+    SessionDep,
+    SettingsDep,
+    StreamUser,
+)
 from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag
 from backend.schemas.common import Page
 from backend.schemas.runs import (
@@ -235,21 +251,24 @@ def rollout_recording(
     return json.loads(gzip.decompress(raw))
 
 
+def _existing_run_id(run_id: int, session: SessionDep, _: StreamUser) -> int:
+    """A run id the caller may stream (checked before the stream starts)."""
+    return _get(session, run_id).id
+
+
 @router.get("/{run_id}/events", response_class=EventSourceResponse)
 async def run_events(
-    run_id: int,
+    run_id: Annotated[int, Depends(_existing_run_id)],
     request: Request,
     settings: SettingsDep,
-    _: Labeler,
     since: Since = None,
 ) -> AsyncIterator[ServerSentEvent]:
     """Server-sent events: ``status`` on each change, ``metrics`` with new points.
 
-    The stream ends after the run reaches a final status.
+    The stream ends after the run reaches a final status. Browsers pass the
+    token as ``?access_token=`` (EventSource sends no headers).
     """
     poll = _Poller(settings, run_id, since)
-    if not await run_in_threadpool(poll.exists):
-        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
     while not await request.is_disconnected():
         run, batch = await run_in_threadpool(poll.step)
         if run is not None:
@@ -271,10 +290,6 @@ class _Poller:
         self.cursors: dict[str, int] = {}
         self.status: str | None = None
         self.finished = False
-
-    def exists(self) -> bool:
-        with self.factory() as session:
-            return session.get(Run, self.run_id) is not None
 
     def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
         with self.factory() as session:
