@@ -53,9 +53,6 @@ def db_url(request) -> str:
     )
 
 
-PENDULUM = "/work/shared/data/peer-demos/pn-gail/Pendulum-v1_mixture.npy"
-
-
 @pytest.fixture
 def pendulum_file(peer_demos) -> str:
     """PN-GAIL's Pendulum mixture (five 200-step trajectories)."""
