@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -11,7 +12,7 @@ from sqlalchemy.orm import Session
 
 from backend import models
 from backend.artifacts import ArtifactStore
-from pcail.data import Dataset, load_dataset
+from pcail.data import Dataset, DatasetError, load_dataset
 
 MAX_STAT_DIMS = 128
 """Per-dimension statistics are kept for at most this many dimensions."""
@@ -69,6 +70,20 @@ def trajectory_rows(data: Dataset) -> list[dict[str, Any]]:
             }
         )
     return rows
+
+
+def check_root(path: Path, roots: Sequence[Path]) -> None:
+    """Refuse a server path outside the allowed dataset folders (if any are set).
+
+    Raises:
+        pcail.data.DatasetError: When ``path`` lies outside every root.
+    """
+    resolved = path.resolve()
+    if roots and not any(resolved.is_relative_to(r.resolve()) for r in roots):
+        raise DatasetError(
+            f"{path}: outside the dataset folders this server allows "
+            f"({', '.join(map(str, roots))})"
+        )
 
 
 def register(

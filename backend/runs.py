@@ -10,7 +10,7 @@ when the run was ``lost``; clone makes a new run from a changed config.
 from __future__ import annotations
 
 import copy
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -40,7 +40,10 @@ def deep_merge(base: Mapping[str, Any], changes: Mapping[str, Any]) -> dict[str,
 
 
 def resolve_dataset(
-    session: Session, config: dict[str, Any], dataset_id: int | None
+    session: Session,
+    config: dict[str, Any],
+    dataset_id: int | None,
+    roots: Sequence[Path] = (),
 ) -> models.Dataset:
     """The registered dataset a run trains on; its path goes into the config.
 
@@ -67,12 +70,14 @@ def resolve_dataset(
             )
         )
         if row is None:
-            row = _register_path(session, name, config.get("env_id"))
+            row = _register_path(session, name, config.get("env_id"), roots)
     config["dataset"] = row.path
     return row
 
 
-def _register_path(session: Session, path: str, env_id: Any) -> models.Dataset:
+def _register_path(
+    session: Session, path: str, env_id: Any, roots: Sequence[Path]
+) -> models.Dataset:
     if not Path(path).is_file():
         raise ConfigError(
             "dataset", f"{path}: no such file on the server; register or upload it"
@@ -80,6 +85,7 @@ def _register_path(session: Session, path: str, env_id: Any) -> models.Dataset:
     from pcail.data import DatasetError
 
     try:
+        datasets.check_root(Path(path), roots)
         return datasets.register(
             session,
             name=path,
@@ -130,15 +136,18 @@ def new_run(
     label_set_id: int | None = None,
     sweep_id: int | None = None,
     parent_id: int | None = None,
+    roots: Sequence[Path] = (),
 ) -> models.Run:
     """Validate a config and add its pending run (flushed, not committed).
+
+    ``roots`` are the folders a not yet registered dataset path may lie in.
 
     Raises:
         ConfigError: Naming the field at fault; nothing is added then.
     """
     data = dict(config_data)
     TrainConfig.from_dict({**data, "dataset": data.get("dataset") or "?"})
-    dataset = resolve_dataset(session, data, dataset_id)
+    dataset = resolve_dataset(session, data, dataset_id, roots)
     config = TrainConfig.from_dict(data)
     check_fits(config, dataset)
     label_set = _label_set(session, label_set_id, dataset)

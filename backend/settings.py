@@ -68,6 +68,9 @@ class Settings(BaseSettings):
     sse_poll_s: float = 0.5
     """How often a server-sent-events stream looks for new metrics."""
 
+    dataset_roots: list[Path] = Field(default_factory=list)
+    """Folders that datasets registered by server path must lie in (JSON list);
+    empty allows any path the server can read."""
     max_upload_mb: float = 200.0
     """Largest dataset upload accepted."""
     bundled_datasets_dir: Path | None = None

@@ -42,11 +42,12 @@ def _name_free(session: SessionDep, name: str) -> None:
 
 @router.post("", response_model=DatasetPublic, status_code=status.HTTP_201_CREATED)
 def register_dataset(
-    body: DatasetCreate, session: SessionDep, user: Researcher
+    body: DatasetCreate, session: SessionDep, settings: SettingsDep, user: Researcher
 ) -> Dataset:
     """Register a demonstration file that the server (and its workers) can read."""
     _name_free(session, body.name)
     try:
+        service.check_root(Path(body.path), settings.dataset_roots)
         row = service.register(
             session,
             name=body.name,

@@ -75,6 +75,7 @@ def create_run(
         name=body.name,
         dataset_id=body.dataset_id,
         label_set_id=body.label_set_id,
+        roots=request.app.state.settings.dataset_roots,
     )
     service.submit(session, request.app.state.queue, [run])
     return run
@@ -157,6 +158,7 @@ def clone_run(
         name=body.name or source.name,
         label_set_id=source.label_set_id,
         parent_id=source.id,
+        roots=request.app.state.settings.dataset_roots,
     )
     service.submit(session, request.app.state.queue, [run])
     return run

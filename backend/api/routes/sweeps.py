@@ -65,6 +65,7 @@ def create_sweep(
                     user_id=user.id,
                     name=f"{body.name} {algo} {env_id} s{seed}",
                     sweep_id=sweep.id,
+                    roots=request.app.state.settings.dataset_roots,
                 )
             )
     except ConfigError as exc:
