@@ -13,13 +13,16 @@ methods take no environment steps; their gradient steps per second are shown.
 
 PCAIL's overhead over GAIL is ``rate_gail / rate_pcail - 1`` (budget: 15 %).
 The ``imitation`` library's GAIL runs on the same pairs and budget in a
-virtual environment of its own (:mod:`pcail.bench.imitation_peer`).
+virtual environment of its own (:mod:`pcail.bench.imitation_peer`), between
+two runs of our GAIL. The environment's rate is measured before and after
+each task's runs, and the machine's load average is recorded.
 """
 
 from __future__ import annotations
 
 import datetime as dt
 import json
+import os
 import tempfile
 import time
 from collections.abc import Sequence
@@ -125,18 +128,24 @@ def measure(
         "measured_at": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
         "timesteps": timesteps,
         "env_rate": {},
+        "env_rate_runs": {},
         "methods": {},
         "pcail_overhead": {},
     }
+    loads = [os.getloadavg()[0]]
     for spec in TASKS:
         env_id, path = spec.env_id, dataset_path(spec, root)
-        out["env_rate"][env_id] = env_step_rate(env_id, timesteps)
-        log(f"{env_id}: environment {out['env_rate'][env_id]:.0f} steps/s")
+        ceiling = [env_step_rate(env_id, timesteps)]
         runs: dict[str, list[dict[str, Any]]] = {}
         for algo in _order(methods):
             res = method_rate(algo, env_id, path, timesteps)
             runs.setdefault(algo, []).append(res)
+            loads.append(os.getloadavg()[0])
             log(f"{env_id} {algo}: {json.dumps(res)}")
+        ceiling.append(env_step_rate(env_id, timesteps))
+        out["env_rate"][env_id] = float(np.mean(ceiling))
+        out["env_rate_runs"][env_id] = ceiling
+        log(f"{env_id}: environment alone {ceiling} steps/s")
         merged = {m: _merge(runs[m]) for m in methods if m in runs}
         out["methods"][env_id] = merged
         gail, pcail = merged.get("gail", {}), merged.get("pcail", {})
@@ -145,20 +154,25 @@ def measure(
                 gail["steps_per_s"] / pcail["steps_per_s"] - 1
             )
     if imitation:
-        from pcail.bench.imitation_peer import compare
-
-        ours = out["methods"][HOPPER.env_id].get("gail", {})
-        out["imitation"] = compare(
-            root / "imitation-venv",
-            dataset_path(HOPPER, root),
-            timesteps,
-            ours,
-            log=log,
-        )
+        out["imitation"] = _versus_imitation(root, timesteps, log)
+        loads.append(os.getloadavg()[0])
+    out["load_range"] = [min(loads), max(loads)]
+    out["cpus"] = os.cpu_count()
     root.mkdir(parents=True, exist_ok=True)
     (root / "speed.json").write_text(json.dumps(out, indent=1))
     (root / "speed.md").write_text("\n".join(speed_markdown(out)) + "\n")
     return out
+
+
+def _versus_imitation(root: Path, timesteps: int, log: Any) -> dict[str, Any]:
+    """Our GAIL, the library's, ours again (so a load drift hits both alike)."""
+    from pcail.bench.imitation_peer import compare
+
+    pairs = dataset_path(HOPPER, root)
+    before = method_rate("gail", HOPPER.env_id, pairs, timesteps)
+    peer = compare(root / "imitation-venv", pairs, timesteps, {}, log=log)
+    after = method_rate("gail", HOPPER.env_id, pairs, timesteps)
+    return {**peer, "ours": _merge([before, after])}
 
 
 def _num(x: Any, digits: int = 0) -> str:
@@ -171,7 +185,14 @@ def speed_markdown(data: dict[str, Any]) -> list[str]:
     lines = [
         f"Measured {data['measured_at']}, {data['timesteps']} timesteps per run, "
         "one torch thread, runs one after another; timesteps/s of the training "
-        "loop (set-up apart). BC: gradient steps/s (it takes no environment steps).",
+        "loop (set-up apart). BC: gradient steps/s (it takes no environment steps)."
+        + (
+            f" 1-minute load average during the runs: {data['load_range'][0]:.1f}"
+            f"-{data['load_range'][1]:.1f} on {data['cpus']} cores: with other "
+            "work on the machine, compare figures of one invocation only."
+            if "load_range" in data
+            else ""
+        ),
         "",
         "| method | " + " | ".join(f"{e} steps/s | set-up s" for e in envs) + " |",
         "|---|" + "---|---|" * len(envs),
@@ -192,7 +213,10 @@ def speed_markdown(data: dict[str, Any]) -> list[str]:
                     _num(r["setup_s"], 1),
                 ]
             else:
-                cells += [_num(r.get("steps_per_s")), _num(r.get("setup_s"), 1)]
+                rate = _num(r.get("steps_per_s"))
+                if "runs" in r:
+                    rate += f" ({', '.join(_num(x) for x in r['runs'])})"
+                cells += [rate, _num(r.get("setup_s"), 1)]
         lines.append(f"| {m} | " + " | ".join(cells) + " |")
     lines.append("")
     for e, o in data["pcail_overhead"].items():
@@ -213,11 +237,13 @@ def imitation_lines(peer: dict[str, Any]) -> list[str]:
             f"{peer.get('error', 'unknown error')}"
         ]
     ours = peer.get("ours", {})
+    runs = ", ".join(_num(x) for x in ours.get("runs", ()))
     return [
         f"- `imitation` {peer['version']} GAIL ({peer['env_id']}, "
         f"gymnasium {peer['gymnasium']}, SB3 {peer['sb3']}) on the same pairs and "
         f"budget: {peer['steps_per_s']:.0f} timesteps/s, eval return "
         f"{peer['eval_return']:.1f}; ours (Hopper-v5): "
-        f"{_num(ours.get('steps_per_s'))} timesteps/s, eval return "
-        f"{_num(ours.get('score'), 1)}.",
+        f"{_num(ours.get('steps_per_s'))} timesteps/s"
+        + (f" (runs: {runs})" if runs else "")
+        + f", eval return {_num(ours.get('score'), 1)}.",
     ]
