@@ -67,7 +67,7 @@ def hopper(peer_demos: Path, algo: str) -> TrainConfig:
 
 
 def expected_keys(algo: str, structured: bool) -> set[str]:
-    if algo == "bc":
+    if algo in ("bc", "bc-conf"):
         return EVAL | {"bc/nll", "time/iteration"}
     keys = COMMON | EVAL
     if algo.startswith("pcail"):
@@ -89,7 +89,7 @@ def test_every_method_on_pendulum(peer_demos, tmp_path, algo):
     assert not missing, missing
     if algo != "pcail":
         assert not (SCHEDULE - {"schedule/alpha"}) & seen
-    if algo != "bc":
+    if algo not in ("bc", "bc-conf"):
         assert metrics[-1]["time/timesteps"] == 2048
         assert (tmp_path / "policy.zip").exists()
     assert json.loads((tmp_path / "result.json").read_text())["score"] == result.score
