@@ -16,13 +16,13 @@ run: $(STAMP)
 	$(PY) -m backend serve
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check pcail backend workers tests benchmarks
+	$(VENV)/bin/ruff check pcail backend workers alembic tests benchmarks
 	$(PY) -m pytest -q -p no:cacheprovider
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pcail backend workers tests benchmarks
-	$(VENV)/bin/ruff format --check pcail backend workers tests benchmarks
-	$(VENV)/bin/mypy
+	$(VENV)/bin/ruff check pcail backend workers alembic tests benchmarks
+	$(VENV)/bin/ruff format --check pcail backend workers alembic tests benchmarks
+	$(VENV)/bin/mypy pcail backend workers
 
 clean:
 	rm -rf $(VENV) runs

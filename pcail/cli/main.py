@@ -2,7 +2,8 @@
 
 Commands: ``train`` (every TrainConfig field as a flag), ``eval`` (a saved
 run's policy), ``algos`` (methods and their hyper-parameters), ``demo`` (a
-short PCAIL run on the bundled Pendulum set), and ``data`` (datasets).
+short PCAIL run on the bundled Pendulum set), ``data`` (datasets), ``bench``
+(benchmark suites and reports) and ``remote`` (the run service over HTTP).
 Errors in the input print one line naming the field and exit with status 2.
 """
 
@@ -132,6 +133,9 @@ def build_parser() -> argparse.ArgumentParser:
     from pcail.bench import cli as bench_cli
 
     bench_cli.register(sub)
+    from pcail.remote.cli import register as remote_register
+
+    remote_register(sub)
     return parser
 
 
