@@ -265,6 +265,8 @@ SMOKE = Suite(
 
 _CPU_MUJOCO = PPOParams(n_steps=512)
 _CPU_STEPS = 100_000
+# Tasks in order of interest: a suite cut short has the Hopper pairs (the
+# paper's figure, issue 4's bc-conf measurement) first.
 CPU = Suite(
     name="cpu",
     description=(
@@ -272,6 +274,7 @@ CPU = Suite(
         "iterations), every method, 3 seeds: hours on 2 cores"
     ),
     tasks=(
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO),
         TaskSpec(
             PENDULUM_PNGAIL,
             _CPU_STEPS,
@@ -279,16 +282,10 @@ CPU = Suite(
             label_fractions=(0.2, 0.05, 0.01),
         ),
         TaskSpec(
-            PENDULUM_BUNDLED,
-            _CPU_STEPS,
-            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
-        ),
-        TaskSpec(
             USV_OPERATORS,
             _CPU_STEPS,
             ppo=dataclasses.replace(PPO_DEFAULTS["pcail/USVRecon-v0"], n_steps=64),
         ),
-        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO),
         TaskSpec(
             progression_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO
         ),
@@ -299,6 +296,11 @@ CPU = Suite(
             progression_dataset("halfcheetah", "HalfCheetah-v5"),
             _CPU_STEPS,
             ppo=_CPU_MUJOCO,
+        ),
+        TaskSpec(
+            PENDULUM_BUNDLED,
+            _CPU_STEPS,
+            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
         ),
     ),
 )
