@@ -14,6 +14,7 @@ confidence pre-training), and PCAIL's overhead over GAIL. Writes
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import tempfile
 import time
@@ -64,6 +65,10 @@ def main() -> None:
     overhead = gail / pcail - 1
     lines = [
         f"# Hopper-v5 training speed, {args.timesteps} timesteps per run (ABBA order)",
+        "",
+        f"Machine load average at the end: {os.getloadavg()[0]:.1f} on "
+        f"{os.cpu_count()} cores (absolute rates scale with it; the ratio is the "
+        "figure of merit).",
         "",
         "| method | loop timesteps/s (runs) | mean | set-up s |",
         "|---|---|---|---|",
