@@ -157,6 +157,12 @@ class AdversarialMethod(nn.Module):
     def sample_expert(self, n: int) -> torch.Tensor:
         return self.demos.sample(n, self.ctx.rng)
 
+    def step_scores(
+        self, obs: torch.Tensor, acts: torch.Tensor
+    ) -> dict[str, torch.Tensor]:
+        """Per-sample scores of arbitrary (s, a) for replays (PCAIL: c and p)."""
+        return {}
+
     # -- the loop ------------------------------------------------------------
     def update(self, batch: PolicyBatch, progress: float) -> dict[str, float]:
         """One iteration: the method's scores, then ``disc_updates`` D steps.

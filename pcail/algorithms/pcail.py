@@ -247,6 +247,16 @@ class PCAIL(AdversarialMethod):
         self._targets = y
         return metrics
 
+    @torch.no_grad()
+    def step_scores(
+        self, obs: torch.Tensor, acts: torch.Tensor
+    ) -> dict[str, torch.Tensor]:
+        feats = self.assessor.features(torch.cat([obs, acts], 1))
+        scores = {"confidence": torch.sigmoid(self.assessor.conf_head(feats)[:, 0])}
+        if self.assessor.promise_head is not None:
+            scores["promise"] = torch.sigmoid(self.assessor.promise_head(feats)[:, 0])
+        return scores
+
     def targets(self, conf: torch.Tensor, promise: torch.Tensor | None) -> torch.Tensor:
         assert promise is not None
         return dynamic_targets(self._alpha, promise, conf)

@@ -209,6 +209,7 @@ class AdversarialTrainer:
             self.config.seed,
         )
         self.eval_returns.append(float(np.mean(result.returns)))
+        result.recording.update(self._recorded_scores(result.recording))
         self.reporter.on_rollout(
             {
                 **result.recording,
@@ -217,6 +218,20 @@ class AdversarialTrainer:
             }
         )
         return result.metrics(self.config.env_id)
+
+    def _recorded_scores(self, recording: dict[str, Any]) -> dict[str, np.ndarray]:
+        """Learned reward (and PCAIL's c, p) of every step of a recorded episode."""
+        obs = torch.as_tensor(recording["obs"], device=self.device)
+        acts = torch.as_tensor(recording["acts"], device=self.device)
+        _, act_space = spaces_of(self.config.env_id)
+        low = torch.as_tensor(act_space.low, device=self.device)
+        high = torch.as_tensor(act_space.high, device=self.device)
+        acts = torch.clamp(acts, low, high)
+        dones = torch.zeros(len(acts), device=self.device)
+        dones[-1] = float(recording["terminated"])
+        out = {"learned_rews": self.method.reward(obs[:-1], acts, obs[1:], dones)}
+        out.update(self.method.step_scores(obs[:-1], acts))
+        return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}
 
     @property
     def score(self) -> float:

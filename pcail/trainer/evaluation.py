@@ -4,8 +4,8 @@
 ``seed + 100_000 + i`` for episode ``i`` (the same episodes at every
 evaluation, different from training), observations normalised with the
 training statistics (frozen). The first episode is recorded for replay:
-per-step simulator state, actions, true rewards, and the reset info (the
-USV layout).
+per-step simulator state, observations (one more than actions: the last is
+the final state), actions, true rewards, and the reset info (the USV layout).
 """
 
 from __future__ import annotations
@@ -70,6 +70,7 @@ def evaluate(
             obs, info = env.reset(seed=seed + EVAL_SEED_OFFSET + i)
             reset_info = info
             states, acts, rews = [info["state"]], [], []
+            observed = [np.asarray(obs, dtype=np.float32)]
             total, steps, done = 0.0, 0, False
             while not done:
                 act = policy(normalize_obs(np.asarray(obs, dtype=np.float32)[None]))[0]
@@ -81,6 +82,7 @@ def evaluate(
                     states.append(info["state"])
                     acts.append(np.asarray(act, dtype=np.float32))
                     rews.append(float(rew))
+                    observed.append(np.asarray(obs, dtype=np.float32))
             returns.append(total)
             lengths.append(steps)
             finals.append(info)
@@ -91,8 +93,10 @@ def evaluate(
                     "return": total,
                     "length": steps,
                     "states": _stack_states(states),
+                    "obs": np.stack(observed),
                     "acts": np.asarray(acts),
                     "rews": np.asarray(rews, dtype=np.float32),
+                    "terminated": bool(terminated),
                     "reset_info": {k: v for k, v in reset_info.items() if k != "state"},
                 }
     finally:

@@ -283,3 +283,21 @@ def test_pcail_on_the_usv_task_reports_task_metrics(tmp_path):
     assert 0.0 <= last["eval/safety_rate"] <= 1.0
     assert all(math.isfinite(v) for v in last.values())
     assert (tmp_path / "run/rollouts").is_dir()
+
+
+def test_recorded_episodes_carry_learned_reward_and_pcail_scores(peer_demos, tmp_path):
+    from pcail.recordings import load_recording
+
+    run(pendulum(peer_demos, "pcail"), out_dir=tmp_path)
+    recordings = sorted((tmp_path / "rollouts").glob("iter_*.npz"))
+    assert [p.name for p in recordings] == ["iter_000001.npz"]  # eval_every = 2
+    rec = load_recording(recordings[0])
+    steps = rec["length"]
+    assert rec["obs"].shape == (steps + 1, 3) and rec["states"]["qpos"].shape == (
+        201,
+        1,
+    )
+    for key in ("learned_rews", "confidence", "promise"):
+        assert rec[key].shape == (steps,)
+    assert (rec["learned_rews"] > 0).all()  # -log D with D < 1
+    assert ((rec["confidence"] > 0) & (rec["confidence"] < 1)).all()
