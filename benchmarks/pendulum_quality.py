@@ -43,6 +43,11 @@ def main() -> None:
     parser.add_argument("--timesteps", type=int, default=200_000)
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--out", default=str(ROOT / "runs/bench/pendulum"))
+    parser.add_argument(
+        "--report-only",
+        action="store_true",
+        help="tabulate the finished runs without running the rest",
+    )
     args = parser.parse_args()
     out = Path(args.out)
     jobs, results = [], {}
@@ -57,6 +62,8 @@ def main() -> None:
                 results[(algo, seed)] = json.loads(done.read_text())
             else:
                 jobs.append((algo, seed, args.timesteps, str(run_dir)))
+    if args.report_only:
+        jobs = []
     print(f"{len(results)} runs done, {len(jobs)} to run", flush=True)
     with mp.get_context("spawn").Pool(args.jobs) as pool:
         for res in pool.imap_unordered(_one, jobs):
@@ -80,7 +87,12 @@ def main() -> None:
         rs = [results[(algo, s)] for s in SEEDS if (algo, s) in results]
         scores = [r["score"] for r in rs]
         std = statistics.stdev(scores) if len(scores) > 1 else 0.0
-        cells = " | ".join(f"{s:.1f}" for s in scores)
+        cells = " | ".join(
+            f"{results[(algo, s)]['score']:.1f}"
+            if (algo, s) in results
+            else "not yet run"
+            for s in SEEDS
+        )
         lines.append(
             f"| {algo} | {cells} | {statistics.mean(scores):.1f} +- {std:.1f} | "
             f"{rs[0]['iterations']} | {statistics.mean(r['wall_s'] for r in rs):.0f} |"
