@@ -336,7 +336,7 @@ def write_report(
         )
         curves += [f"![{key}]({rel}/curves_{key}.png)", ""]
 
-    robustness, _ = _robustness(suite, records, fig_dir, rel)
+    robustness, swept = _robustness(suite, records, fig_dir, rel)
     usv, usv_claims = _usv(suite, store, records, fig_dir, rel)
     claims = [
         *(
@@ -357,7 +357,7 @@ def write_report(
             ["pcail-d", "pcail-s"],
             "Both parts of PCAIL matter: PCAIL beats PCAIL\\D and PCAIL\\S (Table I)",
         ),
-        *tables.robustness_claim(records, datasets, suite.methods),
+        *tables.robustness_claim(records, swept, suite.methods),
         *usv_claims,
         *tables.best_method_claim(
             table,

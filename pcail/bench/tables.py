@@ -161,6 +161,8 @@ def robustness_claim(
 ) -> list[ClaimRow]:
     """At the smallest label fraction of a sweep, ``candidate`` is above the rest."""
     claim = "PCAIL holds up with few labels (Fig. 6/8)"
+    if not datasets:
+        return [ClaimRow(claim, "-", "not yet measured", "no label-fraction sweep")]
     rows = []
     for dataset in datasets:
         fractions = sorted(
@@ -172,7 +174,12 @@ def robustness_claim(
         )
         if len(fractions) < 2:
             rows.append(
-                ClaimRow(claim, dataset, "not yet measured", "no label sweep here")
+                ClaimRow(
+                    claim,
+                    dataset,
+                    "not yet measured",
+                    "fewer than two label fractions finished",
+                )
             )
             continue
         smallest = fractions[0]

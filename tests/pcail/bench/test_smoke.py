@@ -137,7 +137,7 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     assert "28 of 28 runs finished" in parts["Set-up"]
     for claim in ("every baseline", "Table I", "few labels", "confidence-weighted BC"):
         assert claim in parts["Claims"]
-    assert "not yet measured (no label sweep here)" in parts["Claims"]
+    assert "at 5 % labeled" in parts["Claims"]  # the Pendulum sweep only
     for key in ("pendulum-pngail", "hopper-2iwil"):
         assert (out / "figures" / f"curves_{key}.png").stat().st_size > 1000
         assert f"figures/curves_{key}.png" in parts["Learning curves"]

@@ -110,6 +110,8 @@ def test_claims(records, table):
     assert [r.verdict for r in sweep] == ["not reproduced", "not yet measured"]
     assert "1 % labeled" in sweep[0].evidence and "bc-conf -115.0" in sweep[0].evidence
     assert tables.overall(sweep) == "not reproduced"
+    (none,) = tables.robustness_claim(records, [], ["pcail"])
+    assert none.verdict == "not yet measured"
     assert tables.overall(rows[2:]) == "not yet measured"
 
 
