@@ -125,6 +125,21 @@ def least_squares_loss(
     return ((d_pol - 1.0) ** 2).mean() + ((d_exp - targets) ** 2).mean()
 
 
+_ASSESSOR_PARAMS = (
+    *AdversarialMethod.uses_params,
+    "lambda_cons",
+    "assess_pretrain_steps",
+    "assess_updates",
+)
+_PROMISE_PARAMS = (
+    *_ASSESSOR_PARAMS,
+    "promise_neighbours",
+    "promise_horizon",
+    "promise_anchors",
+    "promise_target",
+)
+
+
 class PCAIL(AdversarialMethod):
     """Dual-score assessor + phase-aware scheduler + dynamic-margin discriminator."""
 
@@ -133,14 +148,7 @@ class PCAIL(AdversarialMethod):
     with_promise: ClassVar[bool] = True
     with_scheduler: ClassVar[bool] = True
     uses_params = (
-        *AdversarialMethod.uses_params,
-        "lambda_cons",
-        "assess_pretrain_steps",
-        "assess_updates",
-        "promise_neighbours",
-        "promise_horizon",
-        "promise_anchors",
-        "promise_target",
+        *_PROMISE_PARAMS,
         "alpha0",
         "ema",
         "window",
@@ -293,12 +301,7 @@ class PCAILWithoutDualScore(PCAIL):
     name = "pcail-d"
     with_promise = False
     with_scheduler = False
-    uses_params = (
-        *AdversarialMethod.uses_params,
-        "lambda_cons",
-        "assess_pretrain_steps",
-        "assess_updates",
-    )
+    uses_params = _ASSESSOR_PARAMS
 
     def targets(self, conf: torch.Tensor, promise: torch.Tensor | None) -> torch.Tensor:
         return 1.0 - conf
@@ -309,17 +312,7 @@ class PCAILWithoutScheduler(PCAIL):
 
     name = "pcail-s"
     with_scheduler = False
-    uses_params = (
-        *AdversarialMethod.uses_params,
-        "lambda_cons",
-        "assess_pretrain_steps",
-        "assess_updates",
-        "promise_neighbours",
-        "promise_horizon",
-        "promise_anchors",
-        "promise_target",
-        "alpha_fixed",
-    )
+    uses_params = (*_PROMISE_PARAMS, "alpha_fixed")
 
     def fixed_alpha(self) -> float:
         return self.params.alpha_fixed

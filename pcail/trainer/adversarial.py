@@ -27,7 +27,7 @@ from pcail.algorithms.demos import DemoTensors
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
-from pcail.trainer.evaluation import evaluate
+from pcail.trainer.evaluation import evaluate, run_score
 from pcail.trainer.reward_wrapper import (
     RewardScaler,
     TransitionRecorder,
@@ -235,12 +235,7 @@ class AdversarialTrainer:
 
     @property
     def score(self) -> float:
-        """Mean of the last 5 evaluations' mean return."""
-        return (
-            float(np.mean(self.eval_returns[-5:]))
-            if self.eval_returns
-            else float("nan")
-        )
+        return run_score(self.eval_returns)
 
     # -- checkpoints ---------------------------------------------------------
     def save_checkpoint(self) -> None:

@@ -24,7 +24,7 @@ from pcail.algorithms.demos import DemoTensors
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
-from pcail.trainer.evaluation import evaluate
+from pcail.trainer.evaluation import evaluate, run_score
 from pcail.trainer.setup import policy_kwargs, spaces_of
 
 
@@ -116,11 +116,7 @@ class BCTrainer:
 
     @property
     def score(self) -> float:
-        return (
-            float(np.mean(self.eval_returns[-5:]))
-            if self.eval_returns
-            else float("nan")
-        )
+        return run_score(self.eval_returns)
 
     def save_checkpoint(self) -> None:
         folder = ckpt.checkpoint_dir(self.out_dir)

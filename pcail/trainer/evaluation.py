@@ -48,6 +48,11 @@ class EvalResult:
         return out
 
 
+def run_score(eval_returns: list[float]) -> float:
+    """A run's score: the mean of its last 5 evaluations' mean return (NaN if none)."""
+    return float(np.mean(eval_returns[-5:])) if eval_returns else float("nan")
+
+
 def _stack_states(states: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     if not states or not states[0]:
         return {}
