@@ -165,7 +165,10 @@ def _ablation(table: tables.Table, datasets: Sequence[str]) -> list[str]:
 
 
 def _versus(
-    table: tables.Table, datasets: Sequence[str], methods: Sequence[str]
+    table: tables.Table,
+    peaks: tables.Table,
+    datasets: Sequence[str],
+    methods: Sequence[str],
 ) -> list[str]:
     versus = tables.versus_bc_conf(table, datasets, methods)
     lines = _header(["method", "measured", "mean above bc-conf", "IQM CI above"])
@@ -190,7 +193,18 @@ def _versus(
         "For reference, measured with the `imitation` library (issue 4): "
         + "; ".join(ISSUE_REFERENCES)
         + ".",
+        "",
+        "BC methods: final score (mean of the last 5 evaluations) / best "
+        "evaluation during training, mean ± std over seeds; a best far above "
+        "the score means the policy got worse with more gradient steps:",
+        "",
+        *_header(["method", *datasets]),
     ]
+    for m in (m for m in ("bc", "bc-conf") if m in methods):
+        cells = [
+            f"{_cell(table.get((d, m)))} / {_cell(peaks.get((d, m)))}" for d in datasets
+        ]
+        lines.append(_row([m, *cells]))
     return lines
 
 
@@ -375,7 +389,15 @@ def write_report(
         ("Learning curves", curves),
         ("Baselines", _baselines(table, datasets, suite.methods)),
         ("Ablation (Table I)", _ablation(table, datasets)),
-        ("Against confidence-weighted BC", _versus(table, datasets, suite.methods)),
+        (
+            "Against confidence-weighted BC",
+            _versus(
+                table,
+                tables.peak_table(records, main, suite.methods),
+                datasets,
+                suite.methods,
+            ),
+        ),
         ("Label-fraction robustness (Fig. 6/8)", robustness),
         ("USV task (Fig. 7)", usv),
         ("Training speed", _speed(Path(speed_path) if speed_path else None)),

@@ -72,6 +72,27 @@ def score_table(
     return table
 
 
+def peak_table(
+    records: Sequence[RunRecord],
+    main_fraction: Mapping[str, float],
+    methods: Sequence[str],
+) -> Table:
+    """Statistics of each run's best evaluation (not its score) per cell.
+
+    Shows what a method reached on the way, e.g. BC before it overfits; the
+    score (last 5 evaluations) stays the measure the claims use.
+    """
+    table: Table = {}
+    for dataset, fraction in main_fraction.items():
+        for method in methods:
+            runs = [r for r in select(records, dataset, method, fraction) if r.curve]
+            if runs:
+                table[(dataset, method)] = cell_stats(
+                    [max(ret for _, ret in r.curve) for r in runs]
+                )
+    return table
+
+
 def robustness_table(
     records: Sequence[RunRecord], dataset: str, methods: Sequence[str]
 ) -> dict[str, dict[float | None, CellStats]]:

@@ -159,3 +159,12 @@ def test_usv_metrics_skip_undefined_seeds_and_lower_path_is_better():
     demo = {"success_rate": 0.62, "path_efficiency": 1.48, "safety_rate": 0.82}
     rows = tables.metric_claim(table, "usv", demo)
     assert [r.verdict for r in rows] == ["reproduced", "not reproduced", "reproduced"]
+
+
+def test_peak_is_the_best_evaluation_of_each_run():
+    curves = [((0.0, 5.0), (0.0, 9.0), (0.0, 1.0)), ((0.0, 3.0), (0.0, 7.0))]
+    records = [
+        record("hop", "bc-conf", s, c[-1][1], curve=c) for s, c in enumerate(curves)
+    ]
+    peaks = tables.peak_table(records, {"hop": 0.2}, ["bc-conf"])
+    assert peaks[("hop", "bc-conf")].mean == pytest.approx(8.0)
