@@ -42,7 +42,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timesteps", type=int, default=200_000)
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--out", default=str(ROOT / "runs/bench/pendulum"))
+    parser.add_argument(
+        "--out", default=str(ROOT / "benchmarks/results/pendulum_200k_runs")
+    )
     parser.add_argument(
         "--report-only",
         action="store_true",
