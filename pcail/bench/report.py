@@ -371,7 +371,17 @@ def write_report(
             ["pcail-d", "pcail-s"],
             "Both parts of PCAIL matter: PCAIL beats PCAIL\\D and PCAIL\\S (Table I)",
         ),
-        *tables.robustness_claim(records, swept, suite.methods),
+        *(
+            row
+            for task in suite.tasks
+            if task.dataset.key in swept
+            for row in tables.robustness_claim(
+                records,
+                [task.dataset.key],
+                [m for m in suite.methods if applies(m, task)],
+            )
+        ),
+        *([] if swept else tables.robustness_claim(records, [], suite.methods)),
         *usv_claims,
         *tables.best_method_claim(
             table,

@@ -7,7 +7,8 @@ fraction. A claim is judged per dataset by comparing cell means:
 
 - *reproduced*: the claim holds on the means over seeds;
 - *not reproduced*: it fails on them;
-- *not yet measured*: a cell it needs has no finished run.
+- *not yet measured*: a cell it needs has no finished run (a claim that
+  already fails on the cells measured is *not reproduced*).
 
 Means over 3 seeds decide; the IQM intervals beside them say how firm the
 decision is. Nothing here reads files.
@@ -164,13 +165,11 @@ def best_method_claim(
             f"{candidate} {_fmt(mine.mean)} vs best other {best} "
             f"{_fmt(theirs[best].mean)}"
         )
+        verdict: Verdict = "reproduced" if holds else "not reproduced"
         if missing:
             evidence += f"; not yet measured: {', '.join(missing)}"
-        rows.append(
-            ClaimRow(
-                claim, dataset, "reproduced" if holds else "not reproduced", evidence
-            )
-        )
+            verdict = "not yet measured" if holds else verdict
+        rows.append(ClaimRow(claim, dataset, verdict, evidence))
     return rows
 
 

@@ -115,6 +115,14 @@ def test_claims(records, table):
     assert tables.overall(rows[2:]) == "not yet measured"
 
 
+def test_a_lead_over_some_rivals_is_not_yet_a_verdict(table):
+    rows = tables.best_method_claim(table, ["pen"], "pcail", ["gail", "pcail-s"], "c")
+    assert rows[0].verdict == "not yet measured"
+    assert "not yet measured: pcail-s" in rows[0].evidence
+    rows = tables.best_method_claim(table, ["hop"], "gail", ["pcail", "nope"], "c")
+    assert rows[0].verdict == "not reproduced"  # already behind pcail
+
+
 def test_equal_means_do_not_count_as_beating():
     table = {("d", "a"): cell_stats([1.0]), ("d", "b"): cell_stats([1.0])}
     (row,) = tables.best_method_claim(table, ["d"], "a", ["b"], "c")
