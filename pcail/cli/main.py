@@ -18,6 +18,11 @@ from pathlib import Path
 from pcail.cli.config_flags import add_config_flags, config_from_args
 from pcail.config import ALGORITHMS, AlgoParams, ConfigError, field_docs
 
+NON_ADVERSARIAL = {
+    "bc": "Behavioural cloning: maximum likelihood of all demonstrations.",
+    "bc-conf": "Behavioural cloning weighted by 2IWIL's semi-supervised confidence.",
+}
+
 
 def _train(args: argparse.Namespace) -> int:
     from pcail.cli.progress import ProgressBarReporter
@@ -58,7 +63,7 @@ def _algos(args: argparse.Namespace) -> int:
     docs, defaults = field_docs(AlgoParams), AlgoParams()
     for algo in ALGORITHMS:
         summary = (
-            METHODS[algo].__doc__ if algo in METHODS else "Behavioural cloning."
+            METHODS[algo].__doc__ if algo in METHODS else NON_ADVERSARIAL[algo]
         ) or ""
         print(f"{algo}: {summary.strip().splitlines()[0]}")
         for name in params_used(algo):
@@ -151,7 +156,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"pcail {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("interrupted; resume with --resume", file=sys.stderr)
+        print(
+            "interrupted; run the same command again (train: add --resume) to "
+            "continue from the last checkpoint",
+            file=sys.stderr,
+        )
         return 130
 
 
