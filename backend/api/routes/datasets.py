@@ -22,7 +22,25 @@ from backend.schemas.datasets import (
     TrajectoryArrays,
     TrajectoryPublic,
 )
+from backend.settings import Settings
+from pcail.data import Dataset as PcailDataset
 from pcail.data import DatasetError
+
+
+def read_dataset_file(
+    row: Dataset, request: Request, settings: Settings
+) -> PcailDataset:
+    """The dataset's file, loaded (cached); 409 when it cannot be read."""
+    try:
+        path = service.local_file(
+            row, request.app.state.artifacts, settings.work_root / "cache"
+        )
+        return service.load_cached(path, row.env_id)
+    except (OSError, DatasetError) as exc:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
+        ) from exc
+
 
 router = APIRouter(prefix="/datasets", tags=["datasets"])
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
@@ -182,15 +200,7 @@ def trajectory_arrays(
         raise HTTPException(
             status.HTTP_404_NOT_FOUND, f"dataset {dataset_id} has no trajectory {index}"
         )
-    try:
-        path = service.local_file(
-            row, request.app.state.artifacts, settings.work_root / "cache"
-        )
-        data = service.load_cached(path, row.env_id)
-    except (OSError, DatasetError) as exc:
-        raise HTTPException(
-            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
-        ) from exc
+    data = read_dataset_file(row, request, settings)
     stride = max(1, -(-traj.length // max_points))
     rows = np.arange(traj.start, traj.start + traj.length, stride)
 

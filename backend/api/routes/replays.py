@@ -20,12 +20,11 @@ from fastapi import APIRouter, HTTPException, Query, Request, Response, status
 from fastapi.responses import FileResponse
 from sqlalchemy import select
 
-from backend import datasets as dataset_files
+from backend.api.routes.datasets import read_dataset_file
 from backend.artifacts import ArtifactStore
 from backend.deps import Labeler, SessionDep, SettingsDep
 from backend.models import Dataset, Rollout, Run
 from backend.schemas.runs import RolloutPublic
-from pcail.data import DatasetError
 from pcail.replay.assets import VIEWER_DIR, VIEWER_FILES, viser_client_index
 
 if TYPE_CHECKING:
@@ -107,15 +106,7 @@ def _trajectory(
         raise HTTPException(
             status.HTTP_404_NOT_FOUND, f"dataset {dataset_id} has no trajectory {index}"
         )
-    try:
-        path = dataset_files.local_file(
-            row, request.app.state.artifacts, settings.work_root / "cache"
-        )
-        data = dataset_files.load_cached(path, row.env_id)
-    except (OSError, DatasetError) as exc:
-        raise HTTPException(
-            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
-        ) from exc
+    data = read_dataset_file(row, request, settings)
     try:
         episode = from_trajectory(data, index)
     except ReplayError as exc:
