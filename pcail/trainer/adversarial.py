@@ -23,7 +23,7 @@ from stable_baselines3.common.vec_env import VecNormalize
 
 from pcail.algorithms import METHODS, MethodContext
 from pcail.algorithms.base import AdversarialMethod
-from pcail.algorithms.demos import DemoTensors
+from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
@@ -31,7 +31,6 @@ from pcail.trainer.evaluation import evaluate, run_score
 from pcail.trainer.reward_wrapper import (
     RewardScaler,
     TransitionRecorder,
-    policy_batch,
     relabel_rollout,
 )
 from pcail.trainer.setup import make_ppo, make_vec_env, spaces_of
@@ -125,7 +124,7 @@ class AdversarialTrainer:
         relabel_rollout(
             self.model.rollout_buffer, rews, self.scaler, last_values, dones
         )
-        batch = policy_batch(transitions, rews)
+        batch = PolicyBatch(**transitions, rews=rews)
         if returns:
             self.last_return = float(np.mean(returns))
             self._iter_metrics["rollout/return_mean"] = self.last_return

@@ -21,8 +21,6 @@ from stable_baselines3.common.running_mean_std import RunningMeanStd
 from stable_baselines3.common.vec_env import VecEnv, VecEnvWrapper
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 
-from pcail.algorithms.demos import PolicyBatch
-
 
 class TransitionRecorder(VecEnvWrapper):
     """Buffers raw transitions and returns zero rewards (see module docstring)."""
@@ -128,9 +126,3 @@ def relabel_rollout(
     shaped = rews.detach().cpu().numpy().reshape(buffer.rewards.shape)
     buffer.rewards += scaler(shaped, buffer.episode_starts).astype(np.float32)
     buffer.compute_returns_and_advantage(last_values=last_values, dones=dones)
-
-
-def policy_batch(
-    transitions: dict[str, torch.Tensor], rews: torch.Tensor
-) -> PolicyBatch:
-    return PolicyBatch(**transitions, rews=rews)
