@@ -7,7 +7,8 @@ Subcommands::
     pcail bench speed [--out DIR] [--timesteps N] [--no-imitation]
     pcail bench list
 
-``--out``/``--root`` default to ``runs/bench/<suite>``; speed results go to
+``--out``/``--root`` default to ``runs/bench/<suite>``, except the ``cpu`` suite's
+committed store ``benchmarks/results/bench/cpu``; speed results go to
 ``runs/bench/speed`` and the report picks them up from there. The main CLI
 calls :func:`register`.
 """
@@ -21,6 +22,10 @@ from pathlib import Path
 from pcail.bench.suites import SUITES, get_suite
 
 DEFAULT_ROOT = Path("runs/bench")
+COMMITTED_ROOTS = {"cpu": Path("benchmarks/results/bench/cpu")}
+"""Suites whose store is committed (results only), so that they resume on any
+clone: the ``cpu`` suite spans sessions and machines."""
+_ROOT_HELP = "suite folder (default runs/bench/<suite>; cpu: its committed store)"
 
 
 def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -33,14 +38,14 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run a suite's missing runs (resumable)")
     run.add_argument("--suite", required=True, choices=list(SUITES))
     run.add_argument("--jobs", type=int, default=2, help="worker processes")
-    run.add_argument("--out", help="suite folder (default runs/bench/<suite>)")
+    run.add_argument("--out", help=_ROOT_HELP)
     run.add_argument("--remote", help="submit to the run service at this URL")
     run.add_argument("--token", default=os.environ.get("PCAIL_TOKEN"))
     run.set_defaults(func=_run)
 
     report = sub.add_parser("report", help="write report.md and figures")
     report.add_argument("--suite", default="cpu", choices=list(SUITES))
-    report.add_argument("--root", help="suite folder (default runs/bench/<suite>)")
+    report.add_argument("--root", help=_ROOT_HELP)
     report.add_argument("--out", help="where report.md goes (default: --root)")
     report.add_argument(
         "--speed",
@@ -63,7 +68,9 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def _root(suite: str, given: str | None) -> Path:
-    return Path(given) if given else DEFAULT_ROOT / suite
+    if given:
+        return Path(given)
+    return COMMITTED_ROOTS.get(suite, DEFAULT_ROOT / suite)
 
 
 def _run(args: argparse.Namespace) -> int:
