@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from typing import Any
 
+import numpy as np
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from backend import models
 from backend.models import utcnow
-from backend.schemas.labels import Coverage, SegmentBase
+from backend.schemas.labels import Coverage, LabelerCoverage, SegmentBase
+from pcail.data import Dataset
 from pcail.data.labels import LabelSet, Segment
 
 
@@ -87,6 +90,11 @@ def coverage(session: Session, label_set: models.LabelSet, total: int) -> Covera
     labeled = sum(s.t1 - s.t0 for s in segments)
     optimal = sum(s.t1 - s.t0 for s in segments if s.label >= 0.5)
     fraction = labeled / total if total else 0.0
+    steps: Counter[str | None] = Counter()
+    counts: Counter[str | None] = Counter()
+    for s in segments:
+        steps[s.author] += s.t1 - s.t0
+        counts[s.author] += 1
     return Coverage(
         labeled=labeled,
         total=total,
@@ -95,23 +103,32 @@ def coverage(session: Session, label_set: models.LabelSet, total: int) -> Covera
         reached=fraction >= label_set.target_fraction,
         optimal=optimal,
         suboptimal=labeled - optimal,
+        labelers=[
+            LabelerCoverage(author=author, segments=counts[author], labeled=n)
+            for author, n in steps.most_common()
+        ],
     )
+
+
+def step_labels(data: Dataset, segments: list[models.LabelSegment]) -> np.ndarray:
+    """Per-row labels of ``data``, shape (N,), NaN where no live segment covers it."""
+    labels = np.full(len(data), np.nan)
+    for s in segments:
+        begin = int(data.episode_starts[s.trajectory])
+        labels[begin + s.t0 : begin + s.t1] = s.label
+    return labels
 
 
 def export(session: Session, label_set: models.LabelSet) -> dict[str, Any]:
     """The label file a worker hands to training (``pcail.data.labels`` format)."""
     dataset = session.get(models.Dataset, label_set.dataset_id)
-    emails = {
-        uid: email
-        for uid, email in session.execute(select(models.User.id, models.User.email))
-    }
     segments = tuple(
         Segment(
             traj=s.trajectory,
             t0=s.t0,
             t1=s.t1,
             value=s.label,
-            labeler=emails.get(s.created_by_id or -1, "unknown"),
+            labeler=s.author or "unknown",
             labeled_at=s.created_at.isoformat(timespec="seconds").replace(
                 "+00:00", "Z"
             ),

@@ -245,6 +245,15 @@ class LabelSegment(Base):
         ForeignKey("users.id", ondelete="SET NULL")
     )
 
+    creator: Mapped[User | None] = relationship(
+        foreign_keys=[created_by_id], lazy="joined"
+    )
+
+    @property
+    def author(self) -> str | None:
+        """The e-mail of the user who made this row (None once they are deleted)."""
+        return self.creator.email if self.creator else None
+
 
 class Sweep(Base):
     """A grid over algorithms x environments x seeds; its runs point back at it."""

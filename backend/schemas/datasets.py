@@ -67,3 +67,35 @@ class TrajectoryArrays(BaseModel):
     acts: list[list[float]]
     rews: list[float] | None = None
     confidence: list[float] | None = None
+
+
+class SourceSummary(BaseModel):
+    """The trajectories of one demonstrator (``traj_meta`` names it)."""
+
+    model_config = ConfigDict(from_attributes=True)
+
+    name: str
+    trajectories: int
+    transitions: int
+    mean_return: float | None
+    mean_confidence: float | None = Field(
+        description="Ground-truth confidence; None for labelers."
+    )
+
+
+class DatasetSummary(BaseModel):
+    """Figures of a dataset as a whole and per source (``pcail data info``)."""
+
+    trajectories: int
+    transitions: int
+    length_min: int
+    length_mean: float
+    length_max: int
+    return_mean: float | None
+    return_std: float | None
+    return_min: float | None
+    return_max: float | None
+    sources: list[SourceSummary]
+    confidence_mean: float | None = Field(
+        description="Ground-truth confidence; None for labelers."
+    )

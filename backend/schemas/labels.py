@@ -70,8 +70,17 @@ class SegmentPublic(SegmentBase):
     label_set_id: int
     replaces_id: int | None
     created_by_id: int | None
+    author: str | None = Field(description="E-mail of the user who made this row.")
     created_at: datetime
     superseded_at: datetime | None
+
+
+class LabelerCoverage(BaseModel):
+    """One labeler's share of the live segments."""
+
+    author: str | None
+    segments: int
+    labeled: int
 
 
 class Coverage(BaseModel):
@@ -84,3 +93,32 @@ class Coverage(BaseModel):
     reached: bool
     optimal: int
     suboptimal: int
+    labelers: list[LabelerCoverage] = Field(
+        description="Labeled steps per author, most first."
+    )
+
+
+class TrajectoryUncertainty(BaseModel):
+    """How unsure the current confidence estimate is about one trajectory."""
+
+    model_config = ConfigDict(from_attributes=True)
+
+    trajectory: int
+    length: int
+    labeled: int = Field(description="Labeled steps.")
+    uncertainty: float = Field(
+        description="Mean binary entropy (bits) of the estimate over its steps."
+    )
+    estimate: float | None = Field(
+        description="Mean estimated confidence of its unlabeled steps."
+    )
+
+
+class Suggestion(BaseModel):
+    """The trajectory to label next and the ranking it heads."""
+
+    trajectory: int | None = Field(
+        description="Most uncertain trajectory; None when all are labeled."
+    )
+    rule: str
+    ranking: list[TrajectoryUncertainty]

@@ -14,17 +14,20 @@ from sqlalchemy import func, select
 from backend import datasets as service
 from backend.artifacts import ArtifactStore
 from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep, SettingsDep
-from backend.models import Dataset, Trajectory
+from backend.models import Dataset, Role, Trajectory
 from backend.schemas.common import Page
 from backend.schemas.datasets import (
     DatasetCreate,
     DatasetPublic,
+    DatasetSummary,
+    SourceSummary,
     TrajectoryArrays,
     TrajectoryPublic,
 )
 from backend.settings import Settings
 from pcail.data import Dataset as PcailDataset
 from pcail.data import DatasetError
+from pcail.data.stats import summarize
 
 
 def read_dataset_file(
@@ -154,6 +157,42 @@ def list_datasets(
 def get_dataset(dataset_id: int, session: SessionDep, _: Labeler) -> Dataset:
     """One dataset with its statistics."""
     return _get(session, dataset_id)
+
+
+@router.get("/{dataset_id}/summary", response_model=DatasetSummary)
+def dataset_summary(
+    dataset_id: int,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    user: Labeler,
+) -> DatasetSummary:
+    """Lengths and returns, overall and per source; labelers get no confidence."""
+    summary = summarize(read_dataset_file(_get(session, dataset_id), request, settings))
+    hide = user.role == Role.labeler
+    rets = np.asarray(summary.returns) if summary.returns else None
+    return DatasetSummary(
+        trajectories=summary.trajectories,
+        transitions=summary.transitions,
+        length_min=summary.length_min,
+        length_mean=summary.length_mean,
+        length_max=summary.length_max,
+        return_mean=None if rets is None else float(rets.mean()),
+        return_std=None if rets is None else float(rets.std()),
+        return_min=None if rets is None else float(rets.min()),
+        return_max=None if rets is None else float(rets.max()),
+        sources=[
+            SourceSummary(
+                name=g.name,
+                trajectories=g.trajectories,
+                transitions=g.transitions,
+                mean_return=g.mean_return,
+                mean_confidence=None if hide else g.mean_confidence,
+            )
+            for g in summary.groups
+        ],
+        confidence_mean=None if hide else summary.confidence_mean,
+    )
 
 
 @router.get("/{dataset_id}/trajectories", response_model=Page[TrajectoryPublic])

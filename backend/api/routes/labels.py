@@ -1,13 +1,22 @@
-"""Label sets and segments: create, edit and delete with history, versions, coverage."""
+"""Label sets and segments: create, edit and delete with history, versions, coverage.
+
+Several labelers share a label set: live segments never overlap, whoever made
+them, and every row names its author. A labeler may edit or delete only the
+segments they made; researchers and admins may change any.
+"""
 
 from __future__ import annotations
 
-from fastapi import APIRouter, HTTPException, status
+from typing import Annotated
+
+from fastapi import APIRouter, HTTPException, Query, Request, status
 from sqlalchemy import select
 
 from backend import labels as service
-from backend.deps import Labeler, SessionDep
-from backend.models import Dataset, LabelSegment, LabelSet, Trajectory
+from backend import suggest
+from backend.api.routes.datasets import read_dataset_file
+from backend.deps import Labeler, SessionDep, SettingsDep
+from backend.models import Dataset, LabelSegment, LabelSet, Role, Trajectory, User
 from backend.schemas.labels import (
     Coverage,
     LabelSetCreate,
@@ -15,6 +24,8 @@ from backend.schemas.labels import (
     SegmentCreate,
     SegmentPublic,
     SegmentUpdate,
+    Suggestion,
+    TrajectoryUncertainty,
 )
 
 router = APIRouter(prefix="/labels", tags=["labels"])
@@ -153,11 +164,17 @@ def add_segment(
     return row
 
 
-def _live_segment(session: SessionDep, segment_id: int) -> LabelSegment:
+def _live_segment(session: SessionDep, segment_id: int, user: User) -> LabelSegment:
     row = session.get(LabelSegment, segment_id)
     if row is None or row.superseded_at is not None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no live segment {segment_id}")
     _set(session, row.label_set_id, editable=True)
+    if user.role == Role.labeler and row.created_by_id != user.id:
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            f"segment {segment_id} was made by {row.author or 'a deleted user'}; "
+            "a labeler may change only their own segments",
+        )
     return row
 
 
@@ -166,7 +183,7 @@ def edit_segment(
     segment_id: int, body: SegmentUpdate, session: SessionDep, user: Labeler
 ) -> LabelSegment:
     """Change a segment: the old row becomes history, the answer is the new one."""
-    old = _live_segment(session, segment_id)
+    old = _live_segment(session, segment_id, user)
     changed = SegmentCreate(
         trajectory=old.trajectory,
         t0=old.t0 if body.t0 is None else body.t0,
@@ -189,7 +206,7 @@ def edit_segment(
 @router.delete("/segments/{segment_id}", status_code=status.HTTP_204_NO_CONTENT)
 def delete_segment(segment_id: int, session: SessionDep, user: Labeler) -> None:
     """Remove a segment from the live set (it stays as history)."""
-    service.supersede(_live_segment(session, segment_id), user.id)
+    service.supersede(_live_segment(session, segment_id, user), user.id)
     session.commit()
 
 
@@ -199,3 +216,34 @@ def get_coverage(label_set_id: int, session: SessionDep, _: Labeler) -> Coverage
     label_set = _set(session, label_set_id)
     dataset = session.get(Dataset, label_set.dataset_id)
     return service.coverage(session, label_set, dataset.n_transitions if dataset else 0)
+
+
+@router.get("/sets/{label_set_id}/suggestion", response_model=Suggestion)
+def get_suggestion(
+    label_set_id: int,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    _: Labeler,
+    limit: Annotated[int, Query(ge=1, le=500, description="Ranking rows.")] = 10,
+) -> Suggestion:
+    """The trajectory whose confidence estimate is least certain (``backend.suggest``).
+
+    A nearest-neighbour vote of the live labels estimates every unlabeled
+    step's confidence; the trajectory with the highest mean binary entropy
+    of that estimate (labeled steps count 0) is suggested, the rest follow.
+    """
+    label_set = _set(session, label_set_id)
+    dataset = session.get_one(Dataset, label_set.dataset_id)
+    data = read_dataset_file(dataset, request, settings)
+    segments = service.current_segments(session, label_set.id)
+    key = (
+        dataset.content_hash,
+        tuple((s.trajectory, s.t0, s.t1, s.label) for s in segments),
+    )
+    ranking = suggest.cached_rank(key, data, service.step_labels(data, segments))
+    return Suggestion(
+        trajectory=ranking[0].trajectory if ranking else None,
+        rule="most uncertain nearest-neighbour confidence estimate (backend.suggest)",
+        ranking=[TrajectoryUncertainty.model_validate(r) for r in ranking[:limit]],
+    )
