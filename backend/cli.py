@@ -1,10 +1,11 @@
-"""Commands: serve (embedded), api, worker, migrate, setup, create-admin."""
+"""Commands: serve (embedded), api, worker, migrate, setup, create-admin, openapi."""
 
 from __future__ import annotations
 
 import argparse
 import os
 from collections.abc import Sequence
+from pathlib import Path
 
 from backend.settings import Settings
 
@@ -32,6 +33,10 @@ def _parser() -> argparse.ArgumentParser:
         "create-admin", help="create an admin and print a one-time password"
     )
     admin.add_argument("--email", required=True)
+    schema = sub.add_parser(
+        "openapi", help="write the API's OpenAPI schema (frontend/openapi.json)"
+    )
+    schema.add_argument("path", help="file to write")
     return parser
 
 
@@ -41,8 +46,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     for flag, var in (("data_dir", "DATA_DIR"), ("host", "HOST"), ("port", "PORT")):
         if getattr(args, flag) is not None:
             os.environ[f"PCAIL_{var}"] = str(getattr(args, flag))
-    settings = Settings()
     command = args.command or "serve"
+    if command == "openapi":
+        from backend import openapi
+
+        openapi.dump(Path(args.path))
+        return 0
+    settings = Settings()
     from backend import server
 
     if command == "serve":

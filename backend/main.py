@@ -12,12 +12,12 @@ from fastapi import FastAPI, Request, Response, status
 from fastapi.concurrency import run_in_threadpool
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import JSONResponse
-from fastapi.staticfiles import StaticFiles
 
 from backend import reaper
 from backend.api.main import api_router
 from backend.artifacts import make_store
 from backend.db import session_factory
+from backend.frontend import mount_frontend
 from backend.queue import RunQueue
 from backend.settings import Settings, get_settings
 from pcail.config import ConfigError
@@ -78,9 +78,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     _add_error_handlers(app)
     _limit_uploads(app, settings)
     app.include_router(api_router, prefix=API_PREFIX)
-    frontend = settings.frontend_dir or FRONTEND_DIST
-    if frontend.is_dir():
-        app.mount("/", StaticFiles(directory=frontend, html=True), name="frontend")
+    mount_frontend(app, settings.frontend_dir or FRONTEND_DIST)
     return app
 
 

@@ -1,0 +1,47 @@
+"""The built browser app at ``/``: files of ``frontend/dist``, else its index.html.
+
+Client-side routes (``/runs/12``) get ``index.html`` so that a reload or a
+shared link opens the page; paths under ``/api``, ``/viewer`` and ``/docs``
+are never answered with it (a wrong API path stays a 404).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fastapi import FastAPI
+from fastapi.staticfiles import StaticFiles
+from starlette.exceptions import HTTPException
+from starlette.responses import Response
+from starlette.types import Scope
+
+RESERVED = ("api", "viewer", "docs")
+"""First path segments that belong to the service, not to the app."""
+
+
+class SinglePageApp(StaticFiles):
+    """Static files with ``index.html`` for every unknown, non-reserved path."""
+
+    async def get_response(self, path: str, scope: Scope) -> Response:
+        try:
+            response = await super().get_response(path, scope)
+        except HTTPException as exc:
+            if exc.status_code != 404 or not self._is_client_route(path):
+                raise
+            response = await super().get_response("index.html", scope)
+        if response.media_type == "text/html":
+            response.headers["Cache-Control"] = "no-cache"
+        return response
+
+    @staticmethod
+    def _is_client_route(path: str) -> bool:
+        first = path.strip("/").split("/", 1)[0]
+        return first not in RESERVED and "." not in path.rsplit("/", 1)[-1]
+
+
+def mount_frontend(app: FastAPI, dist: Path) -> bool:
+    """Serve ``dist`` at ``/`` (after every other route); False if it is not built."""
+    if not (dist / "index.html").is_file():
+        return False
+    app.mount("/", SinglePageApp(directory=dist, html=True), name="frontend")
+    return True

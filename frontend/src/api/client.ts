@@ -1,0 +1,99 @@
+/**
+ * The typed client of the run service (`/api/v1`), generated from its OpenAPI
+ * schema (`npm run gen:api` writes `schema.d.ts` from `openapi.json`).
+ *
+ * Paths are written as the schema has them: `api.GET("/api/v1/runs", ...)`.
+ * Every request carries the signed-in session's bearer token.
+ */
+import createClient, { type Middleware } from "openapi-fetch";
+import type { components, paths } from "./schema";
+
+export type Schemas = components["schemas"];
+export type RunPublic = Schemas["RunPublic"];
+export type UserPublic = Schemas["UserPublic"];
+export type Role = Schemas["Role"];
+
+export const TOKEN_KEY = "pcail.token";
+
+/** The session's token (the replay viewer reads the same storage key). */
+export function getToken(): string | null {
+  return sessionStorage.getItem(TOKEN_KEY);
+}
+
+export function setToken(token: string | null): void {
+  if (token === null) sessionStorage.removeItem(TOKEN_KEY);
+  else sessionStorage.setItem(TOKEN_KEY, token);
+}
+
+/** Called when the service answers 401 (the token expired or was revoked). */
+let onUnauthorized: () => void = () => {};
+export function setUnauthorizedHandler(handler: () => void): void {
+  onUnauthorized = handler;
+}
+
+const auth: Middleware = {
+  onRequest({ request }) {
+    const token = getToken();
+    if (token) request.headers.set("Authorization", `Bearer ${token}`);
+    return request;
+  },
+  onResponse({ response }) {
+    if (response.status === 401 && getToken()) onUnauthorized();
+    return response;
+  },
+};
+
+const origin = typeof window === "undefined" ? "http://localhost" : window.location.origin;
+export const api = createClient<paths>({ baseUrl: origin });
+api.use(auth);
+
+/** An error answer of the service: its message, status and the fields it names. */
+export class ApiError extends Error {
+  readonly status: number;
+  /** Message per field (`"config.seed"`, `"params.lr"`, ...), from 422 answers. */
+  readonly fields: Record<string, string>;
+
+  constructor(status: number, message: string, fields: Record<string, string> = {}) {
+    super(message);
+    this.name = "ApiError";
+    this.status = status;
+    this.fields = fields;
+  }
+}
+
+type ValidationItem = { loc?: (string | number)[]; msg?: string };
+
+/** Turn an error body (`{detail, field}` or FastAPI's validation list) into an ApiError. */
+export function toApiError(status: number, body: unknown): ApiError {
+  const detail = (body as { detail?: unknown } | null)?.detail;
+  const field = (body as { field?: unknown } | null)?.field;
+  if (typeof detail === "string") {
+    const fields = typeof field === "string" && field ? { [field]: detail } : {};
+    return new ApiError(status, detail, fields);
+  }
+  if (Array.isArray(detail)) {
+    const fields: Record<string, string> = {};
+    const lines = (detail as ValidationItem[]).map((item) => {
+      const loc = (item.loc ?? []).filter((p) => p !== "body" && p !== "query");
+      const name = loc.join(".");
+      const msg = item.msg ?? "invalid";
+      if (name) fields[name] = msg;
+      return name ? `${name}: ${msg}` : msg;
+    });
+    return new ApiError(status, lines.join("; "), fields);
+  }
+  return new ApiError(status, `the service answered ${status}`);
+}
+
+/**
+ * The data of an openapi-fetch result, or throw its error as an ApiError.
+ *
+ *     const runs = await unwrap(api.GET("/api/v1/runs", { params: { query } }));
+ */
+export async function unwrap<T>(
+  pending: Promise<{ data?: T; error?: unknown; response: Response }>,
+): Promise<T> {
+  const { data, error, response } = await pending;
+  if (!response.ok) throw toApiError(response.status, error);
+  return data as T;
+}

@@ -1,0 +1,25 @@
+/**
+ * The page registry: each entry is one route; those with a `label` are also
+ * links in the navigation. The layout shows an entry only to its `roles`.
+ * A page owner adds one entry here and keeps the page in `pages/<name>/`.
+ */
+import type { ReactNode } from "react";
+import type { Role } from "./api/client";
+import { RunsPage } from "./pages/runs/RunsPage";
+
+export type PageEntry = {
+  /** A react-router path (`/runs`, `/runs/:id`). */
+  path: string;
+  /** The navigation link's text; entries without one are not in the navigation. */
+  label?: string;
+  /** Who may open it. */
+  roles: Role[];
+  element: ReactNode;
+};
+
+const everyone: Role[] = ["admin", "researcher", "labeler"];
+export const researchers: Role[] = ["admin", "researcher"];
+
+export const routes: PageEntry[] = [
+  { path: "/runs", label: "Runs", roles: everyone, element: <RunsPage /> },
+];

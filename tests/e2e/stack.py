@@ -1,0 +1,235 @@
+"""The real stack for browser tests of the dashboard (fixtures re-exported by conftest).
+
+``stack`` (one per test session) builds the dashboard if its sources changed
+(``make frontend``), then starts the run service in this process (uvicorn on
+a free loopback port, SQLite, the filesystem broker, artifacts in a temporary
+folder, the bundled datasets registered, the built ``frontend/dist`` at ``/``)
+and one real Celery worker process, with an admin, a researcher and a labeler.
+``browser_page`` is a fresh tab of Debian's ``/usr/bin/chromium`` (driven by
+Playwright, never a downloaded browser) whose relative URLs go to the stack;
+any uncaught page error fails the test. Use::
+
+    def test_x(stack, browser_page):
+        stack.open_as(browser_page, "researcher", "/runs")
+        shot(browser_page, "runs")            # test-artifacts/runs.png
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import threading
+import time
+import uuid
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import httpx
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+ARTIFACTS = ROOT / "test-artifacts"
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--use-gl=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--no-first-run",
+]
+ROLES = ("admin", "researcher", "labeler")
+PASSWORD = "e2e-password"
+"""Every account's password; the emails are ``<role>@example.org``."""
+
+
+def _free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def _worker_env(settings: Any) -> dict[str, str]:
+    env = dict(os.environ)
+    for name, value in settings.model_dump().items():
+        if value is None or value == [] or name == "admin_password":
+            continue
+        env[f"PCAIL_{name.upper()}"] = str(value)
+    env["OMP_NUM_THREADS"] = "1"
+    return env
+
+
+class Stack:
+    """The service, its worker and a logged-in API client per role."""
+
+    def __init__(self, tmp: Path) -> None:
+        import uvicorn
+        from argon2 import PasswordHasher
+
+        from backend import security
+        from backend.db import session_factory
+        from backend.main import FRONTEND_DIST, create_app
+        from backend.server import prepare, worker_command
+        from backend.settings import Settings
+
+        security._hasher = PasswordHasher(time_cost=1, memory_cost=8, parallelism=1)
+        self.tmp = tmp
+        self.settings = Settings(
+            data_dir=tmp / "var",
+            admin_email="admin@example.org",
+            admin_password=PASSWORD,
+            heartbeat_s=1.0,
+            heartbeat_timeout_s=60.0,
+            reaper_interval_s=0,
+            broker_poll_s=0.1,
+            sse_poll_s=0.3,
+            frontend_dir=FRONTEND_DIST,
+        )
+        prepare(self.settings)
+        self.factory = session_factory(self.settings.sqlalchemy_url)
+        self.worker_log = tmp / "worker.log"
+        self.worker = subprocess.Popen(
+            worker_command(self.settings, f"e2e{uuid.uuid4().hex[:6]}"),
+            env=_worker_env(self.settings),
+            stdout=self.worker_log.open("ab"),
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+        )
+        self.app = create_app(self.settings)
+        port = _free_port()
+        config = uvicorn.Config(
+            self.app, host="127.0.0.1", port=port, log_level="warning"
+        )
+        self.server = uvicorn.Server(config)
+        self.thread = threading.Thread(target=self.server.run, daemon=True)
+        self.thread.start()
+        while not self.server.started:
+            time.sleep(0.05)
+        self.url = f"http://127.0.0.1:{port}"
+        self.emails = {role: f"{role}@example.org" for role in ROLES}
+        self.tokens: dict[str, str] = {"admin": self._login("admin")}
+        for role in ("researcher", "labeler"):
+            made = self.http("admin").post(
+                "/users",
+                json={"email": self.emails[role], "password": PASSWORD, "role": role},
+            )
+            assert made.status_code == 201, made.text
+            self.tokens[role] = self._login(role)
+
+    def _login(self, role: str) -> str:
+        answer = httpx.post(
+            f"{self.url}/api/v1/auth/login",
+            data={"username": self.emails[role], "password": PASSWORD},
+        )
+        assert answer.status_code == 200, answer.text
+        return str(answer.json()["access_token"])
+
+    def http(self, role: str = "researcher") -> httpx.Client:
+        """An API client (base URL ``/api/v1``) holding ``role``'s token."""
+        return httpx.Client(
+            base_url=f"{self.url}/api/v1",
+            headers={"Authorization": f"Bearer {self.tokens[role]}"},
+            timeout=60,
+        )
+
+    def open_as(self, page: Any, role: str, path: str = "/") -> None:
+        """Open ``path`` already signed in as ``role`` (the token put in the tab)."""
+        page.goto("/signin")
+        page.evaluate(
+            "t => sessionStorage.setItem('pcail.token', t)", self.tokens[role]
+        )
+        page.goto(path)
+
+    def sign_in(self, page: Any, role: str) -> None:
+        """Sign in through the form, as a person does."""
+        page.goto("/signin")
+        page.get_by_label("Email").fill(self.emails[role])
+        page.get_by_label("Password").fill(PASSWORD)
+        page.get_by_role("button", name="Sign in").click()
+        page.get_by_role("button", name="Sign out").wait_for()
+
+    def wait_run(
+        self, run_id: int, until: Callable[[dict], bool], timeout: float = 120.0
+    ) -> dict:
+        """Poll a run until ``until(run)``; fail with the worker's log."""
+        deadline = time.monotonic() + timeout
+        with self.http("admin") as client:
+            while time.monotonic() < deadline:
+                run = client.get(f"/runs/{run_id}").json()
+                if until(run):
+                    return dict(run)
+                time.sleep(0.3)
+        log = self.worker_log.read_text()[-4000:]
+        pytest.fail(f"run {run_id} stuck at {run['status']}; worker log:\n{log}")
+
+    def stop(self) -> None:
+        self.server.should_exit = True
+        self.thread.join(timeout=10)
+        if self.worker.poll() is None:
+            os.killpg(self.worker.pid, signal.SIGTERM)
+            try:
+                self.worker.wait(timeout=15)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.worker.pid, signal.SIGKILL)
+                self.worker.wait()
+
+
+def shot(page: Any, name: str) -> Path:
+    """Save a full-page screenshot as ``test-artifacts/<name>.png``."""
+    ARTIFACTS.mkdir(exist_ok=True)
+    path = ARTIFACTS / f"{name}.png"
+    page.screenshot(path=str(path), full_page=True)
+    return path
+
+
+@pytest.fixture(scope="session")
+def stack(tmp_path_factory) -> Iterator[Stack]:
+    """The service and one worker, shared by every dashboard test of the session."""
+    if not CHROMIUM.is_file():
+        pytest.skip("Debian's chromium is not installed (apt-get install chromium)")
+    build = subprocess.run(
+        ["make", "-s", "frontend"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert build.returncode == 0, (
+        f"the dashboard build failed:\n{build.stdout}{build.stderr}"
+    )
+    running = Stack(tmp_path_factory.mktemp("e2e-stack"))
+    yield running
+    running.stop()
+
+
+@pytest.fixture(scope="session")
+def chromium(stack) -> Iterator[Any]:
+    """One headless Chromium for the session."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(
+            executable_path=str(CHROMIUM), args=CHROMIUM_ARGS
+        )
+        yield browser
+        browser.close()
+
+
+@pytest.fixture
+def browser_page(stack, chromium) -> Iterator[Any]:
+    """A new tab (own storage) whose relative URLs go to the stack."""
+    context = chromium.new_context(
+        base_url=stack.url, viewport={"width": 1280, "height": 860}
+    )
+    context.set_default_timeout(30000)
+    page = context.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    yield page
+    context.close()
+    assert not errors, errors
