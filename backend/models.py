@@ -401,3 +401,67 @@ class Worker(Base):
     run_id: Mapped[int | None] = mapped_column(
         ForeignKey("runs.id", ondelete="SET NULL")
     )
+
+
+class DriveOutcome(enum.StrEnum):
+    """How a driven episode ended; ``truncated``: stopped, disconnected or shut down."""
+
+    success = "success"
+    collision = "collision"
+    timeout = "timeout"
+    truncated = "truncated"
+
+
+class DriveSession(Base):
+    """An operator's sitting on the Drive page: one connection, many episodes."""
+
+    __tablename__ = "drive_sessions"
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    user_id: Mapped[int] = mapped_column(ForeignKey("users.id", ondelete="CASCADE"))
+    dataset_id: Mapped[int] = mapped_column(
+        ForeignKey("datasets.id", ondelete="CASCADE")
+    )
+    env_id: Mapped[str] = mapped_column(String(64))
+    layout_seed: Mapped[int | None]
+    time_scale: Mapped[float] = mapped_column(Float, default=1.0)
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+    connected_at: Mapped[datetime | None]
+    ended_at: Mapped[datetime | None]
+
+
+class DriveEpisode(Base):
+    """One driven episode, its outcome and task metrics, and its trajectory's index.
+
+    ``trajectory`` is the index in the dataset (None only for an episode that
+    ended before its first step: there is nothing to store).
+    """
+
+    __tablename__ = "drive_episodes"
+    __table_args__ = (
+        UniqueConstraint("session_id", "index"),
+        CheckConstraint(f"outcome IN ({_in(DriveOutcome)})", name="outcome"),
+        Index("ix_drive_episodes_user", "user_id", "id"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    session_id: Mapped[int] = mapped_column(
+        ForeignKey("drive_sessions.id", ondelete="CASCADE")
+    )
+    user_id: Mapped[int] = mapped_column(ForeignKey("users.id", ondelete="CASCADE"))
+    dataset_id: Mapped[int] = mapped_column(
+        ForeignKey("datasets.id", ondelete="CASCADE")
+    )
+    index: Mapped[int]
+    trajectory: Mapped[int | None]
+    outcome: Mapped[str] = mapped_column(String(16))
+    steps: Mapped[int]
+    ret: Mapped[float] = mapped_column(Float)
+    success: Mapped[bool] = mapped_column(Boolean)
+    collision: Mapped[bool] = mapped_column(Boolean)
+    path_length: Mapped[float] = mapped_column(Float)
+    straight_line_distance: Mapped[float] = mapped_column(Float)
+    path_efficiency: Mapped[float | None] = mapped_column(Float)
+    min_clearance: Mapped[float] = mapped_column(Float)
+    started_at: Mapped[datetime]
+    ended_at: Mapped[datetime] = mapped_column(default=utcnow)

@@ -6,6 +6,7 @@ from backend.api.routes import (
     algorithms,
     auth,
     datasets,
+    drive,
     envs,
     health,
     labels,
@@ -18,4 +19,5 @@ from backend.api.routes import (
 api_router = APIRouter()
 for module in (health, auth, users, datasets, labels, runs, sweeps, algorithms, envs):
     api_router.include_router(module.router)
+api_router.include_router(drive.router)
 api_router.include_router(replays.router)

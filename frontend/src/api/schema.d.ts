@@ -441,7 +441,10 @@ export interface paths {
         };
         /**
          * List Runs
-         * @description Runs, newest first, filtered by status, method, task, tag or sweep.
+         * @description Runs filtered by status, method, task, tag, sweep, name or id; sorted.
+         *
+         *     The default is newest first; runs without a value of the sort column
+         *     (no score yet) come last in either order.
          */
         get: operations["list_runs_api_v1_runs_get"];
         put?: never;
@@ -620,6 +623,26 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/runs/{run_id}/log": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Run Log
+         * @description The end of the run's ``run.log`` (empty until the worker has written one).
+         */
+        get: operations["run_log_api_v1_runs__run_id__log_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/runs/{run_id}/rollouts/{rollout_id}/recording": {
         parameters: {
             query?: never;
@@ -781,6 +804,86 @@ export interface paths {
          * @description One task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``).
          */
         get: operations["get_env_api_v1_envs__env_id__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/drive/tasks": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Tasks
+         * @description The tasks that can be driven, with their control rate.
+         */
+        get: operations["list_tasks_api_v1_drive_tasks_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/drive/datasets": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Create Recording Dataset
+         * @description A new, empty dataset to record driven episodes into.
+         */
+        post: operations["create_recording_dataset_api_v1_drive_datasets_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/drive/sessions": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Create Session
+         * @description Start a drive session: a task, and a recording dataset of that task.
+         */
+        post: operations["create_session_api_v1_drive_sessions_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/drive/practice": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Practice Summary
+         * @description An operator's driven episodes in order, and the task metrics over them.
+         */
+        get: operations["practice_summary_api_v1_drive_practice_get"];
         put?: never;
         post?: never;
         delete?: never;
@@ -1005,6 +1108,10 @@ export interface components {
         /**
          * ConfigField
          * @description One field of the training config, for generated forms.
+         *
+         *     ``minimum``/``maximum`` are the range the config checks enforce
+         *     (``exclusive_minimum``: the value must be above it); ``choices`` lists
+         *     the values of a ``Literal`` field; ``required`` fields have no default.
          */
         ConfigField: {
             /** Name */
@@ -1017,6 +1124,27 @@ export interface components {
             default: unknown;
             /** Doc */
             doc: string;
+            /**
+             * Required
+             * @default false
+             */
+            required: boolean;
+            /**
+             * Nullable
+             * @default false
+             */
+            nullable: boolean;
+            /** Choices */
+            choices?: string[] | null;
+            /** Minimum */
+            minimum?: number | null;
+            /** Maximum */
+            maximum?: number | null;
+            /**
+             * Exclusive Minimum
+             * @default false
+             */
+            exclusive_minimum: boolean;
         };
         /**
          * Coverage
@@ -1129,6 +1257,79 @@ export interface components {
              * @description Ground-truth confidence; None for labelers.
              */
             confidence_mean: number | null;
+        };
+        /**
+         * DriveSessionCreate
+         * @description What to drive and where to record it.
+         */
+        DriveSessionCreate: {
+            /** Env Id */
+            env_id: string;
+            /** Dataset Id */
+            dataset_id: number;
+            /**
+             * Layout Seed
+             * @description Seed of the scene; every episode of the session gets the same lake. None: a fresh scene per episode.
+             */
+            layout_seed?: number | null;
+            /**
+             * Time Scale
+             * @description Simulation speed: 1 steps at the task's control rate.
+             * @default 1
+             */
+            time_scale: number;
+        };
+        /**
+         * DriveSessionPublic
+         * @description A drive session; connect its websocket to drive.
+         */
+        DriveSessionPublic: {
+            /** Id */
+            id: number;
+            /** User Id */
+            user_id: number;
+            /** Dataset Id */
+            dataset_id: number;
+            /** Env Id */
+            env_id: string;
+            /** Layout Seed */
+            layout_seed: number | null;
+            /** Time Scale */
+            time_scale: number;
+            /**
+             * Created At
+             * Format: date-time
+             */
+            created_at: string;
+            /** Connected At */
+            connected_at: string | null;
+            /** Ended At */
+            ended_at: string | null;
+            /**
+             * Websocket
+             * @description Path of the websocket (add ?access_token=<bearer token>).
+             */
+            websocket: string;
+        };
+        /**
+         * DriveTaskPublic
+         * @description A task that can be driven from the browser.
+         */
+        DriveTaskPublic: {
+            /** Env Id */
+            env_id: string;
+            /**
+             * Control Period
+             * @description Seconds of simulated time per step.
+             */
+            control_period: number;
+            /** Max Steps */
+            max_steps: number;
+            /**
+             * Inputs
+             * @description What the operator controls.
+             */
+            inputs: string[];
         };
         /**
          * EnvPublic
@@ -1297,6 +1498,77 @@ export interface components {
             count: number;
         };
         /**
+         * PracticeEpisode
+         * @description One driven episode in an operator's practice.
+         */
+        PracticeEpisode: {
+            /** Session Id */
+            session_id: number;
+            /** Episode */
+            episode: number;
+            /** Dataset Id */
+            dataset_id: number;
+            /** Trajectory */
+            trajectory: number | null;
+            /** Outcome */
+            outcome: string;
+            /** Steps */
+            steps: number;
+            /** Ret */
+            ret: number;
+            /** Success */
+            success: boolean;
+            /**
+             * Safe
+             * @description No collision.
+             */
+            safe: boolean;
+            /**
+             * Path Efficiency
+             * @description Path length / straight-line distance (successes only).
+             */
+            path_efficiency: number | null;
+            /** Min Clearance */
+            min_clearance: number;
+            /**
+             * Ended At
+             * Format: date-time
+             */
+            ended_at: string;
+        };
+        /**
+         * PracticeSummary
+         * @description An operator's episodes in order, and the task metrics over the finished ones.
+         *
+         *     The rates leave out truncated episodes (stopped or interrupted).
+         */
+        PracticeSummary: {
+            /** User Id */
+            user_id: number;
+            /** Operator */
+            operator: string;
+            /** Episodes */
+            episodes: components["schemas"]["PracticeEpisode"][];
+            /** Finished */
+            finished: number;
+            /** Success Rate */
+            success_rate: number | null;
+            /** Path Efficiency */
+            path_efficiency: number | null;
+            /** Safety Rate */
+            safety_rate: number | null;
+        };
+        /**
+         * RecordingDatasetCreate
+         * @description A new, empty dataset that driven episodes are recorded into.
+         */
+        RecordingDatasetCreate: {
+            /** Name */
+            name: string;
+            /** Env Id */
+            env_id: string;
+        };
+        /**
          * Role
          * @description What a user may do: admins manage users, labelers only label.
          * @enum {string}
@@ -1365,6 +1637,20 @@ export interface components {
             dataset_id?: number | null;
             /** Label Set Id */
             label_set_id?: number | null;
+        };
+        /**
+         * RunLog
+         * @description The last part of a run's log file.
+         */
+        RunLog: {
+            /** Run Id */
+            run_id: number;
+            /** Size */
+            size: number;
+            /** Truncated */
+            truncated: boolean;
+            /** Text */
+            text: string;
         };
         /**
          * RunMetrics
@@ -2595,6 +2881,13 @@ export interface operations {
                 env_id?: string | null;
                 tag?: string | null;
                 sweep_id?: number | null;
+                /** @description Part of the run's name. */
+                q?: string | null;
+                /** @description Only these runs. */
+                ids?: number[] | null;
+                /** @description Column to sort by. */
+                sort?: "id" | "name" | "status" | "algo" | "env_id" | "score" | "created_at" | "started_at" | "finished_at" | "progress";
+                order?: "asc" | "desc";
                 /** @description Rows to skip. */
                 offset?: number;
                 /** @description Rows to return. */
@@ -2951,6 +3244,40 @@ export interface operations {
             };
         };
     };
+    run_log_api_v1_runs__run_id__log_get: {
+        parameters: {
+            query?: {
+                /** @description At most this many bytes, the last. */
+                tail?: number;
+            };
+            header?: never;
+            path: {
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunLog"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
     rollout_recording_api_v1_runs__run_id__rollouts__rollout_id__recording_get: {
         parameters: {
             query?: never;
@@ -3208,6 +3535,125 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["EnvPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    list_tasks_api_v1_drive_tasks_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["DriveTaskPublic"][];
+                };
+            };
+        };
+    };
+    create_recording_dataset_api_v1_drive_datasets_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RecordingDatasetCreate"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["DatasetPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    create_session_api_v1_drive_sessions_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["DriveSessionCreate"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["DriveSessionPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    practice_summary_api_v1_drive_practice_get: {
+        parameters: {
+            query?: {
+                /** @description The operator (default: the caller). */
+                user_id?: number | null;
+                env_id?: string | null;
+            };
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["PracticeSummary"];
                 };
             };
             /** @description Validation Error */
