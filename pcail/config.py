@@ -219,7 +219,7 @@ class TrainConfig:
             raise ConfigError(
                 "label_fraction", f"must lie in [0, 1], got {self.label_fraction}"
             )
-        for name in ("total_timesteps", "eval_every", "eval_episodes"):
+        for name in _AT_LEAST_ONE:
             if getattr(self, name) < 1:
                 raise ConfigError(name, f"must be >= 1, got {getattr(self, name)}")
         if self.checkpoint_every < 0:
@@ -278,6 +278,32 @@ _MAY_BE_ZERO = {
     "max_grad_norm",
     "vf_coef",
 }
+_AT_LEAST_ONE = ("total_timesteps", "eval_every", "eval_episodes")
+
+
+def numeric_bounds(group: str, name: str) -> tuple[float | None, float | None, bool]:
+    """The range the checks above enforce on a number field (for generated forms).
+
+    Args:
+        group: ``"config"`` (TrainConfig), ``"ppo"`` or ``"params"``.
+        name: The field's name within its group.
+
+    Returns:
+        ``(lower, upper, lower_exclusive)``; None where unbounded.
+    """
+    if group == "config":
+        if name == "label_fraction":
+            return 0.0, 1.0, False
+        if name in _AT_LEAST_ONE:
+            return 1.0, None, False
+        if name == "checkpoint_every":
+            return 0.0, None, False
+        return None, None, False
+    if name in _SIGNED:
+        return None, None, False
+    if name in _PROBABILITIES:
+        return 0.0, 1.0, False
+    return 0.0, None, name not in _MAY_BE_ZERO
 
 
 def _check_positive(obj: Any, prefix: str) -> None:

@@ -9,13 +9,24 @@ from pydantic import BaseModel
 
 
 class ConfigField(BaseModel):
-    """One field of the training config, for generated forms."""
+    """One field of the training config, for generated forms.
+
+    ``minimum``/``maximum`` are the range the config checks enforce
+    (``exclusive_minimum``: the value must be above it); ``choices`` lists
+    the values of a ``Literal`` field; ``required`` fields have no default.
+    """
 
     name: str
     group: str
     type: str
     default: Any
     doc: str
+    required: bool = False
+    nullable: bool = False
+    choices: list[str] | None = None
+    minimum: float | None = None
+    maximum: float | None = None
+    exclusive_minimum: bool = False
 
 
 class AlgorithmPublic(BaseModel):

@@ -92,6 +92,15 @@ class RunMetrics(BaseModel):
     last_step: int | None
 
 
+class RunLog(BaseModel):
+    """The last part of a run's log file."""
+
+    run_id: int
+    size: int
+    truncated: bool
+    text: str
+
+
 class RolloutPublic(BaseModel):
     """A recorded evaluation episode."""
 

@@ -10,7 +10,14 @@ from fastapi import APIRouter, HTTPException, status
 
 from backend.deps import Labeler
 from backend.schemas.meta import AlgorithmPublic, ConfigField
-from pcail.config import ALGORITHMS, AlgoParams, PPOParams, TrainConfig, field_docs
+from pcail.config import (
+    ALGORITHMS,
+    AlgoParams,
+    PPOParams,
+    TrainConfig,
+    field_docs,
+    numeric_bounds,
+)
 
 router = APIRouter(prefix="/algorithms", tags=["algorithms"])
 
@@ -26,6 +33,18 @@ def _type_name(hint: typing.Any) -> str:
     return text.replace("typing.", "")
 
 
+def _constraints(group: str, name: str, hint: typing.Any) -> dict[str, typing.Any]:
+    """Choices, nullability and the numeric range of one field."""
+    args = typing.get_args(hint)
+    out: dict[str, typing.Any] = {"nullable": type(None) in args}
+    if typing.get_origin(hint) is typing.Literal:
+        out["choices"] = [str(a) for a in args]
+    elif hint in (int, float):
+        low, high, exclusive = numeric_bounds(group, name)
+        out.update(minimum=low, maximum=high, exclusive_minimum=exclusive)
+    return out
+
+
 @lru_cache
 def config_fields() -> list[ConfigField]:
     """Every field of TrainConfig and its nested parameter groups, documented."""
@@ -36,12 +55,13 @@ def config_fields() -> list[ConfigField]:
         for field in dataclasses.fields(cls):
             if field.name in ("ppo", "params"):
                 continue
+            required = False
             if field.default is not dataclasses.MISSING:
                 default = field.default
             elif field.default_factory is not dataclasses.MISSING:
                 default = field.default_factory()
             else:
-                default = None
+                default, required = None, True
             out.append(
                 ConfigField(
                     name=field.name if group == "config" else f"{group}.{field.name}",
@@ -49,6 +69,8 @@ def config_fields() -> list[ConfigField]:
                     type=_type_name(hints[field.name]),
                     default=list(default) if isinstance(default, tuple) else default,
                     doc=docs.get(field.name, ""),
+                    required=required,
+                    **_constraints(group, field.name, hints[field.name]),
                 )
             )
     return out

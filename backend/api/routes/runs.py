@@ -6,7 +6,7 @@ import asyncio
 import gzip
 import json
 from collections.abc import AsyncIterator
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from fastapi import (
     APIRouter,
@@ -19,6 +19,7 @@ from fastapi import (
 )
 from fastapi.concurrency import run_in_threadpool
 from fastapi.sse import EventSourceResponse, ServerSentEvent
+from pydantic import Field
 from sqlalchemy import func, select
 
 from backend import metrics
@@ -40,6 +41,7 @@ from backend.schemas.runs import (
     RolloutPublic,
     RunClone,
     RunCreate,
+    RunLog,
     RunMetrics,
     RunPublic,
 )
@@ -81,6 +83,40 @@ def create_run(
     return run
 
 
+SORTABLE = {
+    "id": Run.id,
+    "name": Run.name,
+    "status": Run.status,
+    "algo": Run.algo,
+    "env_id": Run.env_id,
+    "score": Run.score,
+    "created_at": Run.created_at,
+    "started_at": Run.started_at,
+    "finished_at": Run.finished_at,
+    "progress": Run.progress_done,
+}
+"""Columns a run listing may be sorted by (ties broken by id)."""
+SortKey = Annotated[
+    Literal[
+        "id",
+        "name",
+        "status",
+        "algo",
+        "env_id",
+        "score",
+        "created_at",
+        "started_at",
+        "finished_at",
+        "progress",
+    ],
+    Query(description="Column to sort by."),
+]
+RunIds = Annotated[
+    list[Annotated[int, Field(ge=1, le=2**31 - 1)]] | None,
+    Query(max_length=500, description="Only these runs."),
+]
+
+
 @router.get("", response_model=Page[RunPublic])
 def list_runs(
     session: SessionDep,
@@ -90,10 +126,20 @@ def list_runs(
     env_id: str | None = None,
     tag: str | None = None,
     sweep_id: int | None = None,
+    q: Annotated[
+        str | None, Query(max_length=200, description="Part of the run's name.")
+    ] = None,
+    ids: RunIds = None,
+    sort: SortKey = "id",
+    order: Annotated[Literal["asc", "desc"], Query()] = "desc",
     offset: Offset = 0,
     limit: Limit = 50,
 ) -> Page[RunPublic]:
-    """Runs, newest first, filtered by status, method, task, tag or sweep."""
+    """Runs filtered by status, method, task, tag, sweep, name or id; sorted.
+
+    The default is newest first; runs without a value of the sort column
+    (no score yet) come last in either order.
+    """
     where: list[Any] = []
     if status_:
         where.append(Run.status.in_([s.value for s in status_]))
@@ -105,8 +151,19 @@ def list_runs(
         where.append(Run.sweep_id == sweep_id)
     if tag:
         where.append(Run.id.in_(select(RunTag.run_id).where(RunTag.tag == tag)))
+    if q:
+        where.append(Run.name.contains(q, autoescape=True))
+    if ids:
+        where.append(Run.id.in_(ids))
+    column = SORTABLE[sort]
+    direction = column.asc() if order == "asc" else column.desc()
+    tie = Run.id.asc() if order == "asc" else Run.id.desc()
     rows = session.scalars(
-        select(Run).where(*where).order_by(Run.id.desc()).offset(offset).limit(limit)
+        select(Run)
+        .where(*where)
+        .order_by(column.is_(None), direction, tie)
+        .offset(offset)
+        .limit(limit)
     )
     count = session.scalar(select(func.count()).select_from(Run).where(*where))
     return Page(data=[RunPublic.model_validate(r) for r in rows], count=count or 0)
@@ -231,6 +288,32 @@ def list_rollouts(run_id: int, session: SessionDep, _: Labeler) -> list[Rollout]
     run = _get(session, run_id)
     stmt = select(Rollout).where(Rollout.run_id == run.id).order_by(Rollout.id)
     return list(session.scalars(stmt))
+
+
+@router.get("/{run_id}/log", response_model=RunLog)
+def run_log(
+    run_id: int,
+    request: Request,
+    session: SessionDep,
+    _: Labeler,
+    tail: Annotated[
+        int, Query(ge=1, le=2**24, description="At most this many bytes, the last.")
+    ] = 65536,
+) -> RunLog:
+    """The end of the run's ``run.log`` (empty until the worker has written one)."""
+    run = _get(session, run_id)
+    store: ArtifactStore = request.app.state.artifacts
+    try:
+        raw = store.get_bytes(f"{run.out_prefix or f'runs/{run.id}'}/run.log")
+    except FileNotFoundError:
+        raw = b""
+    kept = raw[-tail:]
+    return RunLog(
+        run_id=run.id,
+        size=len(raw),
+        truncated=len(kept) < len(raw),
+        text=kept.decode("utf-8", errors="replace"),
+    )
 
 
 @router.get("/{run_id}/rollouts/{rollout_id}/recording")
