@@ -43,12 +43,6 @@ _FAST = {
 }
 
 CONFIGS: dict[str, ExpertConfig] = {
-    # zoo: gamma 0.9999 and no reward normalisation for Swimmer.
-    "Swimmer-v5": ExpertConfig(
-        n_envs=4,
-        ppo={**_FAST, "n_steps": 1024, "gamma": 0.9999, "gae_lambda": 0.98},
-        norm_reward=False,
-    ),
     "Hopper-v5": ExpertConfig(n_envs=8, ppo=_FAST),
     # zoo HalfCheetah: gamma 0.98, gae_lambda 0.92, clip_range 0.1,
     # log_std_init -2, ReLU, 256x256; larger batches than zoo's for speed.
@@ -71,4 +65,5 @@ CONFIGS: dict[str, ExpertConfig] = {
     "Walker2d-v5": ExpertConfig(n_envs=8, ppo=_FAST),
     "Ant-v5": ExpertConfig(n_envs=8, ppo=_FAST),
 }
-"""Training settings per task id."""
+"""Training settings per task id (Swimmer's expert comes from
+:mod:`pcail.experts.ars`: PPO plateaued there at about 240)."""

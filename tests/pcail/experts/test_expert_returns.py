@@ -33,7 +33,9 @@ def test_record_is_complete_and_files_small(env_id: str) -> None:
     assert names[-1] == record["expert"]
     returns = [c["return_mean"] for c in record["checkpoints"]]
     assert returns == sorted(returns)
-    assert record["command"].startswith("python -m pcail.experts.train")
+    assert record["command"].startswith(
+        ("python -m pcail.experts.train", "python -m pcail.experts.ars")
+    )
     for name in names:
         path = weights_dir(env_id) / f"{name}.npz"
         assert path.stat().st_size < 1_000_000, path
