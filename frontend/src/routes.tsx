@@ -5,6 +5,7 @@
  */
 import type { ReactNode } from "react";
 import type { Role } from "./api/client";
+import { DrivePage } from "./pages/drive/DrivePage";
 import { RunsPage } from "./pages/runs/RunsPage";
 
 export type PageEntry = {
@@ -22,4 +23,5 @@ export const researchers: Role[] = ["admin", "researcher"];
 
 export const routes: PageEntry[] = [
   { path: "/runs", label: "Runs", roles: everyone, element: <RunsPage /> },
+  { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },
 ];
