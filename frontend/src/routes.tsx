@@ -6,6 +6,8 @@
 import type { ReactNode } from "react";
 import type { Role } from "./api/client";
 import { DrivePage } from "./pages/drive/DrivePage";
+import { DatasetsPage } from "./pages/datasets/DatasetsPage";
+import { LabelingPage } from "./pages/labeling/LabelingPage";
 import { RunsPage } from "./pages/runs/RunsPage";
 
 export type PageEntry = {
@@ -23,5 +25,7 @@ export const researchers: Role[] = ["admin", "researcher"];
 
 export const routes: PageEntry[] = [
   { path: "/runs", label: "Runs", roles: everyone, element: <RunsPage /> },
+  { path: "/datasets", label: "Datasets", roles: everyone, element: <DatasetsPage /> },
+  { path: "/labeling", label: "Labeling", roles: everyone, element: <LabelingPage /> },
   { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },
 ];

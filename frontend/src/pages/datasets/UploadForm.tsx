@@ -1,0 +1,75 @@
+/** Upload a demonstration file (any format the service reads) under a name. */
+import { useMutation, useQueryClient } from "@tanstack/react-query";
+import { useState, type FormEvent } from "react";
+import { toApiError } from "../../api/client";
+import { getToken } from "../../api/client";
+
+type Props = { onUploaded: (datasetId: number) => void };
+
+async function upload(file: File, name: string, envId: string): Promise<{ id: number }> {
+  const body = new FormData();
+  body.set("file", file);
+  body.set("name", name);
+  if (envId) body.set("env_id", envId);
+  const token = getToken();
+  const response = await fetch("/api/v1/datasets/upload", {
+    method: "POST",
+    body,
+    headers: token ? { Authorization: `Bearer ${token}` } : {},
+  });
+  const payload: unknown = await response.json().catch(() => null);
+  if (!response.ok) throw toApiError(response.status, payload);
+  return payload as { id: number };
+}
+
+export function UploadForm({ onUploaded }: Props) {
+  const client = useQueryClient();
+  const [file, setFile] = useState<File | null>(null);
+  const [name, setName] = useState("");
+  const [envId, setEnvId] = useState("");
+  const send = useMutation({
+    mutationFn: () => upload(file as File, name, envId),
+    onSuccess: (made) => {
+      void client.invalidateQueries({ queryKey: ["datasets"] });
+      setFile(null);
+      setName("");
+      onUploaded(made.id);
+    },
+  });
+  const submit = (e: FormEvent) => {
+    e.preventDefault();
+    if (file && name) send.mutate();
+  };
+  return (
+    <form className="panel toolbar upload" onSubmit={submit} aria-label="Upload a dataset">
+      <label>
+        Dataset file
+        <input
+          type="file"
+          accept=".npz,.npy,.h5,.hdf5"
+          onChange={(e) => {
+            const picked = e.target.files?.[0] ?? null;
+            setFile(picked);
+            if (picked && !name) setName(picked.name.replace(/\.[^.]+$/, ""));
+          }}
+        />
+      </label>
+      <label>
+        Name
+        <input value={name} onChange={(e) => setName(e.target.value)} maxLength={200} />
+      </label>
+      <label>
+        Task (when the file has none)
+        <input value={envId} onChange={(e) => setEnvId(e.target.value)} placeholder="Hopper-v5" />
+      </label>
+      <button type="submit" className="primary" disabled={!file || !name || send.isPending}>
+        Upload
+      </button>
+      {send.error && (
+        <span role="alert" className="error">
+          {send.error.message}
+        </span>
+      )}
+    </form>
+  );
+}
