@@ -107,7 +107,8 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
         history = client.get(
             f"/labels/sets/{label_set['id']}/segments", params={"history": True}
         ).json()
-    assert [(s["trajectory"], s["t0"], s["t1"], s["label"], s["author"]) for s in live] == [
+    fields = ("trajectory", "t0", "t1", "label", "author")
+    assert [tuple(s[f] for f in fields) for s in live] == [
         (0, t0, t1, 1.0, "labeler@example.org")
     ]
     undone = [s for s in history if s["superseded_at"] is not None]
