@@ -39,6 +39,7 @@ import asyncio
 import contextlib
 import dataclasses
 import json
+import logging
 import math
 import time
 from collections.abc import Callable
@@ -48,6 +49,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from backend.drive.episode import DrivenEpisode, RecordedEpisode
 
+log = logging.getLogger(__name__)
 SHUTDOWN_CODE = 1012
 """Close code of a server restart (what uvicorn sends on shutdown)."""
 DEVICES = ("keyboard", "gamepad")
@@ -229,8 +231,24 @@ class DriveConnection:
     async def _finish(self, episode: DrivenEpisode, reason: str) -> None:
         ended = self._ended(episode, reason)
         self.episode = None  # handed over: the thread stores it, even if cancelled
-        trajectory = await asyncio.to_thread(self.persist, ended)
         self.index += 1
+        try:
+            trajectory = await asyncio.to_thread(self.persist, ended)
+        except Exception as exc:  # the operator must hear of it; the loop goes on
+            log.exception(
+                "drive session %s: episode %s not stored",
+                ended.spec.session_id,
+                ended.index,
+            )
+            await self._send(
+                {
+                    "type": "error",
+                    "status": 500,
+                    "field": "episode",
+                    "detail": f"episode {ended.index} could not be stored: {exc}",
+                }
+            )
+            return
         await self._send(
             {
                 "type": "end",

@@ -36,6 +36,7 @@ from backend.schemas.drive import (
 )
 from backend.settings import Settings
 from pcail.config import ConfigError
+from pcail.envs.usv.batched import TaskParams
 
 router = APIRouter(prefix="/drive", tags=["drive"])
 WS_PATH = "/api/v1/drive/sessions/{id}/ws"
@@ -53,12 +54,12 @@ def _drivable(env_id: str) -> None:
 @router.get("/tasks", response_model=list[DriveTaskPublic])
 def list_tasks(_: Labeler) -> list[DriveTaskPublic]:
     """The tasks that can be driven, with their control rate."""
-    episode = DrivenEpisode(layout_seed=0)
+    task = TaskParams()
     return [
         DriveTaskPublic(
-            env_id=episode.env_id,
-            control_period=episode.control_period,
-            max_steps=episode.max_steps,
+            env_id=DrivenEpisode.env_id,
+            control_period=task.control_period,
+            max_steps=task.max_steps,
             inputs=["throttle", "steering"],
         )
     ]

@@ -160,7 +160,7 @@ export function DrivePage() {
     onSuccess: (session) => drive.connect(socketUrl(session.websocket, token ?? "", window.location)),
   });
 
-  const running = drive.episode !== null && drive.end === null;
+  const running = drive.running;
   useOperatorInput(drive.status === "open", drive.sendInput);
 
   const ended = drive.end;

@@ -50,6 +50,7 @@ export function useDriveSocket() {
   const [episode, setEpisode] = useState<EpisodeStart | null>(null);
   const [state, setState] = useState<DriveState | null>(null);
   const [end, setEnd] = useState<EpisodeEnd | null>(null);
+  const [running, setRunning] = useState(false);
   const [error, setError] = useState<string | null>(null);
 
   const onMessage = useCallback((message: ServerMessage) => {
@@ -65,6 +66,7 @@ export function useDriveSocket() {
       setEpisode(message);
       setState(message.state);
       setEnd(null);
+      setRunning(true);
     } else if (message.type === "state") {
       t.prev = t.latest;
       t.latest = message;
@@ -73,8 +75,10 @@ export function useDriveSocket() {
       setState(message);
     } else if (message.type === "end") {
       setEnd(message);
+      setRunning(false);
     } else {
       setError(message.detail);
+      if (message.field === "episode") setRunning(false);
     }
   }, []);
 
@@ -91,6 +95,7 @@ export function useDriveSocket() {
       ws.onopen = () => setStatus("open");
       ws.onclose = () => {
         if (socket.current === ws) setStatus("closed");
+        setRunning(false);
       };
       ws.onerror = () => setError("the drive connection failed");
       ws.onmessage = (event) => onMessage(JSON.parse(String(event.data)) as ServerMessage);
@@ -124,7 +129,20 @@ export function useDriveSocket() {
 
   useEffect(() => () => socket.current?.close(), []);
 
-  return { status, episode, state, end, error, track, connect, start, stop, sendInput, disconnect };
+  return {
+    status,
+    episode,
+    state,
+    end,
+    error,
+    running,
+    track,
+    connect,
+    start,
+    stop,
+    sendInput,
+    disconnect,
+  };
 }
 
 /**
