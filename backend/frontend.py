@@ -12,7 +12,7 @@ from pathlib import Path
 from fastapi import FastAPI
 from fastapi.staticfiles import StaticFiles
 from starlette.exceptions import HTTPException
-from starlette.responses import Response
+from starlette.responses import PlainTextResponse, Response
 from starlette.types import Scope
 
 RESERVED = ("api", "viewer", "docs")
@@ -22,7 +22,16 @@ RESERVED = ("api", "viewer", "docs")
 class SinglePageApp(StaticFiles):
     """Static files with ``index.html`` for every unknown, non-reserved path."""
 
+    async def check_config(self) -> None:
+        """A missing build is answered per request, not refused as a setup error."""
+        if self._built():
+            await super().check_config()
+
     async def get_response(self, path: str, scope: Scope) -> Response:
+        if self._is_client_route(path) and not self._built():
+            return PlainTextResponse(
+                "The dashboard is not built: run `make frontend`.", status_code=503
+            )
         try:
             response = await super().get_response(path, scope)
         except HTTPException as exc:
@@ -33,15 +42,17 @@ class SinglePageApp(StaticFiles):
             response.headers["Cache-Control"] = "no-cache"
         return response
 
+    def _built(self) -> bool:
+        return (Path(str(self.directory)) / "index.html").is_file()
+
     @staticmethod
     def _is_client_route(path: str) -> bool:
         first = path.strip("/").split("/", 1)[0]
         return first not in RESERVED and "." not in path.rsplit("/", 1)[-1]
 
 
-def mount_frontend(app: FastAPI, dist: Path) -> bool:
-    """Serve ``dist`` at ``/`` (after every other route); False if it is not built."""
-    if not (dist / "index.html").is_file():
-        return False
-    app.mount("/", SinglePageApp(directory=dist, html=True), name="frontend")
-    return True
+def mount_frontend(app: FastAPI, dist: Path) -> None:
+    """Serve ``dist`` at ``/`` (after every other route), built now or later."""
+    app.mount(
+        "/", SinglePageApp(directory=dist, html=True, check_dir=False), name="frontend"
+    )

@@ -8,6 +8,9 @@ import type { Role } from "./api/client";
 import { DrivePage } from "./pages/drive/DrivePage";
 import { DatasetsPage } from "./pages/datasets/DatasetsPage";
 import { LabelingPage } from "./pages/labeling/LabelingPage";
+import { ComparePage } from "./pages/compare/ComparePage";
+import { LaunchPage } from "./pages/launch/LaunchPage";
+import { RunPage } from "./pages/run/RunPage";
 import { RunsPage } from "./pages/runs/RunsPage";
 
 export type PageEntry = {
@@ -25,6 +28,9 @@ export const researchers: Role[] = ["admin", "researcher"];
 
 export const routes: PageEntry[] = [
   { path: "/runs", label: "Runs", roles: everyone, element: <RunsPage /> },
+  { path: "/runs/:id", roles: everyone, element: <RunPage /> },
+  { path: "/launch", label: "Launch", roles: researchers, element: <LaunchPage /> },
+  { path: "/compare", label: "Compare", roles: everyone, element: <ComparePage /> },
   { path: "/datasets", label: "Datasets", roles: everyone, element: <DatasetsPage /> },
   { path: "/labeling", label: "Labeling", roles: everyone, element: <LabelingPage /> },
   { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },

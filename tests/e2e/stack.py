@@ -16,10 +16,13 @@ any uncaught page error fails the test. Use::
 
 from __future__ import annotations
 
+import fcntl
 import os
+import shutil
 import signal
 import socket
 import subprocess
+import tempfile
 import threading
 import time
 import uuid
@@ -67,13 +70,13 @@ def _worker_env(settings: Any) -> dict[str, str]:
 class Stack:
     """The service, its worker and a logged-in API client per role."""
 
-    def __init__(self, tmp: Path) -> None:
+    def __init__(self, tmp: Path, frontend: Path) -> None:
         import uvicorn
         from argon2 import PasswordHasher
 
         from backend import security
         from backend.db import session_factory
-        from backend.main import FRONTEND_DIST, create_app
+        from backend.main import create_app
         from backend.server import prepare, worker_command
         from backend.settings import Settings
 
@@ -88,7 +91,7 @@ class Stack:
             reaper_interval_s=0,
             broker_poll_s=0.1,
             sse_poll_s=0.3,
-            frontend_dir=FRONTEND_DIST,
+            frontend_dir=frontend,
         )
         prepare(self.settings)
         self.factory = session_factory(self.settings.sqlalchemy_url)
@@ -153,6 +156,53 @@ class Stack:
         page.get_by_role("button", name="Sign in").click()
         page.get_by_role("button", name="Sign out").wait_for()
 
+    def add_finished_run(
+        self,
+        algo: str,
+        env_id: str,
+        seed: int,
+        returns: list[float],
+        *,
+        name: str = "",
+        steps_per_iteration: int = 1000,
+    ) -> int:
+        """Store a succeeded run with an evaluation curve, as a worker leaves one.
+
+        ``returns`` are its evaluation returns, one per iteration; its score is
+        the mean of the last five. Returns the run id.
+        """
+        from datetime import UTC, datetime, timedelta
+
+        from backend import metrics
+        from backend.models import Run
+
+        done = steps_per_iteration * len(returns)
+        now = datetime.now(UTC)
+        with self.factory() as session:
+            run = Run(
+                name=name or f"{algo} {env_id} s{seed}",
+                algo=algo,
+                env_id=env_id,
+                config={"algo": algo, "env_id": env_id, "seed": seed},
+                status="succeeded",
+                score=sum(returns[-5:]) / len(returns[-5:]),
+                progress_done=done,
+                progress_total=done,
+                started_at=now - timedelta(seconds=len(returns)),
+                finished_at=now,
+            )
+            session.add(run)
+            session.flush()
+            points = []
+            for k, value in enumerate(returns):
+                points.append((k, "eval/return_mean", float(value)))
+                points.append(
+                    (k, "time/timesteps", float((k + 1) * steps_per_iteration))
+                )
+            metrics.write_points(session, run.id, points)
+            session.commit()
+            return int(run.id)
+
     def wait_run(
         self, run_id: int, until: Callable[[dict], bool], timeout: float = 120.0
     ) -> dict:
@@ -187,22 +237,36 @@ def shot(page: Any, name: str) -> Path:
     return path
 
 
+def _built_copy(dest: Path) -> Path:
+    """Build the dashboard if its sources changed and copy the build to ``dest``.
+
+    The copy keeps the tests' app whole while someone rebuilds
+    ``frontend/dist``; the lock keeps test sessions from building at once.
+    """
+    lock = Path(tempfile.gettempdir()) / "pcail-dashboard-build.lock"
+    with lock.open("w") as held:
+        fcntl.flock(held, fcntl.LOCK_EX)
+        build = subprocess.run(
+            ["make", "-s", "frontend"],
+            cwd=ROOT,
+            capture_output=True,
+            text=True,
+            timeout=900,
+        )
+        assert build.returncode == 0, (
+            f"the dashboard build failed:\n{build.stdout}{build.stderr}"
+        )
+        shutil.copytree(ROOT / "frontend" / "dist", dest)
+    return dest
+
+
 @pytest.fixture(scope="session")
 def stack(tmp_path_factory) -> Iterator[Stack]:
     """The service and one worker, shared by every dashboard test of the session."""
     if not CHROMIUM.is_file():
         pytest.skip("Debian's chromium is not installed (apt-get install chromium)")
-    build = subprocess.run(
-        ["make", "-s", "frontend"],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert build.returncode == 0, (
-        f"the dashboard build failed:\n{build.stdout}{build.stderr}"
-    )
-    running = Stack(tmp_path_factory.mktemp("e2e-stack"))
+    tmp = tmp_path_factory.mktemp("e2e-stack")
+    running = Stack(tmp, _built_copy(tmp / "dist"))
     yield running
     running.stop()
 

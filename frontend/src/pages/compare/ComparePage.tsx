@@ -1,0 +1,164 @@
+/**
+ * Compare: evaluation curves of the chosen runs (`?ids=1,2,3`), one chart
+ * per task, grouped by method with the mean and a ±1 std band across seeds;
+ * and the final scores as a methods x tasks table.
+ */
+import { useQueries, useQuery } from "@tanstack/react-query";
+import { useMemo, useState } from "react";
+import { Link, useSearchParams } from "react-router-dom";
+import type uPlot from "uplot";
+import { api, unwrap, type RunPublic } from "../../api/client";
+import { Chart, PALETTE } from "../../components/Chart";
+import { ScoreTableView } from "./ScoreTableView";
+import { StatusBadge } from "../../components/StatusBadge";
+import { formatNumber } from "../../lib/format";
+import { alignCurves, byKey, smooth, xValues } from "../../lib/series";
+import { groupBy, meanBand, scoreTable, type Curve } from "../../lib/stats";
+
+const KEYS = ["eval/return_mean", "time/timesteps"];
+
+export function ComparePage() {
+  const [params, setParams] = useSearchParams();
+  const ids = (params.get("ids") ?? "")
+    .split(",")
+    .map(Number)
+    .filter((n) => Number.isInteger(n) && n > 0);
+  const [smoothing, setSmoothing] = useState(0);
+  const [showRuns, setShowRuns] = useState(false);
+  const [idsText, setIdsText] = useState(ids.join(", "));
+
+  const runs = useQuery({
+    queryKey: ["runs", "compare", ids],
+    enabled: ids.length > 0,
+    queryFn: () => unwrap(api.GET("/api/v1/runs", { params: { query: { ids, limit: 500, sort: "id", order: "asc" } } })),
+  });
+  const metrics = useQueries({
+    queries: ids.map((id) => ({
+      queryKey: ["metrics", id, KEYS],
+      queryFn: () =>
+        unwrap(
+          api.GET("/api/v1/runs/{run_id}/metrics", {
+            params: { path: { run_id: id }, query: { keys: KEYS, max_points: 2000 } },
+          }),
+        ),
+    })),
+  });
+
+  const curves = useMemo(() => {
+    const out = new Map<number, Curve>();
+    metrics.forEach((m, i) => {
+      if (!m.data) return;
+      const keyed = byKey(m.data.series);
+      const ret = keyed["eval/return_mean"];
+      if (!ret) return;
+      out.set(ids[i], { x: xValues(ret.steps, "timesteps", { timesteps: keyed["time/timesteps"] }), y: ret.values });
+    });
+    return out;
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [metrics.map((m) => m.dataUpdatedAt).join(",")]);
+
+  const list: RunPublic[] = runs.data?.data ?? [];
+  const byEnv = groupBy(list, (r) => r.env_id);
+  const algos = [...new Set(list.map((r) => r.algo))];
+  const color = (algo: string) => PALETTE[algos.indexOf(algo) % PALETTE.length];
+
+  return (
+    <section aria-labelledby="compare-title">
+      <h1 id="compare-title">Compare runs</h1>
+      <form
+        className="toolbar"
+        onSubmit={(e) => {
+          e.preventDefault();
+          setParams({ ids: idsText.replace(/\s+/g, "") });
+        }}
+      >
+        <label>
+          Run ids
+          <input value={idsText} onChange={(e) => setIdsText(e.target.value)} size={24} />
+        </label>
+        <button type="submit">Show</button>
+        <label>
+          Smoothing {smoothing.toFixed(2)}
+          <input type="range" min={0} max={0.99} step={0.01} value={smoothing} onChange={(e) => setSmoothing(Number(e.target.value))} />
+        </label>
+        <label className="check">
+          <input type="checkbox" checked={showRuns} onChange={(e) => setShowRuns(e.target.checked)} /> Show each run
+        </label>
+      </form>
+      {ids.length === 0 && <p className="muted">Select runs in the <Link to="/runs">runs table</Link> and press Compare.</p>}
+      {runs.error && <p role="alert" className="error">{(runs.error as Error).message}</p>}
+
+      <div className="charts">
+        {[...byEnv].map(([env, group]) => {
+          const lines: { x: number[]; y: number[] }[] = [];
+          const series: uPlot.Series[] = [];
+          const bands: uPlot.Band[] = [];
+          for (const [algo, members] of groupBy(group, (r) => r.algo)) {
+            const own = members
+              .map((r) => curves.get(r.id))
+              .filter((c): c is Curve => c !== undefined)
+              .map((c) => ({ x: c.x, y: smooth(c.y, smoothing) }));
+            if (own.length === 0) continue;
+            const band = meanBand(own);
+            const base = series.length + 1;
+            lines.push({ x: band.x, y: band.mean }, { x: band.x, y: band.hi }, { x: band.x, y: band.lo });
+            series.push(
+              { label: `${algo} mean (${own.length} run${own.length > 1 ? "s" : ""})`, stroke: color(algo), width: 2, spanGaps: true },
+              { label: `${algo} +1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false } },
+              { label: `${algo} -1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false } },
+            );
+            bands.push({ series: [base + 1, base + 2], fill: `${color(algo)}22` });
+            if (showRuns) {
+              members.forEach((r) => {
+                const c = curves.get(r.id);
+                if (!c) return;
+                lines.push({ x: c.x, y: smooth(c.y, smoothing) });
+                series.push({ label: `run ${r.id}`, stroke: `${color(algo)}99`, width: 1, dash: [3, 3], spanGaps: true });
+              });
+            }
+          }
+          if (lines.length === 0) return <p key={env} className="muted">No evaluations yet on {env}.</p>;
+          return (
+            <Chart
+              key={env}
+              title={`Evaluation return on ${env}`}
+              data={alignCurves(lines) as uPlot.AlignedData}
+              series={series}
+              bands={bands}
+              xLabel="timesteps"
+              yLabel="return"
+              height={280}
+            />
+          );
+        })}
+      </div>
+
+      {list.length > 0 && (
+        <>
+          <h2>Final scores (mean ± std over runs)</h2>
+          <ScoreTableView table={scoreTable(list)} />
+          <h2>Runs</h2>
+          <table className="grid" aria-label="Compared runs">
+            <thead>
+              <tr>
+                <th className="num">ID</th><th>Status</th><th>Algorithm</th><th>Environment</th><th className="num">Seed</th><th className="num">Score</th>
+              </tr>
+            </thead>
+            <tbody>
+              {list.map((r) => (
+                <tr key={r.id}>
+                  <td className="num"><Link to={`/runs/${r.id}`}>{r.id}</Link></td>
+                  <td><StatusBadge status={r.status} /></td>
+                  <td>{r.algo}</td>
+                  <td>{r.env_id}</td>
+                  <td className="num">{String((r.config as { seed?: number }).seed ?? "—")}</td>
+                  <td className="num">{formatNumber(r.score)}</td>
+                </tr>
+              ))}
+            </tbody>
+          </table>
+        </>
+      )}
+    </section>
+  );
+}

@@ -1,0 +1,376 @@
+/**
+ * Launch: a form generated from the algorithm's config fields (defaults
+ * shown, values checked before submit as the server checks them), dataset
+ * and label-set pickers, seeds, and a sweep over algorithms x envs x seeds.
+ * `?from=<run id>` (Clone in the runs table) starts from that run's config.
+ */
+import { useQuery } from "@tanstack/react-query";
+import { useEffect, useMemo, useState, type FormEvent } from "react";
+import { useNavigate, useSearchParams } from "react-router-dom";
+import { ApiError, api, unwrap } from "../../api/client";
+import { FieldInput } from "./FieldInput";
+import {
+  PICKED,
+  buildConfig,
+  initialValues,
+  parseSeeds,
+  problems as findProblems,
+  type ConfigField,
+  type Values,
+} from "./form";
+
+const GROUPS: { group: string; title: string; open: boolean }[] = [
+  { group: "config", title: "Run", open: true },
+  { group: "ppo", title: "PPO (the environment's defaults)", open: false },
+  { group: "params", title: "Method hyper-parameters", open: false },
+];
+
+export function LaunchPage() {
+  const navigate = useNavigate();
+  const [params] = useSearchParams();
+  const fromId = Number(params.get("from")) || null;
+
+  const algorithms = useQuery({ queryKey: ["algorithms"], queryFn: () => unwrap(api.GET("/api/v1/algorithms")), staleTime: Infinity });
+  const envs = useQuery({ queryKey: ["envs"], queryFn: () => unwrap(api.GET("/api/v1/envs")), staleTime: Infinity });
+  const datasets = useQuery({
+    queryKey: ["datasets", "all"],
+    queryFn: () => unwrap(api.GET("/api/v1/datasets", { params: { query: { limit: 500 } } })),
+  });
+  const source = useQuery({
+    queryKey: ["run", fromId],
+    enabled: fromId !== null,
+    queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}", { params: { path: { run_id: fromId! } } })),
+  });
+
+  const [sweep, setSweep] = useState(false);
+  const [algo, setAlgo] = useState("pcail");
+  const [envId, setEnvId] = useState("Pendulum-v1");
+  const [sweepAlgos, setSweepAlgos] = useState<Set<string>>(new Set(["pcail"]));
+  const [sweepEnvs, setSweepEnvs] = useState<Set<string>>(new Set(["Pendulum-v1"]));
+  const [datasetId, setDatasetId] = useState<number | null>(null);
+  const [sweepDatasets, setSweepDatasets] = useState<Record<string, number>>({});
+  const [labelSetId, setLabelSetId] = useState<number | null>(null);
+  const [seedsText, setSeedsText] = useState("0");
+  const [name, setName] = useState("");
+  const [tagsText, setTagsText] = useState("");
+  const [values, setValues] = useState<Values>({});
+  const [touched, setTouched] = useState<Set<string>>(new Set());
+  const [submitted, setSubmitted] = useState(false);
+  const [serverError, setServerError] = useState<ApiError | null>(null);
+  const [busy, setBusy] = useState(false);
+  const [loadedFrom, setLoadedFrom] = useState<number | null>(null);
+
+  const fields: ConfigField[] = useMemo(
+    () => algorithms.data?.find((a) => a.name === algo)?.fields ?? algorithms.data?.[0]?.fields ?? [],
+    [algorithms.data, algo],
+  );
+  const ppoDefaults = useMemo(
+    () => (envs.data?.find((e) => e.env_id === envId)?.ppo_defaults ?? {}) as Record<string, unknown>,
+    [envs.data, envId],
+  );
+  const defaults = useMemo(() => initialValues(fields, ppoDefaults), [fields, ppoDefaults]);
+
+  // Start from the defaults (the environment's PPO ones), or from the cloned run.
+  useEffect(() => {
+    if (fields.length === 0) return;
+    if (fromId !== null && source.data && loadedFrom !== fromId) {
+      const config = source.data.config as Record<string, unknown>;
+      setAlgo(source.data.algo);
+      setEnvId(source.data.env_id);
+      setDatasetId(source.data.dataset_id ?? null);
+      setLabelSetId(source.data.label_set_id ?? null);
+      setSeedsText(String(config.seed ?? 0));
+      setName(source.data.name ? `${source.data.name} (clone)` : "");
+      setTagsText(((config.tags as string[] | undefined) ?? []).join(", "));
+      setValues(initialValues(fields, ppoDefaults, config));
+      setLoadedFrom(fromId);
+    } else if (fromId === null) {
+      setValues((old) => ({ ...defaults, ...Object.fromEntries(Object.entries(old).filter(([k]) => touched.has(k))) }));
+    }
+    // Re-run when the field list, env defaults or the source change, not on each keystroke.
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [fields, defaults, source.data, fromId]);
+
+  const matching = (env: string) => datasets.data?.data.filter((d) => d.env_id === env) ?? [];
+  useEffect(() => {
+    if (datasetId === null || !datasets.data?.data.some((d) => d.id === datasetId)) {
+      setDatasetId(matching(envId)[0]?.id ?? null);
+    }
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [datasets.data, envId]);
+
+  const labelSets = useQuery({
+    queryKey: ["label-sets", datasetId],
+    enabled: datasetId !== null && !sweep,
+    queryFn: () => unwrap(api.GET("/api/v1/labels/sets", { params: { query: { dataset_id: datasetId! } } })),
+  });
+
+  const problems = findProblems(fields, values);
+  let seeds: number[] = [];
+  let seedProblem: string | null = null;
+  try {
+    seeds = parseSeeds(seedsText);
+  } catch (exc) {
+    seedProblem = (exc as Error).message;
+  }
+  const datasetProblem = sweep
+    ? [...sweepEnvs].filter((e) => !sweepDatasets[e] && !matching(e)[0]).map((e) => `no dataset for ${e}`)[0] ?? null
+    : datasetId === null
+      ? "choose a dataset"
+      : null;
+  const sweepProblem = sweep && (sweepAlgos.size === 0 || sweepEnvs.size === 0) ? "choose at least one algorithm and one environment" : null;
+  const shown = (fieldName: string) => submitted || touched.has(fieldName);
+  const serverFields = serverError?.fields ?? {};
+
+  async function submit(event: FormEvent) {
+    event.preventDefault();
+    setSubmitted(true);
+    setServerError(null);
+    if (Object.keys(problems).length || seedProblem || datasetProblem || sweepProblem) {
+      const first = document.querySelector<HTMLElement>("[aria-invalid='true']");
+      first?.focus();
+      return;
+    }
+    const tags = tagsText.split(",").map((t) => t.trim()).filter(Boolean);
+    const config = { ...buildConfig(fields, values, ppoDefaults), tags };
+    setBusy(true);
+    try {
+      if (sweep) {
+        const envList = [...sweepEnvs];
+        const byEnv = Object.fromEntries(
+          envList.map((e) => {
+            const id = sweepDatasets[e] ?? matching(e)[0]?.id;
+            return [e, datasets.data!.data.find((d) => d.id === id)!.path];
+          }),
+        );
+        const made = await unwrap(
+          api.POST("/api/v1/sweeps", {
+            body: { name: name || "sweep", base: config, algos: [...sweepAlgos], envs: envList, seeds, datasets: byEnv },
+          }),
+        );
+        navigate(`/runs?sweep_id=${made.id}`);
+        return;
+      }
+      const created: number[] = [];
+      for (const seed of seeds) {
+        const full = { ...config, algo, env_id: envId, seed };
+        const sameData = source.data && source.data.dataset_id === datasetId && (source.data.label_set_id ?? null) === labelSetId;
+        const run =
+          fromId !== null && sameData && seeds.length === 1
+            ? await unwrap(
+                api.POST("/api/v1/runs/{run_id}/clone", {
+                  params: { path: { run_id: fromId } },
+                  body: { name, changes: { ...full, dataset: source.data!.config.dataset } },
+                }),
+              )
+            : await unwrap(
+                api.POST("/api/v1/runs", {
+                  body: { name, config: full, dataset_id: datasetId, label_set_id: labelSetId },
+                }),
+              );
+        created.push(run.id);
+      }
+      navigate(created.length === 1 ? `/runs/${created[0]}` : `/runs?q=${encodeURIComponent(name)}`);
+    } catch (exc) {
+      setServerError(exc instanceof ApiError ? exc : new ApiError(0, (exc as Error).message));
+    } finally {
+      setBusy(false);
+    }
+  }
+
+  function toggle(set: Set<string>, value: string, apply: (s: Set<string>) => void) {
+    const next = new Set(set);
+    if (next.has(value)) next.delete(value);
+    else next.add(value);
+    apply(next);
+  }
+
+  if (algorithms.isLoading || envs.isLoading) return <p aria-busy="true">Loading the launch form…</p>;
+  const algoNames = algorithms.data?.map((a) => a.name) ?? [];
+  const envNames = envs.data?.map((e) => e.env_id) ?? [];
+  const pickerProblem = (name: string) => serverFields[name];
+
+  return (
+    <form onSubmit={submit} aria-labelledby="launch-title" noValidate>
+      <h1 id="launch-title">{fromId ? `Launch a clone of run ${fromId}` : "Launch a run"}</h1>
+      {serverError && (
+        <p role="alert" className="error">
+          The service refused the launch: {serverError.message}
+        </p>
+      )}
+      <div className="panel">
+        <fieldset className="toolbar">
+          <legend>Mode</legend>
+          <label>
+            <input type="radio" name="mode" checked={!sweep} onChange={() => setSweep(false)} /> Single run
+          </label>
+          <label>
+            <input type="radio" name="mode" checked={sweep} onChange={() => setSweep(true)} /> Sweep (algorithms × environments × seeds)
+          </label>
+        </fieldset>
+        {!sweep ? (
+          <div className="form-grid">
+            <div className="field">
+              <label htmlFor="pick-algo">Algorithm</label>
+              <select id="pick-algo" value={algo} onChange={(e) => setAlgo(e.target.value)}>
+                {algoNames.map((a) => (
+                  <option key={a}>{a}</option>
+                ))}
+              </select>
+            </div>
+            <div className="field">
+              <label htmlFor="pick-env">Environment</label>
+              <select id="pick-env" value={envId} onChange={(e) => setEnvId(e.target.value)}>
+                {envNames.map((e) => (
+                  <option key={e}>{e}</option>
+                ))}
+              </select>
+            </div>
+            <div className="field">
+              <label htmlFor="pick-dataset">Dataset</label>
+              <select
+                id="pick-dataset"
+                value={datasetId ?? ""}
+                aria-invalid={(submitted && datasetProblem) || pickerProblem("dataset") || pickerProblem("dataset_id") ? true : undefined}
+                onChange={(e) => {
+                  setDatasetId(e.target.value ? Number(e.target.value) : null);
+                  setLabelSetId(null);
+                }}
+              >
+                <option value="">choose…</option>
+                {datasets.data?.data.map((d) => (
+                  <option key={d.id} value={d.id}>
+                    {d.name} ({d.env_id}, {d.n_trajectories} trajectories)
+                  </option>
+                ))}
+              </select>
+              {submitted && datasetProblem && <span className="problem" role="alert">dataset: {datasetProblem}</span>}
+              {(pickerProblem("dataset") || pickerProblem("dataset_id")) && (
+                <span className="problem" role="alert">
+                  {pickerProblem("dataset") ?? pickerProblem("dataset_id")}
+                </span>
+              )}
+            </div>
+            <div className="field">
+              <label htmlFor="pick-labels">Label set</label>
+              <select
+                id="pick-labels"
+                value={labelSetId ?? ""}
+                onChange={(e) => setLabelSetId(e.target.value ? Number(e.target.value) : null)}
+              >
+                <option value="">none: simulate label_fraction</option>
+                {labelSets.data?.map((s) => (
+                  <option key={s.id} value={s.id}>
+                    {s.name} v{s.version}
+                  </option>
+                ))}
+              </select>
+              {pickerProblem("label_set_id") && <span className="problem" role="alert">{pickerProblem("label_set_id")}</span>}
+            </div>
+          </div>
+        ) : (
+          <div className="form-grid">
+            <fieldset>
+              <legend>Algorithms</legend>
+              {algoNames.map((a) => (
+                <label key={a} className="check">
+                  <input type="checkbox" checked={sweepAlgos.has(a)} onChange={() => toggle(sweepAlgos, a, setSweepAlgos)} /> {a}
+                </label>
+              ))}
+            </fieldset>
+            <fieldset>
+              <legend>Environments and their datasets</legend>
+              {envNames.map((e) => (
+                <div key={e} className="check">
+                  <label>
+                    <input type="checkbox" checked={sweepEnvs.has(e)} onChange={() => toggle(sweepEnvs, e, setSweepEnvs)} /> {e}
+                  </label>
+                  {sweepEnvs.has(e) && (
+                    <select
+                      aria-label={`Dataset for ${e}`}
+                      value={sweepDatasets[e] ?? matching(e)[0]?.id ?? ""}
+                      onChange={(ev) => setSweepDatasets({ ...sweepDatasets, [e]: Number(ev.target.value) })}
+                    >
+                      {matching(e).length === 0 && <option value="">no dataset for {e}</option>}
+                      {matching(e).map((d) => (
+                        <option key={d.id} value={d.id}>
+                          {d.name}
+                        </option>
+                      ))}
+                    </select>
+                  )}
+                </div>
+              ))}
+            </fieldset>
+            {submitted && (sweepProblem || datasetProblem) && (
+              <p className="problem" role="alert">
+                {sweepProblem ?? datasetProblem}
+              </p>
+            )}
+          </div>
+        )}
+        <div className="form-grid" style={{ marginTop: "0.7rem" }}>
+          <div className="field">
+            <label htmlFor="pick-seeds">Seeds</label>
+            <input
+              id="pick-seeds"
+              value={seedsText}
+              aria-invalid={seedProblem ? true : undefined}
+              aria-describedby="pick-seeds-doc"
+              onChange={(e) => setSeedsText(e.target.value)}
+            />
+            <span className="doc" id="pick-seeds-doc">
+              One run per seed: 0, or 0, 1, 2, or 0-4
+            </span>
+            {seedProblem && (
+              <span className="problem" role="alert">
+                seeds: {seedProblem}
+              </span>
+            )}
+          </div>
+          <div className="field">
+            <label htmlFor="pick-name">Run name</label>
+            <input id="pick-name" value={name} maxLength={200} onChange={(e) => setName(e.target.value)} />
+          </div>
+          <div className="field">
+            <label htmlFor="pick-tags">Tags</label>
+            <input id="pick-tags" value={tagsText} onChange={(e) => setTagsText(e.target.value)} aria-describedby="pick-tags-doc" />
+            <span className="doc" id="pick-tags-doc">
+              Comma-separated
+            </span>
+          </div>
+        </div>
+      </div>
+      {GROUPS.map(({ group, title, open }) => (
+        <details key={group} className="panel" open={open || (submitted && fields.some((f) => f.group === group && problems[f.name]))}>
+          <summary>{title}</summary>
+          <div className="form-grid">
+            {fields
+              .filter((f) => f.group === group && !PICKED.has(f.name))
+              .map((f) => (
+                <FieldInput
+                  key={f.name}
+                  field={f}
+                  value={values[f.name] ?? ""}
+                  defaultText={defaults[f.name] ?? ""}
+                  problem={(shown(f.name) ? problems[f.name] : null) ?? serverFields[f.name] ?? null}
+                  onChange={(v) => {
+                    setValues({ ...values, [f.name]: v });
+                    setTouched(new Set(touched).add(f.name));
+                  }}
+                />
+              ))}
+          </div>
+        </details>
+      ))}
+      <div className="toolbar">
+        <button type="submit" className="primary" disabled={busy}>
+          {sweep ? "Launch sweep" : seeds.length > 1 ? `Launch ${seeds.length} runs` : "Launch"}
+        </button>
+        <span className="muted">
+          {sweep ? `${sweepAlgos.size * sweepEnvs.size * Math.max(seeds.length, 1)} runs` : ""}
+        </span>
+      </div>
+    </form>
+  );
+}

@@ -1,0 +1,71 @@
+/** Recorded evaluation episodes, the 3D replay of one, and the live view. */
+import type { Schemas } from "../../api/client";
+import { ReplayFrame } from "../../components/ReplayFrame";
+import { formatNumber } from "../../lib/format";
+
+type Rollout = Schemas["RolloutPublic"];
+
+export function Rollouts({ runId, rollouts, shown, onShow, live }: {
+  runId: number;
+  rollouts: Rollout[];
+  /** The rollout in the viewer, "live" for the newest as it comes, null for none. */
+  shown: number | "live" | null;
+  onShow: (shown: number | "live" | null) => void;
+  live: boolean;
+}) {
+  const newest = rollouts[rollouts.length - 1];
+  return (
+    <div>
+      <div className="toolbar">
+        {live && (
+          <button type="button" onClick={() => onShow("live")} aria-pressed={shown === "live"}>
+            Live view (newest episode)
+          </button>
+        )}
+        {shown !== null && (
+          <button type="button" onClick={() => onShow(null)}>
+            Close the replay
+          </button>
+        )}
+        <span className="muted" aria-live="polite">
+          {newest ? `Newest episode: iteration ${String((newest.info as { iteration?: number }).iteration ?? newest.step)}, return ${formatNumber(newest.ret)}` : "No episode recorded yet."}
+        </span>
+      </div>
+      {shown !== null && (
+        <ReplayFrame
+          key={String(shown)}
+          title={shown === "live" ? `Live replay of run ${runId}` : `Replay of rollout ${shown}`}
+          source={shown === "live" ? { run: runId, live: true } : { run: runId, rollout: shown }}
+        />
+      )}
+      <table className="grid" aria-label="Rollouts">
+        <thead>
+          <tr>
+            <th className="num">Iteration</th>
+            <th className="num">Step</th>
+            <th className="num">Episode</th>
+            <th className="num">Return</th>
+            <th className="num">Length</th>
+            <th>Replay</th>
+          </tr>
+        </thead>
+        <tbody>
+          {[...rollouts].reverse().map((r) => (
+            <tr key={r.id} data-rollout-id={r.id}>
+              <td className="num">{String((r.info as { iteration?: number }).iteration ?? "—")}</td>
+              <td className="num">{r.step}</td>
+              <td className="num">{r.episode}</td>
+              <td className="num">{formatNumber(r.ret)}</td>
+              <td className="num">{r.length ?? "—"}</td>
+              <td>
+                <button type="button" onClick={() => onShow(r.id)} aria-label={`Replay rollout ${r.id}`}>
+                  Replay
+                </button>
+              </td>
+            </tr>
+          ))}
+        </tbody>
+      </table>
+    </div>
+  );
+}

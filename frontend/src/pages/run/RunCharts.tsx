@@ -1,0 +1,96 @@
+/** The run's live charts: returns, the alpha schedule with phase shifts, losses. */
+import { useMemo } from "react";
+import type uPlot from "uplot";
+import { Chart, PALETTE, type Marker } from "../../components/Chart";
+import { phaseShifts } from "../../lib/phases";
+import { alignCurves, byKey, smooth, xValues, type Series, type XAxis } from "../../lib/series";
+
+const X_LABEL: Record<XAxis, string> = { timesteps: "timesteps", wall: "wall time (s)", iteration: "iteration" };
+const PHASE_COLOR = { rising: "#2b8a3e", falling: "#c92a2a", steady: "#868e96" };
+
+type Props = { series: Series[]; axis: XAxis; smoothing: number; eps: number };
+
+type Spec = { title: string; keys: { key: string; label: string; scale?: string }[]; extraAxes?: uPlot.Axis[] };
+
+const SPECS: Spec[] = [
+  {
+    title: "Evaluation and training return",
+    keys: [
+      { key: "eval/return_mean", label: "eval return" },
+      { key: "rollout/return_mean", label: "training return" },
+    ],
+  },
+  { title: "Alpha schedule", keys: [{ key: "schedule/alpha", label: "alpha" }] },
+  {
+    title: "Progress rate rho and smoothed return Rbar",
+    keys: [
+      { key: "schedule/rho", label: "rho" },
+      { key: "schedule/rbar", label: "Rbar", scale: "rbar" },
+    ],
+    extraAxes: [{ scale: "rbar", side: 1, label: "Rbar", grid: { show: false } }],
+  },
+  {
+    title: "Discriminator",
+    keys: [
+      { key: "disc/loss", label: "loss" },
+      { key: "disc/accuracy", label: "accuracy" },
+    ],
+  },
+  {
+    title: "Assessor losses",
+    keys: [
+      { key: "assess/conf_loss", label: "confidence" },
+      { key: "assess/cons_loss", label: "consistency" },
+      { key: "assess/promise_loss", label: "promise" },
+    ],
+  },
+];
+
+export function RunCharts({ series, axis, smoothing, eps }: Props) {
+  const keyed = useMemo(() => byKey(series), [series]);
+  const clocks = { timesteps: keyed["time/timesteps"], wall: keyed["time/wall_s"] };
+  const markers: Marker[] = useMemo(() => {
+    const rho = keyed["schedule/rho"];
+    if (!rho) return [];
+    const xs = xValues(rho.steps, axis, clocks);
+    const at = new Map(rho.steps.map((s, i) => [s, xs[i]]));
+    return phaseShifts(rho.steps, rho.values, eps).map((shift) => ({
+      x: at.get(shift.step)!,
+      label: shift.to,
+      color: PHASE_COLOR[shift.to],
+    }));
+    // eslint-disable-next-line react-hooks/exhaustive-deps
+  }, [keyed, axis, eps]);
+
+  return (
+    <div className="charts">
+      {SPECS.map((spec) => {
+        const present = spec.keys.filter((k) => keyed[k.key]);
+        if (present.length === 0) return null;
+        const curves = present.map((k) => {
+          const s = keyed[k.key];
+          return { x: xValues(s.steps, axis, clocks), y: smooth(s.values, smoothing) };
+        });
+        const data = alignCurves(curves) as uPlot.AlignedData;
+        const isAlpha = spec.title.startsWith("Alpha") || spec.title.startsWith("Progress");
+        return (
+          <Chart
+            key={spec.title}
+            title={spec.title}
+            data={data}
+            xLabel={X_LABEL[axis]}
+            series={present.map((k, i) => ({
+              label: k.label,
+              stroke: PALETTE[i],
+              spanGaps: true,
+              scale: k.scale,
+              points: { show: data[0].length < 60 },
+            }))}
+            extraAxes={spec.extraAxes}
+            markers={isAlpha ? markers : undefined}
+          />
+        );
+      })}
+    </div>
+  );
+}

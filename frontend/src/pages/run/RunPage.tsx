@@ -1,0 +1,159 @@
+/** One run: live charts, valuation histograms, rollouts with 3D replay, config, log. */
+import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
+import { useState } from "react";
+import { Link, useNavigate, useParams } from "react-router-dom";
+import { api, unwrap } from "../../api/client";
+import { allows, useAuth } from "../../auth";
+import { StatusBadge } from "../../components/StatusBadge";
+import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
+import type { XAxis } from "../../lib/series";
+import { actionsFor } from "../runs/RunsTable";
+import { Rollouts } from "./Rollouts";
+import { RunCharts } from "./RunCharts";
+import { ACTIVE, useRun, useRunMetrics } from "./useRunData";
+import { Valuation } from "./Valuation";
+
+export function RunPage() {
+  const runId = Number(useParams().id);
+  const { role } = useAuth();
+  const navigate = useNavigate();
+  const queryClient = useQueryClient();
+  const run = useRun(runId);
+  const series = useRunMetrics(runId, run.data);
+  const active = run.data ? ACTIVE.has(run.data.status) : false;
+  const [axis, setAxis] = useState<XAxis>("timesteps");
+  const [smoothing, setSmoothing] = useState(0);
+  const [shown, setShown] = useState<number | "live" | null>(null);
+  const [chosen, setChosen] = useState<number | null>(null);
+
+  const rollouts = useQuery({
+    queryKey: ["rollouts", runId],
+    queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}/rollouts", { params: { path: { run_id: runId } } })),
+    refetchInterval: active ? 2000 : false,
+  });
+  const log = useQuery({
+    queryKey: ["log", runId],
+    queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}/log", { params: { path: { run_id: runId } } })),
+    refetchInterval: active ? 3000 : false,
+  });
+  const act = useMutation({
+    mutationFn: async (action: "cancel" | "retry" | "delete") => {
+      const path = { params: { path: { run_id: runId } } };
+      if (action === "cancel") await unwrap(api.POST("/api/v1/runs/{run_id}/cancel", path));
+      if (action === "retry") await unwrap(api.POST("/api/v1/runs/{run_id}/retry", path));
+      if (action === "delete") {
+        await unwrap(api.DELETE("/api/v1/runs/{run_id}", path));
+        navigate("/runs");
+      }
+    },
+    onSettled: () => queryClient.invalidateQueries({ queryKey: ["run", runId] }),
+  });
+
+  if (run.error) return <p role="alert" className="error">{(run.error as Error).message}</p>;
+  if (!run.data) return <p aria-busy="true">Loading run {runId}…</p>;
+  const r = run.data;
+  const config = r.config as { params?: { eps?: number }; seed?: number };
+  const eps = config.params?.eps ?? 0.005;
+  const canManage = allows(role, "researcher");
+
+  return (
+    <article aria-labelledby="run-title">
+      <div className="toolbar">
+        <h1 id="run-title" style={{ flex: 1 }}>
+          Run {r.id}
+          {r.name ? `: ${r.name}` : ""}
+        </h1>
+        {canManage &&
+          actionsFor(r).map((action) =>
+            action === "clone" ? (
+              <button key={action} type="button" onClick={() => navigate(`/launch?from=${r.id}`)}>
+                Clone
+              </button>
+            ) : (
+              <button
+                key={action}
+                type="button"
+                className={action === "delete" ? "danger" : undefined}
+                disabled={act.isPending}
+                onClick={() => act.mutate(action)}
+              >
+                {action[0].toUpperCase() + action.slice(1)}
+              </button>
+            ),
+          )}
+      </div>
+      {act.error && <p role="alert" className="error">{(act.error as Error).message}</p>}
+      <dl className="summary panel">
+        <div><dt>Status</dt><dd aria-label="Run status"><StatusBadge status={r.status} /></dd></div>
+        <div><dt>Algorithm</dt><dd>{r.algo}</dd></div>
+        <div><dt>Environment</dt><dd>{r.env_id}</dd></div>
+        <div><dt>Seed</dt><dd>{config.seed ?? "—"}</dd></div>
+        <div><dt>Score</dt><dd>{formatNumber(r.score)}</dd></div>
+        <div>
+          <dt>Progress</dt>
+          <dd>
+            <progress aria-label="Progress" max={r.progress_total || 1} value={Math.min(r.progress_done, r.progress_total || 1)} />{" "}
+            {r.progress_done} / {r.progress_total}
+          </dd>
+        </div>
+        <div><dt>Duration</dt><dd>{formatDuration(runSeconds(r))}</dd></div>
+        <div><dt>Attempt</dt><dd>{r.attempt}</dd></div>
+        <div><dt>Tags</dt><dd>{r.tags.join(", ") || "—"}</dd></div>
+        {r.parent_id && <div><dt>Cloned from</dt><dd><Link to={`/runs/${r.parent_id}`}>run {r.parent_id}</Link></dd></div>}
+      </dl>
+      {r.error && (
+        <section className="panel" aria-labelledby="error-title">
+          <h2 id="error-title" className="error">Error</h2>
+          <p className="error">{r.error}</p>
+          {r.traceback && <pre className="log" aria-label="Traceback">{r.traceback}</pre>}
+        </section>
+      )}
+
+      <section aria-labelledby="charts-title">
+        <div className="toolbar">
+          <h2 id="charts-title" style={{ flex: 1 }}>Training</h2>
+          <label>
+            Smoothing {smoothing.toFixed(2)}
+            <input type="range" min={0} max={0.99} step={0.01} value={smoothing} onChange={(e) => setSmoothing(Number(e.target.value))} />
+          </label>
+          <label>
+            X axis
+            <select value={axis} onChange={(e) => setAxis(e.target.value as XAxis)}>
+              <option value="timesteps">timesteps</option>
+              <option value="wall">wall time</option>
+              <option value="iteration">iteration</option>
+            </select>
+          </label>
+        </div>
+        {series === null ? (
+          <p aria-busy="true">Loading metrics…</p>
+        ) : series.length === 0 ? (
+          <p className="muted">No metrics yet{active ? "; they appear as the run trains." : "."}</p>
+        ) : (
+          <RunCharts series={series} axis={axis} smoothing={smoothing} eps={eps} />
+        )}
+      </section>
+
+      <section aria-labelledby="valuation-title">
+        <h2 id="valuation-title">Confidence and promise</h2>
+        <Valuation runId={runId} rollouts={rollouts.data ?? []} chosen={chosen} onChoose={setChosen} />
+      </section>
+
+      <section aria-labelledby="rollouts-title">
+        <h2 id="rollouts-title">Rollouts</h2>
+        <Rollouts runId={runId} rollouts={rollouts.data ?? []} shown={shown} onShow={setShown} live={active || (rollouts.data?.length ?? 0) > 0} />
+      </section>
+
+      <section aria-labelledby="config-title">
+        <h2 id="config-title">Config</h2>
+        <pre className="log" aria-label="Run config">{JSON.stringify(r.config, null, 2)}</pre>
+      </section>
+
+      <section aria-labelledby="log-title">
+        <h2 id="log-title">Log</h2>
+        {log.data?.truncated && <p className="muted">The last {log.data.text.length} of {log.data.size} bytes.</p>}
+        <pre className="log" aria-label="Run log">{log.data?.text || "No log yet."}</pre>
+      </section>
+    </article>
+  );
+}

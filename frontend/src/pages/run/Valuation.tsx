@@ -1,0 +1,78 @@
+/**
+ * Histograms of PCAIL's confidence and promise at a chosen iteration, over
+ * the steps of that iteration's recorded evaluation episode (the recording
+ * carries the assessor's per-step scores).
+ */
+import { useQuery } from "@tanstack/react-query";
+import type uPlot from "uplot";
+import { api, unwrap, type Schemas } from "../../api/client";
+import { Chart, PALETTE } from "../../components/Chart";
+import { histogram, mean } from "../../lib/stats";
+
+type Rollout = Schemas["RolloutPublic"];
+const BINS = 20;
+
+export function Valuation({ runId, rollouts, chosen, onChoose }: {
+  runId: number;
+  rollouts: Rollout[];
+  chosen: number | null;
+  onChoose: (id: number) => void;
+}) {
+  const rollout = rollouts.find((r) => r.id === chosen) ?? rollouts[rollouts.length - 1];
+  const recording = useQuery({
+    queryKey: ["recording", runId, rollout?.id],
+    enabled: rollout !== undefined,
+    staleTime: Infinity,
+    queryFn: () =>
+      unwrap(
+        api.GET("/api/v1/runs/{run_id}/rollouts/{rollout_id}/recording", {
+          params: { path: { run_id: runId, rollout_id: rollout!.id } },
+        }),
+      ) as Promise<Record<string, unknown>>,
+  });
+  if (!rollout) return <p className="muted">No evaluation episode recorded yet.</p>;
+  const scores = ["confidence", "promise"].map((key) => ({
+    key,
+    values: ((recording.data?.[key] as number[] | undefined) ?? []).filter(Number.isFinite),
+  }));
+  return (
+    <div>
+      <label>
+        Iteration{" "}
+        <select value={rollout.id} onChange={(e) => onChoose(Number(e.target.value))}>
+          {rollouts.map((r) => (
+            <option key={r.id} value={r.id}>
+              {String((r.info as { iteration?: number }).iteration ?? r.step)} (step {r.step}, episode {r.episode})
+            </option>
+          ))}
+        </select>
+      </label>
+      {recording.error && <p role="alert" className="error">{(recording.error as Error).message}</p>}
+      <div className="charts">
+        {scores.map(({ key, values }, i) => {
+          if (recording.data && values.length === 0) {
+            return (
+              <p key={key} className="muted">
+                This method records no {key}.
+              </p>
+            );
+          }
+          const h = histogram(values, BINS, 0, 1);
+          const centers = h.edges.slice(0, -1).map((e, j) => (e + h.edges[j + 1]) / 2);
+          return (
+            <Chart
+              key={key}
+              title={`Histogram of ${key}`}
+              data={[centers, h.counts] as uPlot.AlignedData}
+              series={[{ label: `${key} (mean ${values.length ? mean(values).toFixed(3) : "—"})`, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
+              xLabel={key}
+              yLabel="steps"
+              bars
+              height={180}
+            />
+          );
+        })}
+      </div>
+    </div>
+  );
+}

@@ -1,0 +1,167 @@
+/** The runs table: sortable headers, row selection and per-run actions. */
+import { useState } from "react";
+import { Link } from "react-router-dom";
+import type { RunPublic } from "../../api/client";
+import { StatusBadge } from "../../components/StatusBadge";
+import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
+
+export type SortKey = "id" | "name" | "status" | "algo" | "env_id" | "score" | "started_at" | "progress";
+export type Sort = { key: SortKey; order: "asc" | "desc" };
+export type RunAction = "cancel" | "retry" | "clone" | "delete";
+
+const ACTIVE = new Set(["pending", "running"]);
+const RETRYABLE = new Set(["failed", "errored", "cancelled", "lost"]);
+
+/** Which actions a run offers in its state. */
+export function actionsFor(run: Pick<RunPublic, "status">): RunAction[] {
+  const out: RunAction[] = [];
+  if (ACTIVE.has(run.status)) out.push("cancel");
+  if (RETRYABLE.has(run.status)) out.push("retry");
+  out.push("clone");
+  if (!ACTIVE.has(run.status)) out.push("delete");
+  return out;
+}
+
+const COLUMNS: { key: SortKey | null; label: string; num?: boolean }[] = [
+  { key: "id", label: "ID", num: true },
+  { key: "name", label: "Name" },
+  { key: "status", label: "Status" },
+  { key: "algo", label: "Algorithm" },
+  { key: "env_id", label: "Environment" },
+  { key: null, label: "Seed", num: true },
+  { key: null, label: "Tags" },
+  { key: "score", label: "Score", num: true },
+  { key: "progress", label: "Progress" },
+  { key: "started_at", label: "Duration", num: true },
+];
+
+type Props = {
+  runs: RunPublic[];
+  selected: Set<number>;
+  onToggle: (id: number) => void;
+  sort: Sort;
+  onSort: (sort: Sort) => void;
+  /** Researchers and admins manage runs; labelers only look. */
+  canManage: boolean;
+  onAction: (action: RunAction, run: RunPublic) => void;
+  busy?: number | null;
+};
+
+export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, onAction, busy }: Props) {
+  const [confirming, setConfirming] = useState<number | null>(null);
+  return (
+    <table className="grid" aria-label="Runs">
+      <thead>
+        <tr>
+          <th>
+            <span className="sr-only">Select</span>
+          </th>
+          {COLUMNS.map((c) => (
+            <th
+              key={c.label}
+              className={c.num ? "num" : undefined}
+              aria-sort={c.key && sort.key === c.key ? (sort.order === "asc" ? "ascending" : "descending") : undefined}
+            >
+              {c.key ? (
+                <button
+                  type="button"
+                  aria-label={`Sort by ${c.label.toLowerCase()}`}
+                  onClick={() =>
+                    onSort({
+                      key: c.key!,
+                      order: sort.key === c.key && sort.order === "desc" ? "asc" : "desc",
+                    })
+                  }
+                >
+                  {c.label}
+                  {sort.key === c.key ? (sort.order === "asc" ? " ▲" : " ▼") : ""}
+                </button>
+              ) : (
+                c.label
+              )}
+            </th>
+          ))}
+          {canManage && <th>Actions</th>}
+        </tr>
+      </thead>
+      <tbody>
+        {runs.map((run) => {
+          const seed = (run.config as { seed?: number }).seed;
+          const total = run.progress_total || 0;
+          return (
+            <tr key={run.id} data-run-id={run.id} data-status={run.status}>
+              <td>
+                <input
+                  type="checkbox"
+                  aria-label={`Select run ${run.id}`}
+                  checked={selected.has(run.id)}
+                  onChange={() => onToggle(run.id)}
+                />
+              </td>
+              <td className="num">
+                <Link to={`/runs/${run.id}`} aria-label={`Open run ${run.id}`}>
+                  {run.id}
+                </Link>
+              </td>
+              <td>{run.name || <span className="muted">—</span>}</td>
+              <td>
+                <StatusBadge status={run.status} />
+              </td>
+              <td>{run.algo}</td>
+              <td>{run.env_id}</td>
+              <td className="num">{seed ?? "—"}</td>
+              <td>
+                {run.tags.map((t) => (
+                  <span key={t} className="tag">
+                    {t}
+                  </span>
+                ))}
+              </td>
+              <td className="num">{formatNumber(run.score)}</td>
+              <td>
+                <progress
+                  aria-label={`Progress of run ${run.id}`}
+                  max={total || 1}
+                  value={Math.min(run.progress_done, total || 1)}
+                />{" "}
+                <span className="muted">{total ? Math.round((100 * run.progress_done) / total) : 0}%</span>
+              </td>
+              <td className="num">{formatDuration(runSeconds(run))}</td>
+              {canManage && (
+                <td className="actions">
+                  {actionsFor(run).map((action) =>
+                    action === "delete" && confirming === run.id ? (
+                      <button
+                        key={action}
+                        type="button"
+                        className="danger"
+                        disabled={busy === run.id}
+                        onClick={() => {
+                          setConfirming(null);
+                          onAction("delete", run);
+                        }}
+                      >
+                        Confirm delete run {run.id}
+                      </button>
+                    ) : (
+                      <button
+                        key={action}
+                        type="button"
+                        className={action === "delete" ? "danger" : undefined}
+                        disabled={busy === run.id}
+                        aria-label={`${action[0].toUpperCase()}${action.slice(1)} run ${run.id}`}
+                        onClick={() => (action === "delete" ? setConfirming(run.id) : onAction(action, run))}
+                      >
+                        {action[0].toUpperCase() + action.slice(1)}
+                      </button>
+                    ),
+                  )}
+                </td>
+              )}
+            </tr>
+          );
+        })}
+      </tbody>
+    </table>
+  );
+}
