@@ -175,6 +175,13 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
     assert np.allclose(data.qpos[rows[1]["start"]], second["layout"]["start"])
     assert data.traj_meta[0]["outcome"] == "collision"
 
+    replay = api.call("GET", f"/datasets/{ds_id}/trajectories/1/replay", "labeler")
+    assert replay.status_code == 200 and len(replay.content) > 1000
+    timeline = api.call("GET", f"/datasets/{ds_id}/trajectories/1/timeline", "labeler")
+    assert timeline.status_code == 200, timeline.text
+    labels = api.call("POST", "/labels/sets", json={"dataset_id": ds_id, "name": "h"})
+    assert labels.status_code == 201, labels.text
+
     run = api.call(
         "POST",
         "/runs",
