@@ -1,6 +1,6 @@
 """Driving the USV over the websocket: episodes recorded into a dataset.
 
-Each test drives real episodes on the real simulator, 20 times faster than
+Each test drives real episodes on the real simulator, 10 times faster than
 the task's control rate. Layout seed 27 is a lake whose straight course to
 the target runs into a rock (the "aim at the target" operator collides)
 while the planned route reaches the target.
@@ -23,7 +23,7 @@ from pcail.envs.usv.layout import Layout
 from pcail.envs.usv.planner import plan_route
 
 SEED = 27
-FAST = 20.0
+FAST = 10.0
 CASES = Path(__file__).parents[2] / "frontend/src/pages/drive/mixing-cases.json"
 
 
@@ -393,3 +393,22 @@ def test_server_shutdown_stores_the_running_episode(tmp_path, sqlite_url) -> Non
     (row,) = trajectories(api, ds["id"])
     assert row["meta"]["outcome"] == "truncated"
     assert row["meta"]["end_reason"] == "shutdown" and row["length"] >= 3
+
+
+def test_an_episode_that_cannot_be_stored_is_reported_and_the_session_goes_on(
+    api, recording
+) -> None:
+    Path(recording["path"]).unlink()  # the dataset's file is lost
+    session = open_session(api, recording["id"], layout_seed=SEED, time_scale=FAST)
+    with connect(api, session) as ws:
+        ws.send_json({"type": "start"})
+        assert ws.receive_json()["type"] == "episode"
+        assert ws.receive_json()["type"] == "state"
+        ws.send_json({"type": "stop"})
+        while (message := ws.receive_json())["type"] == "state":
+            pass
+        assert message["type"] == "error" and message["field"] == "episode"
+        assert "could not be stored" in message["detail"]
+        ws.send_json({"type": "start"})
+        assert ws.receive_json()["type"] == "episode"
+    assert api.call("GET", "/drive/practice", "labeler").json()["episodes"] == []
