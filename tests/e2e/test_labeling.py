@@ -3,8 +3,9 @@
 A researcher browses the bundled Pendulum set (statistics per source, a
 trajectory's per-step chart) and uploads a file; a labeler labels two
 segments of a demonstration, one brushed with the mouse and one marked with
-the keyboard, undoes one, sees the coverage follow, and the service returns
-the live segment with its range, value and author. Screenshots:
+the keyboard, undoes one, sees the coverage follow, moves and resizes the
+other with the arrow keys, and the service returns the live segment with its
+range, value and author. Screenshots:
 ``test-artifacts/datasets.png`` and ``test-artifacts/labeling.png``.
 """
 
@@ -99,6 +100,13 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
     )
     assert float(progress.get_attribute("value")) == (t1 - t0) / 1000
 
+    segments.get_by_role("button", name=f"Select segment [{t0}, {t1})").click()
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("ArrowRight")
+    page.keyboard.press("Shift+ArrowLeft")
+    t0, t1 = t0 + 2, t1 + 1
+    segments.get_by_text(f"[{t0}, {t1})").wait_for()
+
     with stack.http("labeler") as client:
         (label_set,) = client.get(
             "/labels/sets", params={"dataset_id": dataset["id"]}
@@ -111,8 +119,8 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
     assert [tuple(s[f] for f in fields) for s in live] == [
         (0, t0, t1, 1.0, "labeler@example.org")
     ]
-    undone = [s for s in history if s["superseded_at"] is not None]
-    assert [(s["t0"], s["t1"], s["label"]) for s in undone] == [(150, 180, 0.0)]
+    undone = {(s["t0"], s["t1"], s["label"]) for s in history if s["superseded_at"]}
+    assert (150, 180, 0.0) in undone and len(undone) == 4  # the undo, three edits
 
     page.get_by_text("3D view in step").wait_for()
     page.get_by_role("slider", name="Step").fill("40")

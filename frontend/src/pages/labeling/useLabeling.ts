@@ -3,10 +3,11 @@
  * selected segment, and every change made through the service with undo/redo.
  *
  * Changes run one at a time (a queue), each reading the state the previous one
- * left, so fast key repeats never address a row an earlier edit replaced.
+ * left, so fast key repeats never address a row an earlier edit replaced. One
+ * hook lives per trajectory: the page remounts it (a `key`) on another one.
  */
 import { useQueryClient } from "@tanstack/react-query";
-import { useCallback, useEffect, useRef, useState } from "react";
+import { useCallback, useRef, useState } from "react";
 import { applyToCache, keys, perform, type Segment } from "./api";
 import {
   emptyHistory,
@@ -74,13 +75,11 @@ export function useLabeling(
   const segments = all.filter((s) => s.trajectory === trajectory);
   const selected = segments.find((s) => s.id === selectedId) ?? null;
 
-  useEffect(() => {
-    historyRef.current = emptyHistory;
-    setHistory(emptyHistory);
-    setSelectedId(null);
-    setPending(null);
-    setError(null);
-  }, [setId, trajectory]);
+  /** Select a row now: queued changes read the ref before React re-renders. */
+  const choose = useCallback((id: number | null) => {
+    selectedRef.current = id;
+    setSelectedId(id);
+  }, []);
 
   const dispatch = useCallback((action: HistoryAction) => {
     historyRef.current = historyReducer(historyRef.current, action);
@@ -113,12 +112,10 @@ export function useLabeling(
       const row = await perform(setId, operationOf(change));
       const removed = change.kind === "create" ? undefined : change.before.id;
       applyToCache(client, setId, removed, row);
-      if (removed !== undefined && selectedRef.current === removed) {
-        setSelectedId(row?.id ?? null);
-      }
+      if (removed !== undefined && selectedRef.current === removed) choose(row?.id ?? null);
       return row;
     },
-    [client, setId],
+    [client, setId, choose],
   );
 
   const label = useCallback(
@@ -136,8 +133,9 @@ export function useLabeling(
           const row = await apply({ kind: "create", after: draft });
           if (row) {
             dispatch({ type: "record", change: { kind: "create", after: data(row) } });
-            setSelectedId(row.id);
+            choose(row.id);
           }
+          pendingRef.current = null;
           setPending(null);
         } else if (chosen && chosen.label !== value) {
           const row = await apply({
@@ -148,7 +146,7 @@ export function useLabeling(
           if (row) dispatch({ type: "record", change: { kind: "edit", before: data(chosen), after: data(row) } });
         }
       }),
-    [enqueue, live, trajectory, apply, dispatch],
+    [enqueue, live, trajectory, apply, dispatch, choose],
   );
 
   const editTo = useCallback(
@@ -224,8 +222,11 @@ export function useLabeling(
     pending,
     history,
     error,
-    select: setSelectedId,
-    setPending,
+    select: choose,
+    setPending: (span) => {
+      pendingRef.current = span;
+      setPending(span);
+    },
     label,
     edit,
     nudge,
