@@ -1,6 +1,6 @@
 /** Providers and the router: sign-in, then the registry's pages inside the layout. */
 import { QueryClient, QueryClientProvider } from "@tanstack/react-query";
-import type { ReactNode } from "react";
+import { Suspense, type ReactNode } from "react";
 import { BrowserRouter, Navigate, Route, Routes, useLocation } from "react-router-dom";
 import type { Role } from "./api/client";
 import { AuthProvider, useAuth } from "./auth";
@@ -56,7 +56,11 @@ export function App() {
                 <Route
                   key={r.path}
                   path={r.path}
-                  element={<Guard roles={r.roles}>{r.element}</Guard>}
+                  element={
+                    <Guard roles={r.roles}>
+                      <Suspense fallback={<p aria-busy="true">Loading…</p>}>{r.element}</Suspense>
+                    </Guard>
+                  }
                 />
               ))}
               <Route path="*" element={<p role="alert">No such page.</p>} />

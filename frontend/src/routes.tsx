@@ -1,17 +1,27 @@
 /**
  * The page registry: each entry is one route; those with a `label` are also
  * links in the navigation. The layout shows an entry only to its `roles`.
- * A page owner adds one entry here and keeps the page in `pages/<name>/`.
+ * A page owner adds one entry here and keeps the page in `pages/<name>/`
+ * (loaded with `later`, so each page is its own chunk of the bundle).
  */
-import type { ReactNode } from "react";
+import { lazy, type ComponentType, type ReactNode } from "react";
 import type { Role } from "./api/client";
-import { DrivePage } from "./pages/drive/DrivePage";
-import { DatasetsPage } from "./pages/datasets/DatasetsPage";
-import { LabelingPage } from "./pages/labeling/LabelingPage";
-import { ComparePage } from "./pages/compare/ComparePage";
-import { LaunchPage } from "./pages/launch/LaunchPage";
-import { RunPage } from "./pages/run/RunPage";
 import { RunsPage } from "./pages/runs/RunsPage";
+
+/**
+ * A page loaded on first visit (its own chunk, e.g. three.js only for Drive);
+ * the router shows "Loading…" meanwhile.
+ */
+function later<M>(load: () => Promise<M>, name: keyof M) {
+  return lazy(async () => ({ default: (await load())[name] as ComponentType }));
+}
+
+const DrivePage = later(() => import("./pages/drive/DrivePage"), "DrivePage");
+const DatasetsPage = later(() => import("./pages/datasets/DatasetsPage"), "DatasetsPage");
+const LabelingPage = later(() => import("./pages/labeling/LabelingPage"), "LabelingPage");
+const ComparePage = later(() => import("./pages/compare/ComparePage"), "ComparePage");
+const LaunchPage = later(() => import("./pages/launch/LaunchPage"), "LaunchPage");
+const RunPage = later(() => import("./pages/run/RunPage"), "RunPage");
 
 export type PageEntry = {
   /** A react-router path (`/runs`, `/runs/:id`). */

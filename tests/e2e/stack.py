@@ -246,13 +246,17 @@ def _built_copy(dest: Path) -> Path:
     lock = Path(tempfile.gettempdir()) / "pcail-dashboard-build.lock"
     with lock.open("w") as held:
         fcntl.flock(held, fcntl.LOCK_EX)
-        build = subprocess.run(
-            ["make", "-s", "frontend"],
-            cwd=ROOT,
-            capture_output=True,
-            text=True,
-            timeout=900,
-        )
+        for _ in range(2):  # a build started by hand may hold Vite's lock
+            build = subprocess.run(
+                ["make", "-s", "frontend"],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                timeout=900,
+            )
+            if build.returncode == 0:
+                break
+            time.sleep(10)
         assert build.returncode == 0, (
             f"the dashboard build failed:\n{build.stdout}{build.stderr}"
         )

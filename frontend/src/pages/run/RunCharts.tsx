@@ -83,7 +83,7 @@ export function RunCharts({ series, axis, smoothing, eps }: Props) {
               label: k.label,
               stroke: PALETTE[i],
               spanGaps: true,
-              scale: k.scale,
+              ...(k.scale ? { scale: k.scale } : {}),
               points: { show: data[0].length < 60 },
             }))}
             extraAxes={spec.extraAxes}
