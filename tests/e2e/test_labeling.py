@@ -41,6 +41,7 @@ def test_datasets_page_statistics_chart_and_upload(stack, browser_page) -> None:
     chart.locator("canvas").wait_for()
     page.get_by_role("checkbox", name="action 0").check()
     assert page.locator(".u-legend .u-series").count() == 3  # step, reward, action 0
+    shot(page, "datasets")
 
     form = page.get_by_role("form", name="Upload a dataset")
     form.get_by_label("Dataset file").set_input_files(
@@ -50,7 +51,7 @@ def test_datasets_page_statistics_chart_and_upload(stack, browser_page) -> None:
     form.get_by_role("button", name="Upload").click()
     page.get_by_role("button", name="uploaded-pendulum").wait_for()
     page.get_by_role("region", name="Dataset uploaded-pendulum").wait_for()
-    shot(page, "datasets")
+    assert form.get_by_label("Name", exact=True).input_value() == ""
 
 
 def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> None:

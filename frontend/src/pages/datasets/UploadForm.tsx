@@ -1,8 +1,7 @@
 /** Upload a demonstration file (any format the service reads) under a name. */
 import { useMutation, useQueryClient } from "@tanstack/react-query";
-import { useState, type FormEvent } from "react";
-import { toApiError } from "../../api/client";
-import { getToken } from "../../api/client";
+import { useRef, useState, type FormEvent } from "react";
+import { getToken, toApiError } from "../../api/client";
 
 type Props = { onUploaded: (datasetId: number) => void };
 
@@ -27,12 +26,15 @@ export function UploadForm({ onUploaded }: Props) {
   const [file, setFile] = useState<File | null>(null);
   const [name, setName] = useState("");
   const [envId, setEnvId] = useState("");
+  const formRef = useRef<HTMLFormElement>(null);
   const send = useMutation({
     mutationFn: () => upload(file as File, name, envId),
     onSuccess: (made) => {
       void client.invalidateQueries({ queryKey: ["datasets"] });
+      formRef.current?.reset();
       setFile(null);
       setName("");
+      setEnvId("");
       onUploaded(made.id);
     },
   });
@@ -41,7 +43,7 @@ export function UploadForm({ onUploaded }: Props) {
     if (file && name) send.mutate();
   };
   return (
-    <form className="panel toolbar upload" onSubmit={submit} aria-label="Upload a dataset">
+    <form ref={formRef} className="panel toolbar upload" onSubmit={submit} aria-label="Upload a dataset">
       <label>
         Dataset file
         <input
