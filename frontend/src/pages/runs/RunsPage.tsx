@@ -25,6 +25,7 @@ export function RunsPage() {
     env_id: params.get("env_id") ?? "",
     tag: params.get("tag") ?? "",
     q: params.get("q") ?? "",
+    sweep_id: Number(params.get("sweep_id")) || null,
   };
   const sort: Sort = {
     key: (params.get("sort") as SortKey) || "id",
@@ -49,6 +50,7 @@ export function RunsPage() {
     env_id: filters.env_id || undefined,
     tag: filters.tag || undefined,
     q: filters.q || undefined,
+    sweep_id: filters.sweep_id ?? undefined,
     sort: sort.key,
     order: sort.order,
     offset: page * size,
@@ -166,6 +168,14 @@ export function RunsPage() {
           </select>
         </div>
       </div>
+      {filters.sweep_id && (
+        <p className="muted">
+          Runs of sweep {filters.sweep_id}.{" "}
+          <button type="button" onClick={() => update({ sweep_id: "" })}>
+            Show all runs
+          </button>
+        </p>
+      )}
       {message && (
         <p role="status" className="muted">
           {message}
