@@ -88,6 +88,7 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
     page.keyboard.press("0")
     segments.get_by_text("[150, 180)").wait_for()
     coverage.get_by_text(f"{t1 - t0 + 30} of 1000 steps labeled").wait_for()
+    page.get_by_text(re.compile(r"Suggested next: trajectory [1-4]")).wait_for()
     rows = segments.get_by_role("row")
     assert rows.count() == 3
     assert "sub-optimal" in rows.nth(2).inner_text()
@@ -128,6 +129,7 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
     viewer = page.frame_locator("iframe.replay")
     expect(viewer.get_by_role("slider", name="frame")).to_have_value("40")
     page.get_by_role("button", name="Play").click()
+    expect(page.get_by_label("Current step")).not_to_have_text("40 / 199")
     page.get_by_role("button", name="Pause").click()
     shown = int(viewer.get_by_role("slider", name="frame").input_value())
     assert shown > 40
