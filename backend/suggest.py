@@ -1,15 +1,16 @@
 """Which trajectory to label next: where the current confidence estimate is least sure.
 
-The estimate is a kernel-weighted nearest-neighbour vote of the labels given
+The estimate is a kernel-weighted vote of the labels given
 so far, computed with numpy from the stored dataset and label set (nothing
 is trained in the request):
 
 1. Every step is a point ``z = (obs, act)``, standardised per dimension over
    the dataset and divided by ``sqrt(dim)`` (so a distance of 1 is one
    standard deviation on every dimension, in root mean square).
-2. An unlabeled step's ``k`` nearest labeled steps ``i`` vote with weights
-   ``w_i = exp(-|z - z_i|^2 / (2 h^2))``; its confidence estimate is the
-   posterior mean of a Beta(1, 1) prior after those soft counts::
+2. Every labeled step ``i`` votes for an unlabeled step with the weight
+   ``w_i = exp(-|z - z_i|^2 / (2 h^2))``; the unlabeled step's confidence
+   estimate is the posterior mean of a Beta(1, 1) prior after those soft
+   counts::
 
        c = (1 + sum_i w_i y_i) / (2 + sum_i w_i)
 
@@ -40,12 +41,10 @@ import numpy as np
 
 from pcail.data import Dataset
 
-K = 16
-"""Labeled neighbours that vote for an unlabeled step."""
 BANDWIDTH = 0.25
 """Kernel width ``h``, in standardised root-mean-square units."""
-MAX_REFS = 2000
-MAX_QUERIES = 10000
+MAX_REFS = 1000
+MAX_QUERIES = 5000
 _CHUNK = 1024
 _CACHE_SIZE = 32
 
@@ -87,14 +86,14 @@ def estimate(points: np.ndarray, refs: np.ndarray, values: np.ndarray) -> np.nda
     out = np.full(len(points), 0.5)
     if len(refs) == 0:
         return out
-    k = min(K, len(refs))
-    ref_sq = (refs**2).sum(1)
+    refs32 = refs.astype(np.float32)
+    ref_sq = (refs32**2).sum(1)
+    votes = values.astype(np.float32)
     for lo in range(0, len(points), _CHUNK):
-        chunk = points[lo : lo + _CHUNK]
-        d2 = (chunk**2).sum(1)[:, None] + ref_sq[None, :] - 2 * chunk @ refs.T
-        near = np.argpartition(d2, k - 1, axis=1)[:, :k]
-        w = np.exp(-np.take_along_axis(d2, near, 1).clip(0) / (2 * BANDWIDTH**2))
-        out[lo : lo + len(chunk)] = (1 + (w * values[near]).sum(1)) / (2 + w.sum(1))
+        chunk = points[lo : lo + _CHUNK].astype(np.float32)
+        d2 = (chunk**2).sum(1)[:, None] + ref_sq[None, :] - 2 * chunk @ refs32.T
+        w = np.exp(-np.maximum(d2, 0) / (2 * BANDWIDTH**2))
+        out[lo : lo + len(chunk)] = (1 + w @ votes) / (2 + w.sum(1))
     return out
 
 

@@ -229,7 +229,7 @@ def get_suggestion(
 ) -> Suggestion:
     """The trajectory whose confidence estimate is least certain (``backend.suggest``).
 
-    A nearest-neighbour vote of the live labels estimates every unlabeled
+    A kernel-weighted vote of the live labels estimates every unlabeled
     step's confidence; the trajectory with the highest mean binary entropy
     of that estimate (labeled steps count 0) is suggested, the rest follow.
     """
@@ -244,6 +244,6 @@ def get_suggestion(
     ranking = suggest.cached_rank(key, data, service.step_labels(data, segments))
     return Suggestion(
         trajectory=ranking[0].trajectory if ranking else None,
-        rule="most uncertain nearest-neighbour confidence estimate (backend.suggest)",
+        rule="most uncertain kernel-vote confidence estimate (backend.suggest)",
         ranking=[TrajectoryUncertainty.model_validate(r) for r in ranking[:limit]],
     )

@@ -419,7 +419,7 @@ export interface paths {
          * Get Suggestion
          * @description The trajectory whose confidence estimate is least certain (``backend.suggest``).
          *
-         *     A nearest-neighbour vote of the live labels estimates every unlabeled
+         *     A kernel-weighted vote of the live labels estimates every unlabeled
          *     step's confidence; the trajectory with the highest mean binary entropy
          *     of that estimate (labeled steps count 0) is suggested, the rest follow.
          */
