@@ -165,7 +165,7 @@ export function Workbench({ datasetId, setId, editable, trajectory, length, segm
         <output aria-label="Current step">
           {playback.frame} / {length - 1}
         </output>
-        <span className="muted">{playback.linked ? "3D view in step" : "3D view loading…"}</span>
+        <span className="muted">{playback.linked ? "3D view in step" : "3D view not linked yet: the chart plays on its own"}</span>
       </div>
       {editable && (
         <div className="toolbar labeling-actions">
