@@ -275,9 +275,10 @@ def stack(tmp_path_factory) -> Iterator[Stack]:
     running.stop()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def chromium(stack) -> Iterator[Any]:
-    """One headless Chromium for the session."""
+    """One headless Chromium per test module (Playwright's sync API allows one
+    at a time, and other modules start their own)."""
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
@@ -294,7 +295,7 @@ def browser_page(stack, chromium) -> Iterator[Any]:
     context = chromium.new_context(
         base_url=stack.url, viewport={"width": 1280, "height": 860}
     )
-    context.set_default_timeout(30000)
+    context.set_default_timeout(60000)  # a loaded 2-core machine is slow
     page = context.new_page()
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))

@@ -1,6 +1,6 @@
 /** One run: live charts, valuation histograms, rollouts with 3D replay, config, log. */
 import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
-import { useState } from "react";
+import { useEffect, useState } from "react";
 import { Link, useNavigate, useParams } from "react-router-dom";
 import { api, unwrap } from "../../api/client";
 import { allows, useAuth } from "../../auth";
@@ -36,6 +36,14 @@ export function RunPage() {
     queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}/log", { params: { path: { run_id: runId } } })),
     refetchInterval: active ? 3000 : false,
   });
+  // Rollouts and the log stop polling when the run ends: read them once more then.
+  const status = run.data?.status;
+  useEffect(() => {
+    if (status && !ACTIVE.has(status)) {
+      queryClient.invalidateQueries({ queryKey: ["rollouts", runId] });
+      queryClient.invalidateQueries({ queryKey: ["log", runId] });
+    }
+  }, [status, runId, queryClient]);
   const act = useMutation({
     mutationFn: async (action: "cancel" | "retry" | "delete") => {
       const path = { params: { path: { run_id: runId } } };

@@ -4,7 +4,7 @@
  * changes until the run ends.
  */
 import { useQuery, useQueryClient } from "@tanstack/react-query";
-import { useEffect, useState } from "react";
+import { useEffect, useRef, useState } from "react";
 import { api, getToken, unwrap, type RunPublic } from "../../api/client";
 import { mergeSeries, type Series } from "../../lib/series";
 
@@ -41,6 +41,12 @@ export function useRunMetrics(runId: number, run: RunPublic | undefined) {
     };
   }, [runId, loads]);
   useEffect(() => setSeries(null), [runId]);
+  // However the end is noticed (stream or poll), read the whole series once more.
+  const wasActive = useRef(active);
+  useEffect(() => {
+    if (wasActive.current && !active) setLoads((n) => n + 1);
+    wasActive.current = active;
+  }, [active]);
 
   const ready = series !== null;
   useEffect(() => {
@@ -55,11 +61,7 @@ export function useRunMetrics(runId: number, run: RunPublic | undefined) {
     stream.addEventListener("status", (event) => {
       const next = JSON.parse((event as MessageEvent).data) as RunPublic;
       queryClient.setQueryData(["run", runId], next);
-      if (!ACTIVE.has(next.status)) {
-        // The last points may come after this event: read the whole series once more.
-        stream.close();
-        setLoads((n) => n + 1);
-      }
+      if (!ACTIVE.has(next.status)) stream.close();
     });
     return () => stream.close();
     // The stream starts once per run becoming active; lastStep is its starting point.
