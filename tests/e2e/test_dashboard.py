@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 
 import httpx
+from playwright.sync_api import expect
 
 from tests.e2e.stack import shot
 
@@ -162,6 +163,21 @@ def test_runs_table_filters_sorts_and_compares(stack, browser_page) -> None:
     table.locator(f"tbody tr[data-run-id='{made[3]}']").wait_for()
     assert table.locator("tbody tr").first.get_attribute("data-run-id") == str(made[3])
     shot(page, "dashboard-runs")
+
+    doomed = stack.add_finished_run("bc", "Pendulum-v1", 9, [-900.0], name="doomed")
+    page.get_by_label("Name contains").fill("doomed")
+    page.get_by_role("button", name=f"Delete run {doomed}").click()
+    page.get_by_role("button", name=f"Confirm delete run {doomed}").click()
+    page.get_by_role("status").filter(has_text=f"Deleted run {doomed}").wait_for()
+    with stack.http() as client:
+        assert client.get(f"/runs/{doomed}").status_code == 404
+    page.get_by_label("Name contains").fill("")
+
+    page.get_by_role("button", name=f"Clone run {made[0]}").click()
+    page.get_by_role("heading", name=f"Launch a clone of run {made[0]}").wait_for()
+    expect(_field(page, "Algorithm")).to_have_value("gail")  # once the run is read
+    expect(_field(page, "Environment")).to_have_value("Hopper-v5")
+    page.go_back()
 
     for run_id in made:
         page.get_by_role("checkbox", name=f"Select run {run_id}").check()
