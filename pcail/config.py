@@ -168,6 +168,36 @@ class AlgoParams:
     """BC: gradient steps between evaluations."""
 
 
+_DISC = ("disc_lr", "disc_updates", "disc_batch_size")
+_ASSESSOR = (*_DISC, "lambda_cons", "assess_pretrain_steps", "assess_updates")
+_PROMISE = (
+    *_ASSESSOR,
+    "promise_neighbours",
+    "promise_horizon",
+    "promise_anchors",
+    "promise_target",
+)
+_BC = ("bc_steps", "bc_batch_size", "bc_lr", "bc_eval_every")
+_SCHEDULE = ("alpha0", "ema", "window", "eps", "step_up", "step_down")
+
+PARAMS_USED: dict[str, tuple[str, ...]] = {
+    "pcail": (*_PROMISE, *_SCHEDULE, "progress_signal"),
+    "pcail-d": _ASSESSOR,
+    "pcail-s": (*_PROMISE, "alpha_fixed"),
+    "gail": _DISC,
+    "airl": _DISC,
+    "2iwil": (*_DISC, "classifier_steps"),
+    "icgail": (*_DISC, "icgail_z_min"),
+    "wgail": (*_DISC, "wgail_beta", "wgail_every", "wgail_until"),
+    "pngail": (*_DISC, "classifier_steps"),
+    "bc": _BC,
+    # bc-conf's confidence classifier trains with disc_lr for classifier_steps.
+    "bc-conf": (*_BC, "classifier_steps", "disc_lr"),
+}
+"""The :class:`AlgoParams` fields each method reads (``pcail algos``, the
+launch form); the others are ignored by that method."""
+
+
 @dataclasses.dataclass(frozen=True)
 class TrainConfig:
     """One training run: method, task, data, budget and hyper-parameters."""

@@ -30,7 +30,7 @@ class ConfigField(BaseModel):
 
 
 class AlgorithmPublic(BaseModel):
-    """A training method and every config field a form can set."""
+    """A training method and the config fields its form sets (its own params only)."""
 
     name: str
     fields: list[ConfigField]

@@ -1,6 +1,7 @@
 """PCAIL, its ablations and the baselines, on one adversarial trainer.
 
-``METHODS`` maps each adversarial method's name to its class; ``bc`` and
+``METHODS`` maps each adversarial method's name to its class (the
+hyper-parameters each reads are :data:`pcail.config.PARAMS_USED`); ``bc`` and
 ``bc-conf`` have no discriminator and are trained by
 :class:`pcail.algorithms.bc.BCLearner` and
 :class:`pcail.algorithms.bc_conf.ConfidenceWeightedBC`.
@@ -35,20 +36,11 @@ METHODS: dict[str, type[AdversarialMethod]] = {
 }
 
 
-def params_used(algo: str) -> tuple[str, ...]:
-    """Names of the AlgoParams fields a method reads."""
-    if algo == "bc":
-        return BCLearner.uses_params
-    if algo == "bc-conf":
-        return ConfidenceWeightedBC.uses_params
-    return METHODS[algo].uses_params
-
-
 __all__ = [
     "METHODS",
     "AdversarialMethod",
     "BCLearner",
+    "ConfidenceWeightedBC",
     "MethodContext",
     "MethodError",
-    "params_used",
 ]

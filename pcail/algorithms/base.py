@@ -78,11 +78,6 @@ class AdversarialMethod(nn.Module):
     name: ClassVar[str] = ""
     needs_labels: ClassVar[bool] = False
     needs_next_obs: ClassVar[bool] = False
-    uses_params: ClassVar[tuple[str, ...]] = (
-        "disc_lr",
-        "disc_updates",
-        "disc_batch_size",
-    )
 
     def __init__(self, demos: DemoTensors, ctx: MethodContext) -> None:
         super().__init__()

@@ -16,8 +16,6 @@ import torch
 class BCLearner:
     """Adam steps of negative log-likelihood on ``(obs, acts)`` minibatches."""
 
-    uses_params = ("bc_steps", "bc_batch_size", "bc_lr", "bc_eval_every")
-
     def __init__(
         self,
         policy: torch.nn.Module,

@@ -52,13 +52,6 @@ def confidence_weights(
 class ConfidenceWeightedBC(BCLearner):
     """Adam steps of the confidence-weighted negative log-likelihood."""
 
-    # BCLearner.uses_params is typed as a fixed 4-tuple; this one has six.
-    uses_params = (  # type: ignore[assignment]
-        *BCLearner.uses_params,
-        "classifier_steps",
-        "disc_lr",
-    )
-
     def __init__(
         self,
         policy: torch.nn.Module,

@@ -23,7 +23,6 @@ class ICGAIL(AdversarialMethod):
 
     name = "icgail"
     needs_labels = True
-    uses_params = (*AdversarialMethod.uses_params, "icgail_z_min")
 
     def prepare(self) -> dict[str, float]:
         if len(self.demos.unlabeled) == 0:

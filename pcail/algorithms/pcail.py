@@ -125,21 +125,6 @@ def least_squares_loss(
     return ((d_pol - 1.0) ** 2).mean() + ((d_exp - targets) ** 2).mean()
 
 
-_ASSESSOR_PARAMS = (
-    *AdversarialMethod.uses_params,
-    "lambda_cons",
-    "assess_pretrain_steps",
-    "assess_updates",
-)
-_PROMISE_PARAMS = (
-    *_ASSESSOR_PARAMS,
-    "promise_neighbours",
-    "promise_horizon",
-    "promise_anchors",
-    "promise_target",
-)
-
-
 class PCAIL(AdversarialMethod):
     """Dual-score assessor + phase-aware scheduler + dynamic-margin discriminator."""
 
@@ -147,16 +132,6 @@ class PCAIL(AdversarialMethod):
     needs_labels = True
     with_promise: ClassVar[bool] = True
     with_scheduler: ClassVar[bool] = True
-    uses_params = (
-        *_PROMISE_PARAMS,
-        "alpha0",
-        "ema",
-        "window",
-        "eps",
-        "step_up",
-        "step_down",
-        "progress_signal",
-    )
 
     anchors: torch.Tensor
     _targets: torch.Tensor
@@ -301,7 +276,6 @@ class PCAILWithoutDualScore(PCAIL):
     name = "pcail-d"
     with_promise = False
     with_scheduler = False
-    uses_params = _ASSESSOR_PARAMS
 
     def targets(self, conf: torch.Tensor, promise: torch.Tensor | None) -> torch.Tensor:
         return 1.0 - conf
@@ -312,7 +286,6 @@ class PCAILWithoutScheduler(PCAIL):
 
     name = "pcail-s"
     with_scheduler = False
-    uses_params = (*_PROMISE_PARAMS, "alpha_fixed")
 
     def fixed_alpha(self) -> float:
         return self.params.alpha_fixed

@@ -23,7 +23,6 @@ class TwoIWIL(AdversarialMethod):
 
     name = "2iwil"
     needs_labels = True
-    uses_params = (*AdversarialMethod.uses_params, "classifier_steps")
 
     conf: torch.Tensor
     weight: torch.Tensor

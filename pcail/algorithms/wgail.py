@@ -27,12 +27,6 @@ class WGAIL(AdversarialMethod):
     """GAIL with demonstration weights ``(exp(-logit) pi)^(1/(1+beta))``."""
 
     name = "wgail"
-    uses_params = (
-        *AdversarialMethod.uses_params,
-        "wgail_beta",
-        "wgail_every",
-        "wgail_until",
-    )
 
     weight: torch.Tensor
 

@@ -16,7 +16,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pcail.cli.config_flags import add_config_flags, config_from_args
-from pcail.config import ALGORITHMS, AlgoParams, ConfigError, field_docs
+from pcail.config import ALGORITHMS, PARAMS_USED, AlgoParams, ConfigError, field_docs
 
 NON_ADVERSARIAL = {
     "bc": "Behavioural cloning: maximum likelihood of all demonstrations.",
@@ -58,7 +58,7 @@ def _eval(args: argparse.Namespace) -> int:
 
 
 def _algos(args: argparse.Namespace) -> int:
-    from pcail.algorithms import METHODS, params_used
+    from pcail.algorithms import METHODS
 
     docs, defaults = field_docs(AlgoParams), AlgoParams()
     for algo in ALGORITHMS:
@@ -66,7 +66,7 @@ def _algos(args: argparse.Namespace) -> int:
             METHODS[algo].__doc__ if algo in METHODS else NON_ADVERSARIAL[algo]
         ) or ""
         print(f"{algo}: {summary.strip().splitlines()[0]}")
-        for name in params_used(algo):
+        for name in PARAMS_USED[algo]:
             flag, default = "--" + name.replace("_", "-"), getattr(defaults, name)
             print(f"    {flag:26s} {default!s:10s} {docs[name]}")
     print("\nPPO and run flags: pcail train --help")

@@ -164,6 +164,16 @@ def test_algorithms_envs_health(api) -> None:
     assert "Rbar" in fields["params.ema"]["doc"]
     assert fields["total_timesteps"]["type"] == "int"
     assert api.call("GET", "/algorithms/nope").status_code == 404
+    gail = {f["name"] for f in api.call("GET", "/algorithms/gail").json()["fields"]}
+    assert {"params.disc_lr", "total_timesteps", "ppo.gamma"} <= gail
+    assert "params.alpha0" not in gail and "params.bc_steps" not in gail
+    bc = {f["name"] for f in algos[-2]["fields"] if f["group"] == "params"}
+    assert bc == {
+        "params.bc_steps",
+        "params.bc_batch_size",
+        "params.bc_lr",
+        "params.bc_eval_every",
+    }
     envs = api.call("GET", "/envs").json()
     assert {"env_id": "Hopper-v5", "obs_dim": 11, "act_dim": 3}.items() <= envs[
         1

@@ -12,6 +12,7 @@ from backend.deps import Labeler
 from backend.schemas.meta import AlgorithmPublic, ConfigField
 from pcail.config import (
     ALGORITHMS,
+    PARAMS_USED,
     AlgoParams,
     PPOParams,
     TrainConfig,
@@ -76,10 +77,16 @@ def config_fields() -> list[ConfigField]:
     return out
 
 
+def method_fields(algo: str) -> list[ConfigField]:
+    """The run and PPO fields, and of ``params`` only what ``algo`` reads."""
+    used = {f"params.{name}" for name in PARAMS_USED[algo]}
+    return [f for f in config_fields() if f.group != "params" or f.name in used]
+
+
 @router.get("", response_model=list[AlgorithmPublic])
 def list_algorithms(_: Labeler) -> list[AlgorithmPublic]:
-    """Every method with the config fields of a launch form."""
-    return [AlgorithmPublic(name=a, fields=config_fields()) for a in ALGORITHMS]
+    """Every method with the config fields of its launch form."""
+    return [AlgorithmPublic(name=a, fields=method_fields(a)) for a in ALGORITHMS]
 
 
 @router.get("/{name}", response_model=AlgorithmPublic)
@@ -90,4 +97,4 @@ def get_algorithm(name: str, _: Labeler) -> AlgorithmPublic:
             status.HTTP_404_NOT_FOUND,
             f"unknown algorithm {name!r}; choose from {', '.join(ALGORITHMS)}",
         )
-    return AlgorithmPublic(name=name, fields=config_fields())
+    return AlgorithmPublic(name=name, fields=method_fields(name))

@@ -741,7 +741,7 @@ export interface paths {
         };
         /**
          * List Algorithms
-         * @description Every method with the config fields of a launch form.
+         * @description Every method with the config fields of its launch form.
          */
         get: operations["list_algorithms_api_v1_algorithms_get"];
         put?: never;
@@ -998,7 +998,7 @@ export interface components {
     schemas: {
         /**
          * AlgorithmPublic
-         * @description A training method and every config field a form can set.
+         * @description A training method and the config fields its form sets (its own params only).
          */
         AlgorithmPublic: {
             /** Name */
