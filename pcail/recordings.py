@@ -6,7 +6,9 @@ A recording is a dict with scalar fields (``env_id``, ``iteration``,
 ``pose`` for the USV, one row per step plus the reset state), and
 ``reset_info`` (the USV layout). Adversarial runs add, per step, the
 learned reward ``learned_rews`` and, for PCAIL, the assessor's
-``confidence`` and ``promise`` of the policy's own state-action pairs.
+``confidence`` and ``promise`` of the policy's own state-action pairs, and
+``demo_confidence``/``demo_promise`` of (at most 4096, evenly spaced)
+demonstration samples at that iteration.
 Arrays are stored as ``state_<key>`` and under their names (:data:`ARRAYS`);
 everything else as JSON in ``meta``.
 """
@@ -20,7 +22,16 @@ from typing import Any
 
 import numpy as np
 
-ARRAYS = ("obs", "acts", "rews", "learned_rews", "confidence", "promise")
+ARRAYS = (
+    "obs",
+    "acts",
+    "rews",
+    "learned_rews",
+    "confidence",
+    "promise",
+    "demo_confidence",
+    "demo_promise",
+)
 """Per-step arrays stored as such (the rest of a recording goes to ``meta``)."""
 
 

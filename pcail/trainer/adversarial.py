@@ -35,6 +35,15 @@ from pcail.trainer.reward_wrapper import (
 )
 from pcail.trainer.setup import make_ppo, make_vec_env, spaces_of
 
+DEMO_SCORE_ROWS = 4096
+"""At most this many demonstration samples are scored into each recording."""
+
+
+def demo_rows(n: int) -> np.ndarray:
+    """Evenly spaced row indices of ``min(n, DEMO_SCORE_ROWS)`` demonstrations."""
+    return np.unique(np.linspace(0, n - 1, min(n, DEMO_SCORE_ROWS)).astype(np.int64))
+
+
 GEN_KEYS = (
     "policy_gradient_loss",
     "value_loss",
@@ -219,7 +228,8 @@ class AdversarialTrainer:
         return result.metrics(self.config.env_id)
 
     def _recorded_scores(self, recording: dict[str, Any]) -> dict[str, np.ndarray]:
-        """Learned reward (and PCAIL's c, p) of every step of a recorded episode."""
+        """Learned reward (and PCAIL's c, p) of every step of a recorded episode,
+        and PCAIL's c, p of the demonstrations at this iteration (``demo_*``)."""
         obs = torch.as_tensor(recording["obs"], device=self.device)
         acts = torch.as_tensor(recording["acts"], device=self.device)
         _, act_space = spaces_of(self.config.env_id)
@@ -230,6 +240,10 @@ class AdversarialTrainer:
         dones[-1] = float(recording["terminated"])
         out = {"learned_rews": self.method.reward(obs[:-1], acts, obs[1:], dones)}
         out.update(self.method.step_scores(obs[:-1], acts))
+        demos = self.method.demos
+        rows = torch.as_tensor(demo_rows(len(demos)), device=self.device)
+        scores = self.method.step_scores(demos.obs[rows], demos.acts[rows])
+        out.update({f"demo_{k}": v for k, v in scores.items()})
         return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}
 
     @property

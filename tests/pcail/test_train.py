@@ -301,3 +301,7 @@ def test_recorded_episodes_carry_learned_reward_and_pcail_scores(peer_demos, tmp
         assert rec[key].shape == (steps,)
     assert (rec["learned_rews"] > 0).all()  # -log D with D < 1
     assert ((rec["confidence"] > 0) & (rec["confidence"] < 1)).all()
+    # The assessor's view of the demonstrations (PN-GAIL file: 1000 samples).
+    for key in ("demo_confidence", "demo_promise"):
+        assert rec[key].shape == (1000,)
+        assert ((rec[key] > 0) & (rec[key] < 1)).all()

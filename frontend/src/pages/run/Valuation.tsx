@@ -1,13 +1,15 @@
 /**
  * Histograms of PCAIL's confidence and promise at a chosen iteration, over
- * the steps of that iteration's recorded evaluation episode (the recording
- * carries the assessor's per-step scores).
+ * the demonstrations (the recording carries the assessor's scores of up to
+ * 4096 evenly spaced demonstration samples, `demo_confidence`/`demo_promise`)
+ * or, for recordings without them, over the evaluation episode's own steps.
  */
 import { useQuery } from "@tanstack/react-query";
 import type uPlot from "uplot";
 import { api, unwrap, type Schemas } from "../../api/client";
 import { Chart, PALETTE } from "../../components/Chart";
 import { histogram, mean } from "../../lib/stats";
+import { valuation } from "./valuation";
 
 type Rollout = Schemas["RolloutPublic"];
 const BINS = 20;
@@ -31,10 +33,7 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
       ) as Promise<Record<string, unknown>>,
   });
   if (!rollout) return <p className="muted">No evaluation episode recorded yet.</p>;
-  const scores = ["confidence", "promise"].map((key) => ({
-    key,
-    values: ((recording.data?.[key] as number[] | undefined) ?? []).filter(Number.isFinite),
-  }));
+  const scores = ["confidence", "promise"].map((key) => valuation(recording.data, key));
   return (
     <div>
       <label>
@@ -49,7 +48,7 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
       </label>
       {recording.error && <p role="alert" className="error">{(recording.error as Error).message}</p>}
       <div className="charts">
-        {scores.map(({ key, values }, i) => {
+        {scores.map(({ key, values, over }, i) => {
           if (recording.data && values.length === 0) {
             return (
               <p key={key} className="muted">
@@ -64,9 +63,9 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
               key={key}
               title={`Histogram of ${key}`}
               data={[centers, h.counts] as uPlot.AlignedData}
-              series={[{ label: `${key} (mean ${values.length ? mean(values).toFixed(3) : "—"})`, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
+              series={[{ label: `${key} of ${values.length} ${over} (mean ${values.length ? mean(values).toFixed(3) : "—"})`, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
               xLabel={key}
-              yLabel="steps"
+              yLabel={over}
               bars
               height={180}
             />
