@@ -18,9 +18,11 @@ import pytest
 from starlette.testclient import WebSocketDenialResponse
 
 from backend.drive.mixing import mix_thrusters
+from pcail.config import AlgoParams, TrainConfig
 from pcail.data import load_dataset
 from pcail.envs.usv.layout import Layout
 from pcail.envs.usv.planner import plan_route
+from pcail.train import run as train
 
 SEED = 27
 FAST = 10.0
@@ -130,7 +132,7 @@ def test_mixing_matches_the_shared_cases() -> None:
 
 
 def test_collision_then_target_are_stored_with_outcomes_and_metrics(
-    api, recording
+    api, recording, tmp_path
 ) -> None:
     ds_id = recording["id"]
     session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
@@ -192,6 +194,17 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
     )
     assert run.status_code == 202, run.text
     assert run.json()["config"]["dataset"] == dataset["path"]
+    trained = train(
+        TrainConfig(
+            algo="bc",
+            env_id="pcail/USVRecon-v0",
+            dataset=dataset["path"],
+            eval_episodes=1,
+            params=AlgoParams(bc_steps=20, bc_eval_every=20),
+        ),
+        out_dir=tmp_path / "bc",
+    )
+    assert trained.iterations >= 1 and np.isfinite(trained.score)
 
 
 def test_closed_connection_leaves_a_truncated_trajectory(api, recording) -> None:
