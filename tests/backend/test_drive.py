@@ -424,4 +424,9 @@ def test_an_episode_that_cannot_be_stored_is_reported_and_the_session_goes_on(
         assert "could not be stored" in message["detail"]
         ws.send_json({"type": "start"})
         assert ws.receive_json()["type"] == "episode"
-    assert api.call("GET", "/drive/practice", "labeler").json()["episodes"] == []
+    # The lost episode 0 is in no summary; episode 1, cut by the closing socket
+    # after 0 steps, may or may not be summarised yet (a race with the close),
+    # but never as a stored trajectory.
+    episodes = api.call("GET", "/drive/practice", "labeler").json()["episodes"]
+    assert [e["episode"] for e in episodes] in ([], [1])
+    assert all(e["trajectory"] is None for e in episodes)
