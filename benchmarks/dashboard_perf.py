@@ -27,6 +27,7 @@ import platform
 import re
 import statistics
 import subprocess
+import sys
 import tempfile
 import threading
 import time
@@ -39,17 +40,9 @@ ROOT = Path(__file__).resolve().parents[1]
 DIST = ROOT / "frontend" / "dist"
 UPLOT = ROOT / "frontend" / "node_modules" / "uplot" / "dist" / "uPlot.iife.min.js"
 RESULT = ROOT / "benchmarks" / "results" / "dashboard.md"
-CHROMIUM = "/usr/bin/chromium"
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-gl=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--no-first-run",
-]
+sys.path.insert(0, str(ROOT))
+from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS  # noqa: E402
+
 PASSWORD = "bench-password"
 FIRST_ROW = """
 window.__firstRow = null;
@@ -235,7 +228,7 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp, sync_playwright() as playwright:
         service = Service(Path(tmp), args.runs)
         browser = playwright.chromium.launch(
-            executable_path=CHROMIUM, args=CHROMIUM_ARGS
+            executable_path=str(CHROMIUM), args=CHROMIUM_ARGS
         )
         try:
             render = {

@@ -38,9 +38,8 @@ from pathlib import Path
 import httpx
 from service_common import ROOT, database, free_port, login, process, service_env, setup
 
-CHROMIUM = Path("/usr/bin/chromium")
 sys.path.insert(0, str(ROOT))
-from tests.e2e.stack import CHROMIUM_ARGS  # noqa: E402
+from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS
 
 USV = "pcail/USVRecon-v0"
 SEED = 27

@@ -28,19 +28,9 @@ from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.replay.poses import frame_poses
 from pcail.replay.scene_file import read_replay
 from pcail.replay.tasks import frame_period
+from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS
 from tests.pcail.replay.recorded import record
 
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-gl=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--no-first-run",
-]
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 PASSWORD = "admin-password"
 
