@@ -38,8 +38,7 @@ from tqdm import tqdm
 
 from pcail.envs.factory import make_env
 from pcail.experts.policy import ExpertPolicy
-from pcail.experts.rollout import evaluate
-from pcail.experts.train import EVAL_SEED
+from pcail.experts.rollout import save_checkpoint
 
 
 @dataclasses.dataclass(frozen=True)
@@ -110,18 +109,11 @@ def train(
     start = time.perf_counter()
 
     def checkpoint() -> dict[str, Any]:
-        name = f"step_{steps:08d}"
-        policy = linear_policy(matrix, space)
-        policy.save(out_dir / "checkpoints" / f"{name}.npz")
-        returns = evaluate(env_id, policy, n_episodes=n_eval, seed=EVAL_SEED, rng=rng)
-        record = {
-            "name": name,
-            "step": steps,
-            "eval_mean": float(returns.mean()),
-            "eval_std": float(returns.std()),
-        }
+        record = save_checkpoint(
+            env_id, linear_policy(matrix, space), out_dir, steps, n_eval
+        )
         records.append(record)
-        tqdm.write(f"[{env_id}] {name}: return {record['eval_mean']:.1f}")
+        tqdm.write(f"[{env_id}] {record['name']}: return {record['eval_mean']:.1f}")
         return record
 
     with tqdm(total=timesteps, desc=env_id, unit="step") as bar:

@@ -4,14 +4,19 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Callable
+from pathlib import Path
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from pcail.envs.factory import make_env
+from pcail.experts.policy import ExpertPolicy
 
 Policy = Callable[[np.ndarray], np.ndarray]
 """Maps one observation to one action."""
+EVAL_SEED = 1_000
+"""First reset seed of the in-training checkpoint evaluations."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,3 +114,21 @@ def evaluate(
         )
     finally:
         env.close()
+
+
+def save_checkpoint(
+    env_id: str, policy: ExpertPolicy, out_dir: Path, step: int, n_eval: int
+) -> dict[str, Any]:
+    """Export ``policy`` as ``out_dir/checkpoints/step_<step>.npz`` and evaluate it
+    on ``n_eval`` deterministic episodes; returns its ``summary.json`` record."""
+    name = f"step_{step:08d}"
+    policy.save(out_dir / "checkpoints" / f"{name}.npz")
+    returns = evaluate(
+        env_id, policy, n_episodes=n_eval, seed=EVAL_SEED, rng=np.random.default_rng(0)
+    )
+    return {
+        "name": name,
+        "step": step,
+        "eval_mean": float(returns.mean()),
+        "eval_std": float(returns.std()),
+    }

@@ -29,7 +29,6 @@ from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
-import numpy as np
 import torch
 from stable_baselines3 import PPO
 from stable_baselines3.common.base_class import BaseAlgorithm
@@ -43,10 +42,7 @@ from tqdm import tqdm
 from pcail.envs.factory import make_env
 from pcail.experts.hyperparams import CONFIGS, ExpertConfig
 from pcail.experts.policy import ExpertPolicy
-from pcail.experts.rollout import evaluate
-
-EVAL_SEED = 1_000
-"""First reset seed of the in-training checkpoint evaluations."""
+from pcail.experts.rollout import save_checkpoint
 
 _TORCH_ACTIVATIONS = {"tanh": torch.nn.Tanh, "relu": torch.nn.ReLU}
 
@@ -176,25 +172,16 @@ class CheckpointCallback(BaseCallback):
 
     def checkpoint(self) -> dict[str, Any]:
         """Export and evaluate the current policy; returns its record."""
-        name = f"step_{self.num_timesteps:08d}"
-        policy = export_policy(self.model)
-        policy.save(self.out_dir / "checkpoints" / f"{name}.npz")
-        returns = evaluate(
+        record = save_checkpoint(
             self.env_id,
-            policy,
-            n_episodes=self.n_eval,
-            seed=EVAL_SEED,
-            rng=np.random.default_rng(0),
+            export_policy(self.model),
+            self.out_dir,
+            self.num_timesteps,
+            self.n_eval,
         )
-        record = {
-            "name": name,
-            "step": self.num_timesteps,
-            "eval_mean": float(returns.mean()),
-            "eval_std": float(returns.std()),
-        }
         self.records.append(record)
         tqdm.write(
-            f"[{self.env_id}] {name}: return {record['eval_mean']:.1f} "
+            f"[{self.env_id}] {record['name']}: return {record['eval_mean']:.1f} "
             f"+- {record['eval_std']:.1f}"
         )
         return record
