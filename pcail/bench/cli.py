@@ -8,9 +8,10 @@ Subcommands::
     pcail bench list
 
 ``--out``/``--root`` default to ``runs/bench/<suite>``, except the ``cpu`` suite's
-committed store ``benchmarks/results/bench/cpu``; speed results go to
-``runs/bench/speed`` and the report picks them up from there. The main CLI
-calls :func:`register`.
+committed store ``benchmarks/results/bench/cpu``; speed results go to the
+committed ``benchmarks/results/bench/speed`` (only its ``speed.json`` is
+kept) and the report picks them up from there. The main CLI calls
+:func:`register`.
 """
 
 from __future__ import annotations
@@ -25,6 +26,9 @@ DEFAULT_ROOT = Path("runs/bench")
 COMMITTED_ROOTS = {"cpu": Path("benchmarks/results/bench/cpu")}
 """Suites whose store is committed (results only), so that they resume on any
 clone: the ``cpu`` suite spans sessions and machines."""
+SPEED_ROOT = Path("benchmarks/results/bench/speed")
+"""Where ``pcail bench speed`` writes by default; its ``speed.json`` is committed
+beside the cpu suite's store, so the report can be rewritten on any clone."""
 _ROOT_HELP = "suite folder (default runs/bench/<suite>; cpu: its committed store)"
 
 
@@ -49,13 +53,13 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     report.add_argument("--out", help="where report.md goes (default: --root)")
     report.add_argument(
         "--speed",
-        default=str(DEFAULT_ROOT / "speed" / "speed.json"),
+        default=str(SPEED_ROOT / "speed.json"),
         help="speed results to include",
     )
     report.set_defaults(func=_report)
 
     speed = sub.add_parser("speed", help="timesteps/s of every method, vs imitation")
-    speed.add_argument("--out", default=str(DEFAULT_ROOT / "speed"))
+    speed.add_argument("--out", default=str(SPEED_ROOT))
     speed.add_argument("--timesteps", type=int, default=20_480)
     speed.add_argument(
         "--no-imitation", action="store_true", help="skip the imitation library"

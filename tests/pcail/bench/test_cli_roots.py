@@ -20,3 +20,32 @@ def test_the_store_keeps_results_and_drops_heavy_artifacts() -> None:
     for pattern in ("checkpoints/", "rollouts/", "*.zip", "*.pt", "/datasets/"):
         assert pattern in ignore
     assert not any(p.endswith((".json", ".jsonl", ".log")) for p in ignore)
+
+
+def test_speed_results_default_to_the_committed_folder() -> None:
+    import argparse
+    import subprocess
+
+    from pcail.bench.cli import SPEED_ROOT, register
+
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers())
+    assert parser.parse_args(["bench", "speed"]).out == str(SPEED_ROOT)
+    assert parser.parse_args(["bench", "report"]).speed == str(
+        SPEED_ROOT / "speed.json"
+    )
+    folder = REPO / SPEED_ROOT
+    ignored = subprocess.run(
+        [
+            "git",
+            "check-ignore",
+            "--no-index",
+            "speed.json",
+            "imitation-venv/x",
+            "speed.md",
+        ],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+    ).stdout.split()
+    assert ignored == ["imitation-venv/x", "speed.md"]
