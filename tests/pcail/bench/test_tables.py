@@ -141,6 +141,18 @@ def test_versus_bc_conf(table):
     assert versus["gail"].higher == ()
 
 
+def test_one_seed_is_never_clearly_above_bc_conf():
+    table = {
+        ("d", "pcail"): cell_stats([10.0]),
+        ("d", "bc-conf"): cell_stats([1.0, 2.0]),
+        ("e", "pcail"): cell_stats([10.0, 11.0]),
+        ("e", "bc-conf"): cell_stats([1.0]),
+    }
+    versus = tables.versus_bc_conf(table, ["d", "e"], ["pcail", "bc-conf"])
+    assert versus["pcail"].higher == ("d", "e")
+    assert versus["pcail"].clearly == ()
+
+
 def test_paper_numbers_only_at_the_paper_budget(table):
     paper = {("hop", "pcail"): 44.0, ("pen", "pcail-d"): 1.0}
     short = tables.paper_claim(table, {"hop": 1000}, paper, budget=10**6)
