@@ -315,10 +315,10 @@ def test_a_1000_step_episode_loads_whole_and_reports_its_load_time(
     build_s = time.perf_counter() - started
     assert built.status_code == 200
     page.goto(service.viewer(f"run={run.id}&rollout={rid}"))
-    ready(page)
-    loads = [page.evaluate("viewer.loadMs")]
-    for _ in range(2):  # later visits, with the client in the browser's cache
-        page.reload()
+    loads = []
+    for visit in range(3):  # visits 2 and 3 find the client in the browser's cache
+        if visit:
+            page.reload()
         ready(page)
         assert page.evaluate("viewer.frames") == 1001
         loads.append(page.evaluate("viewer.loadMs"))

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import argparse
+import subprocess
 from pathlib import Path
 
-from pcail.bench.cli import _root
+from pcail.bench.cli import SPEED_ROOT, _root, register
 
 REPO = Path(__file__).resolve().parents[3]
 
@@ -23,11 +25,6 @@ def test_the_store_keeps_results_and_drops_heavy_artifacts() -> None:
 
 
 def test_speed_results_default_to_the_committed_folder() -> None:
-    import argparse
-    import subprocess
-
-    from pcail.bench.cli import SPEED_ROOT, register
-
     parser = argparse.ArgumentParser()
     register(parser.add_subparsers())
     assert parser.parse_args(["bench", "speed"]).out == str(SPEED_ROOT)
