@@ -38,7 +38,11 @@ def _cell(s: CellStats | None) -> str:
 
 
 def _iqm(s: CellStats | None) -> str:
-    return "-" if s is None else f"{s.iqm:.1f} [{s.ci_low:.1f}, {s.ci_high:.1f}]"
+    if s is None:
+        return "-"
+    if s.ci is None:
+        return f"{s.iqm:.1f} (one seed: no interval)"
+    return f"{s.iqm:.1f} [{s.ci[0]:.1f}, {s.ci[1]:.1f}]"
 
 
 def _row(cells: Sequence[str]) -> str:

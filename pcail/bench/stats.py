@@ -9,7 +9,8 @@ For the scores ``x_1..x_n`` of one (dataset, method, label fraction) cell:
   with 0.25, rliable's ``aggregate_iqm``); for n < 4 nothing is cut;
 - ``ci``: the 95 % percentile interval of the IQM over ``reps`` bootstrap
   resamples of the seeds (rliable's stratified bootstrap, one stratum).
-  With a single seed the interval is that one score.
+  A single seed has no interval (``None``): resampling one score can only
+  return that score, which says nothing about how firm it is.
 """
 
 from __future__ import annotations
@@ -33,8 +34,11 @@ class CellStats:
     mean: float
     std: float
     iqm: float
-    ci_low: float
-    ci_high: float
+    ci: tuple[float, float] | None
+
+    def clearly_above(self, other: CellStats) -> bool:
+        """Whether this IQM interval lies wholly above ``other``'s (both must exist)."""
+        return self.ci is not None and other.ci is not None and self.ci[0] > other.ci[1]
 
 
 def iqm(values: Sequence[float]) -> float:
@@ -46,11 +50,15 @@ def iqm(values: Sequence[float]) -> float:
 
 def iqm_ci(
     values: Sequence[float], reps: int = CI_REPS, seed: int = 0
-) -> tuple[float, float]:
-    """95 % bootstrap percentile interval of the IQM over seeds (rliable)."""
+) -> tuple[float, float] | None:
+    """95 % bootstrap percentile interval of the IQM over seeds (rliable).
+
+    Returns:
+        (low, high), or None for a single seed.
+    """
     scores = np.asarray(values, dtype=float)
     if len(scores) < 2:
-        return float(scores[0]), float(scores[0])
+        return None
     from rliable import library, metrics
 
     with warnings.catch_warnings():  # arch's notice about its random_state argument
@@ -80,5 +88,4 @@ def cell_stats(values: Sequence[float], reps: int = CI_REPS) -> CellStats:
         if len(scores) > 1
         else 0.0
     )
-    low, high = iqm_ci(scores, reps)
-    return CellStats(len(scores), mean, std, iqm(scores), low, high)
+    return CellStats(len(scores), mean, std, iqm(scores), iqm_ci(scores, reps))

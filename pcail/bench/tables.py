@@ -295,8 +295,8 @@ class Versus:
     Attributes:
         measured: datasets with both cells.
         higher: datasets where the method's mean is above bc-conf's.
-        clearly: datasets where its IQM interval lies wholly above bc-conf's,
-            both cells with at least two seeds (one seed has no interval).
+        clearly: datasets where its IQM interval lies wholly above bc-conf's
+            (:meth:`CellStats.clearly_above`).
     """
 
     measured: tuple[str, ...]
@@ -320,9 +320,7 @@ def versus_bc_conf(
         out[method] = Versus(
             measured=tuple(d for d, _, _ in pairs),
             higher=tuple(d for d, a, b in pairs if a.mean > b.mean),
-            clearly=tuple(
-                d for d, a, b in pairs if min(a.n, b.n) >= 2 and a.ci_low > b.ci_high
-            ),
+            clearly=tuple(d for d, a, b in pairs if a.clearly_above(b)),
         )
     return out
 

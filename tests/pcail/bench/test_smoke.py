@@ -145,6 +145,7 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     for method in ALGORITHMS:
         assert f"| {method} | " in table
     assert "| paper (pcail) | not available here | 3150 |" in table
+    assert "(one seed: no interval)" in table and " [" not in table.split("rliable")[1]
     assert "(n=1)" in parts["Ablation (Table I)"]
     assert (
         "Methods above confidence-weighted BC"

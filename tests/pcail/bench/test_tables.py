@@ -74,9 +74,10 @@ def test_iqm_interval_is_deterministic_and_brackets_the_iqm():
     low, high = iqm_ci(values)
     assert (low, high) == iqm_ci(values)
     assert 10.0 <= low <= iqm(values) <= high <= 100.0
-    assert iqm_ci([5.0]) == (5.0, 5.0)
+    assert iqm_ci([5.0]) is None
+    assert cell_stats([5.0]).ci is None
     constant = cell_stats([40.0] * 4)
-    assert (constant.ci_low, constant.ci_high, constant.std) == (40.0, 40.0, 0.0)
+    assert (constant.ci, constant.std) == ((40.0, 40.0), 0.0)
 
 
 def test_label_free_methods_fill_every_fraction(records):
