@@ -83,6 +83,9 @@ class PPOParams:
     """State-dependent exploration (helps Pendulum)."""
     sde_sample_freq: int = -1
     """With use_sde: steps between noise resamplings (-1: once per rollout)."""
+    target_kl: float = 0.0
+    """Trust-region guard: PPO ends an iteration's epochs once a minibatch's
+    approx_kl exceeds 1.5 * target_kl (SB3's rule); 0 turns the guard off."""
 
 
 PPO_DEFAULTS: dict[str, PPOParams] = {
@@ -220,6 +223,9 @@ class TrainConfig:
     """Iterations between evaluations."""
     eval_episodes: int = 5
     """Deterministic episodes per evaluation."""
+    eval_stochastic: bool = False
+    """Also run eval_episodes episodes with sampled actions at each evaluation
+    (eval/return_stochastic_mean); the score stays the deterministic return."""
     checkpoint_every: int = 10
     """Iterations between checkpoints (0: only at the end)."""
     device: Literal["auto", "cpu", "cuda"] = "auto"
@@ -307,6 +313,7 @@ _MAY_BE_ZERO = {
     "step_down",
     "max_grad_norm",
     "vf_coef",
+    "target_kl",
 }
 _AT_LEAST_ONE = ("total_timesteps", "eval_every", "eval_episodes")
 

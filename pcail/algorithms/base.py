@@ -166,7 +166,8 @@ class AdversarialMethod(nn.Module):
             batch: this iteration's policy samples.
             progress: ``R_k``, this iteration's progress signal (PCAIL's scheduler).
         """
-        metrics = self.before_disc_update(batch, progress)
+        metrics = {"disc/policy_median": self.policy_median(batch)}
+        metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
         losses, exp_d, pol_d, acc = [], [], [], []
         for _ in range(self.params.disc_updates):
@@ -206,6 +207,13 @@ class AdversarialMethod(nn.Module):
             }
         )
         return metrics
+
+    @torch.no_grad()
+    def policy_median(self, batch: PolicyBatch) -> float:
+        """Median ``D`` over the rollout, as the generator's reward saw it: near 1
+        the learned reward ``-log D`` vanishes (the discriminator has won)."""
+        logits = self.disc_logits(batch.obs, batch.acts, batch.next_obs, batch.dones)
+        return float(torch.sigmoid(logits).median())
 
     def expert_logits(self, idx: torch.Tensor) -> torch.Tensor:
         d = self.demos

@@ -5,6 +5,7 @@ Subcommands::
     pcail bench run --suite NAME [--jobs N] [--out DIR] [--remote URL] [--token T]
     pcail bench report [--suite NAME] [--root DIR] [--out DIR] [--speed FILE]
     pcail bench speed [--out DIR] [--timesteps N] [--no-imitation]
+    pcail bench peer [--tasks K ...] [--sides S ...] [--seeds N ...] [--jobs N]
     pcail bench list
 
 ``--out``/``--root`` default to ``runs/bench/<suite>``, except the ``cpu`` suite's
@@ -26,6 +27,9 @@ DEFAULT_ROOT = Path("runs/bench")
 COMMITTED_ROOTS = {"cpu": Path("benchmarks/results/bench/cpu")}
 """Suites whose store is committed (results only), so that they resume on any
 clone: the ``cpu`` suite spans sessions and machines."""
+PEER_ROOT = Path("benchmarks/results/bench/peer")
+"""Where ``pcail bench peer`` stores its cells (committed, one small JSON each)."""
+PEER_REPORT = Path("docs/results/peer")
 SPEED_ROOT = Path("benchmarks/results/bench/speed")
 """Where ``pcail bench speed`` writes by default; its ``speed.json`` is committed
 beside the cpu suite's store, so the report can be rewritten on any clone."""
@@ -65,6 +69,20 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "--no-imitation", action="store_true", help="skip the imitation library"
     )
     speed.set_defaults(func=_speed)
+
+    peer = sub.add_parser(
+        "peer", help="our GAIL beside imitation's on the same job, then its report"
+    )
+    peer.add_argument("--tasks", nargs="*", help="task keys (default: all)")
+    peer.add_argument("--sides", nargs="*", help="ours, imitation, ppo, ppo-legacy")
+    peer.add_argument("--seeds", nargs="*", type=int, default=[0, 1, 2, 3, 4])
+    peer.add_argument("--jobs", type=int, default=2, help="worker processes")
+    peer.add_argument("--root", default=str(PEER_ROOT), help="the cell store")
+    peer.add_argument("--out", default=str(PEER_REPORT), help="report folder")
+    peer.add_argument(
+        "--report-only", action="store_true", help="rewrite the report only"
+    )
+    peer.set_defaults(func=_peer)
 
     listing = sub.add_parser("list", help="the suites and their sizes")
     listing.set_defaults(func=_list)
@@ -114,6 +132,31 @@ def _speed(args: argparse.Namespace) -> int:
     print("\n".join(speed_markdown(data)))
     print(f"written: {Path(args.out) / 'speed.json'}")
     return 0
+
+
+def _peer(args: argparse.Namespace) -> int:
+    from pcail.bench.peer import SIDES, cells, load_cells, peer_tasks, run_cells
+    from pcail.bench.peer_report import write_report
+
+    tasks = peer_tasks()
+    known = {t.key for t in tasks}
+    for key in args.tasks or ():
+        if key not in known:
+            print(f"--tasks: no task {key!r}; known: {', '.join(sorted(known))}")
+            return 2
+    for side in args.sides or ():
+        if side not in SIDES:
+            print(f"--sides: no side {side!r}; known: {', '.join(SIDES)}")
+            return 2
+    chosen = [t for t in tasks if not args.tasks or t.key in args.tasks]
+    root = Path(args.root)
+    failures: dict[str, str] = {}
+    if not args.report_only:
+        todo = cells(chosen, args.sides or SIDES, args.seeds)
+        failures = run_cells(todo, root, jobs=args.jobs)
+    path = write_report(tasks, load_cells(root), Path(args.out))
+    print(f"report: {path}")
+    return 1 if failures else 0
 
 
 def _list(args: argparse.Namespace) -> int:

@@ -27,7 +27,7 @@ from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
-from pcail.trainer.evaluation import evaluate, run_score
+from pcail.trainer.evaluation import Evaluator, run_score
 from pcail.trainer.reward_wrapper import (
     RewardScaler,
     TransitionRecorder,
@@ -150,6 +150,15 @@ class AdversarialTrainer:
 
     def train(self) -> bool:
         """Run the remaining iterations; returns True if stopped early."""
+        self.evaluator = Evaluator(
+            self.config.env_id, self.config.eval_episodes, self.config.seed
+        )
+        try:
+            return self._train()
+        finally:
+            self.evaluator.close()
+
+    def _train(self) -> bool:
         cfg = self.config
         callback = _RolloutEnd(self)
         n_iter = cfg.n_iterations
@@ -206,16 +215,19 @@ class AdversarialTrainer:
         def policy(obs: np.ndarray) -> np.ndarray:
             return self.model.predict(obs, deterministic=True)[0]
 
+        def sampled(obs: np.ndarray) -> np.ndarray:
+            return self.model.predict(obs, deterministic=False)[0]
+
         def normalize(obs: np.ndarray) -> np.ndarray:
             return np.asarray(self.venv.normalize_obs(obs))
 
-        result = evaluate(
-            self.config.env_id,
-            policy,
-            normalize,
-            self.config.eval_episodes,
-            self.config.seed,
-        )
+        result = self.evaluator(policy, normalize)
+        metrics = result.metrics(self.config.env_id)
+        if self.config.eval_stochastic:
+            stochastic = self.evaluator(sampled, normalize)
+            metrics.update(
+                stochastic.metrics(self.config.env_id, "eval/return_stochastic")
+            )
         self.eval_returns.append(float(np.mean(result.returns)))
         result.recording.update(self._recorded_scores(result.recording))
         self.reporter.on_rollout(
@@ -225,7 +237,7 @@ class AdversarialTrainer:
                 "timesteps": int(self.model.num_timesteps),
             }
         )
-        return result.metrics(self.config.env_id)
+        return metrics
 
     def _recorded_scores(self, recording: dict[str, Any]) -> dict[str, np.ndarray]:
         """Learned reward (and PCAIL's c, p) of every step of a recorded episode,

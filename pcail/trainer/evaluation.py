@@ -1,11 +1,13 @@
 """Evaluation protocol shared by every method (ALGORITHMS.md).
 
-``eval_episodes`` deterministic episodes on a separate env instance, seeded
-``seed + 100_000 + i`` for episode ``i`` (the same episodes at every
-evaluation, different from training), observations normalised with the
-training statistics (frozen). The first episode is recorded for replay:
-per-step simulator state, observations (one more than actions: the last is
-the final state), actions, true rewards, and the reset info (the USV layout).
+``eval_episodes`` episodes on separate env instances, episode ``i`` seeded
+``seed + 100_000 + i`` (the same episodes at every evaluation, different from
+training), observations normalised with the training statistics (frozen).
+The episodes run side by side: one batched policy call per step for every
+episode still running, so an evaluation costs about one episode's worth of
+policy calls. The first episode is recorded for replay: per-step simulator
+state, observations (one more than actions: the last is the final state),
+actions, true rewards, and the reset info (the USV layout).
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from pcail.envs.factory import make_env
 EVAL_SEED_OFFSET = 100_000
 
 Policy = Callable[[np.ndarray], np.ndarray]
+"""Batched policy: observations (B, obs_dim) to actions (B, act_dim)."""
 
 
 @dataclasses.dataclass
@@ -31,12 +34,16 @@ class EvalResult:
     final_infos: list[dict[str, Any]]
     recording: dict[str, Any]
 
-    def metrics(self, env_id: str) -> dict[str, float]:
+    def metrics(self, env_id: str, prefix: str = "eval/return") -> dict[str, float]:
+        """``eval/return_mean|std``, ``eval/length_mean`` and the USV task metrics;
+        with another ``prefix`` (stochastic episodes) only its mean and std."""
         out = {
-            "eval/return_mean": float(np.mean(self.returns)),
-            "eval/return_std": float(np.std(self.returns)),
-            "eval/length_mean": float(np.mean(self.lengths)),
+            f"{prefix}_mean": float(np.mean(self.returns)),
+            f"{prefix}_std": float(np.std(self.returns)),
         }
+        if prefix != "eval/return":
+            return out
+        out["eval/length_mean"] = float(np.mean(self.lengths))
         if env_id == USV_ENV_ID:
             from pcail.envs.usv import usv_metrics
 
@@ -59,6 +66,67 @@ def _stack_states(states: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
     return {key: np.stack([s[key] for s in states]) for key in states[0]}
 
 
+class Evaluator:
+    """``episodes`` env instances of one task, kept open between evaluations."""
+
+    def __init__(self, env_id: str, episodes: int, seed: int) -> None:
+        self.env_id, self.seed = env_id, seed
+        self.envs = [make_env(env_id, record=True) for _ in range(episodes)]
+
+    def close(self) -> None:
+        for env in self.envs:
+            env.close()
+
+    def __call__(
+        self, policy: Policy, normalize_obs: Callable[[np.ndarray], np.ndarray]
+    ) -> EvalResult:
+        """Run every episode to its end; record the first one."""
+        n = len(self.envs)
+        obs, reset_infos = [], []
+        for i, env in enumerate(self.envs):
+            o, info = env.reset(seed=self.seed + EVAL_SEED_OFFSET + i)
+            obs.append(np.asarray(o, dtype=np.float32))
+            reset_infos.append(info)
+        returns, lengths = [0.0] * n, [0] * n
+        finals: list[dict[str, Any]] = [{}] * n
+        states, acts, rews = [reset_infos[0]["state"]], [], []
+        observed = [obs[0]]
+        terminated0 = False
+        active = list(range(n))
+        while active:
+            actions = policy(normalize_obs(np.stack([obs[i] for i in active])))
+            still = []
+            for act, i in zip(actions, active, strict=True):
+                o, rew, terminated, truncated, info = self.envs[i].step(act)
+                obs[i] = np.asarray(o, dtype=np.float32)
+                returns[i] += float(rew)
+                lengths[i] += 1
+                if i == 0:
+                    states.append(info["state"])
+                    acts.append(np.asarray(act, dtype=np.float32))
+                    rews.append(float(rew))
+                    observed.append(obs[0])
+                    terminated0 = bool(terminated)
+                if terminated or truncated:
+                    finals[i] = info
+                else:
+                    still.append(i)
+            active = still
+        recording = {
+            "env_id": self.env_id,
+            "seed": self.seed + EVAL_SEED_OFFSET,
+            "return": returns[0],
+            "length": lengths[0],
+            "states": _stack_states(states),
+            "obs": np.stack(observed),
+            "acts": np.asarray(acts),
+            "rews": np.asarray(rews, dtype=np.float32),
+            "terminated": terminated0,
+            "reset_info": {k: v for k, v in reset_infos[0].items() if k != "state"},
+        }
+        return EvalResult(returns, lengths, finals, recording)
+
+
 def evaluate(
     env_id: str,
     policy: Policy,
@@ -66,44 +134,9 @@ def evaluate(
     episodes: int,
     seed: int,
 ) -> EvalResult:
-    """Run ``episodes`` deterministic episodes; record the first one."""
-    env = make_env(env_id, record=True)
-    returns, lengths, finals = [], [], []
-    recording: dict[str, Any] = {}
+    """One evaluation of ``episodes`` episodes (see :class:`Evaluator`)."""
+    evaluator = Evaluator(env_id, episodes, seed)
     try:
-        for i in range(episodes):
-            obs, info = env.reset(seed=seed + EVAL_SEED_OFFSET + i)
-            reset_info = info
-            states, acts, rews = [info["state"]], [], []
-            observed = [np.asarray(obs, dtype=np.float32)]
-            total, steps, done = 0.0, 0, False
-            while not done:
-                act = policy(normalize_obs(np.asarray(obs, dtype=np.float32)[None]))[0]
-                obs, rew, terminated, truncated, info = env.step(act)
-                total += float(rew)
-                steps += 1
-                done = terminated or truncated
-                if i == 0:
-                    states.append(info["state"])
-                    acts.append(np.asarray(act, dtype=np.float32))
-                    rews.append(float(rew))
-                    observed.append(np.asarray(obs, dtype=np.float32))
-            returns.append(total)
-            lengths.append(steps)
-            finals.append(info)
-            if i == 0:
-                recording = {
-                    "env_id": env_id,
-                    "seed": seed + EVAL_SEED_OFFSET,
-                    "return": total,
-                    "length": steps,
-                    "states": _stack_states(states),
-                    "obs": np.stack(observed),
-                    "acts": np.asarray(acts),
-                    "rews": np.asarray(rews, dtype=np.float32),
-                    "terminated": bool(terminated),
-                    "reset_info": {k: v for k, v in reset_info.items() if k != "state"},
-                }
+        return evaluator(policy, normalize_obs)
     finally:
-        env.close()
-    return EvalResult(returns, lengths, finals, recording)
+        evaluator.close()

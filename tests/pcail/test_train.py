@@ -31,6 +31,7 @@ COMMON = {
     "disc/expert_mean",
     "disc/policy_mean",
     "disc/accuracy",
+    "disc/policy_median",
     "gen/value_loss",
     "gen/approx_kl",
 }

@@ -1,0 +1,377 @@
+"""``pcail bench peer``: our trainer beside the ``imitation`` library, same job.
+
+A cell is (task, side, seed). Every side gets the same demonstrations (the
+arrays our loader produces, actions clipped to the action space), budget,
+PPO settings (the task's :data:`~pcail.config.PPO_DEFAULTS`), network size
+(3 x 64 tanh) and evaluation protocol (every ``eval_every`` iterations,
+``eval_episodes`` deterministic and as many stochastic episodes, episode
+``i`` seeded ``seed + 100_000 + i``; score = mean deterministic return of
+the last 5 evaluations). Sides:
+
+- ``ours``: :func:`pcail.train.run` with ``algo="gail"``;
+- ``imitation``: the library's GAIL (``peer_scripts/imitation_gail.py`` in
+  its own virtual environment, :func:`pcail.bench.imitation_peer.ensure_venv`)
+  with our discriminator budget (``disc_updates`` steps of
+  ``disc_batch_size`` per class per iteration, Adam at ``disc_lr``);
+- ``ppo``: the generator alone on the true reward (our PPO settings), and
+  ``ppo-legacy`` the same under :data:`LEGACY_PPO`, the settings before the
+  trust-region guard, for the before/after curves.
+
+Each finished cell is one small JSON file ``<root>/<task>/<side>/s<seed>.json``
+(config, score, wall time and the per-iteration curve of the keys the report
+reads), committed so that any clone resumes; run folders and the peer venv
+stay under ``runs/`` (ignored).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import multiprocessing as mp
+import os
+import subprocess
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pcail.bench.datasets import dataset_path
+from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
+from pcail.config import PPO_DEFAULTS, PPOParams, TrainConfig
+
+CURVE_KEYS = (
+    "time/timesteps",
+    "eval/return_mean",
+    "eval/return_stochastic_mean",
+    "gen/approx_kl",
+    "gen/std",
+    "disc/policy_median",
+)
+"""The per-iteration keys a cell keeps."""
+SIDES = ("ours", "imitation", "ppo", "ppo-legacy")
+SCRIPT = Path(__file__).parent / "peer_scripts" / "imitation_gail.py"
+RUN_ROOT = Path("runs/bench/peer")
+"""Run folders, generated datasets and the peer venv (not committed)."""
+PEER_TIMEOUT_S = 4 * 3600
+
+LEGACY_PPO: dict[str, PPOParams] = {
+    "Pendulum-v1": PPOParams(
+        n_envs=4,
+        n_steps=256,
+        learning_rate=1e-3,
+        gamma=0.9,
+        use_sde=True,
+        sde_sample_freq=4,
+    ),
+    "Hopper-v5": PPOParams(),
+    "HalfCheetah-v5": PPOParams(),
+}
+"""PPO defaults before the trust-region guard (1 x 2048, minibatch 64, no KL
+limit on MuJoCo): the 'before' of the true-reward curves."""
+
+
+@dataclasses.dataclass(frozen=True)
+class PeerTask:
+    """One dataset on its task with a budget and the sides that run on it."""
+
+    dataset: DatasetSpec
+    total_timesteps: int
+    sides: tuple[str, ...]
+    expert_return: float | None = None
+
+    @property
+    def key(self) -> str:
+        return self.dataset.key
+
+
+def expert_dataset(task: str, env_id: str) -> DatasetSpec:
+    """Ten clean episodes of the project's committed expert."""
+    return DatasetSpec(
+        f"{task}-expert",
+        env_id,
+        "generated",
+        f"{task}-noise",
+        "10 episodes of the project's expert, no noise",
+        options=(("n_per_level", 10), ("noise_stds", (0.0,))),
+    )
+
+
+def _expert_return(env_id: str) -> float:
+    from pcail.experts.policy import load_records
+
+    return float(load_records()[env_id]["return_mean"])
+
+
+def peer_tasks() -> tuple[PeerTask, ...]:
+    """The benchmark's tasks (issue 14): parity on two tasks, the expert check."""
+    return (
+        PeerTask(PENDULUM_PNGAIL, 200_000, SIDES),
+        PeerTask(pairs_dataset("hopper", "Hopper-v5"), 1_000_000, SIDES),
+        PeerTask(
+            expert_dataset("hopper", "Hopper-v5"),
+            1_000_000,
+            ("ours", "imitation"),
+            _expert_return("Hopper-v5"),
+        ),
+        PeerTask(
+            expert_dataset("halfcheetah", "HalfCheetah-v5"),
+            1_000_000,
+            ("ours",),
+            _expert_return("HalfCheetah-v5"),
+        ),
+    )
+
+
+@dataclasses.dataclass(frozen=True)
+class Cell:
+    task: PeerTask
+    side: str
+    seed: int
+
+    @property
+    def cell_id(self) -> str:
+        return f"{self.task.key}/{self.side}/s{self.seed}"
+
+    def path(self, root: Path) -> Path:
+        return root / f"{self.cell_id}.json"
+
+
+def cells(
+    tasks: Sequence[PeerTask], sides: Sequence[str], seeds: Sequence[int]
+) -> list[Cell]:
+    """Seed-major: every task and side at seed 0 first."""
+    return [
+        Cell(task, side, seed)
+        for seed in seeds
+        for task in tasks
+        for side in task.sides
+        if side in sides
+    ]
+
+
+def train_config(cell: Cell, data: Path) -> TrainConfig:
+    """Our GAIL's config of a cell (the imitation side reads the same fields)."""
+    return TrainConfig(
+        algo="gail",
+        env_id=cell.task.dataset.env_id,
+        dataset=str(data),
+        seed=cell.seed,
+        total_timesteps=cell.task.total_timesteps,
+        eval_stochastic=True,
+        device="cpu",
+        tags=("bench", "peer", cell.cell_id),
+    )
+
+
+def _curve(rows: list[dict[str, float]]) -> list[dict[str, float]]:
+    return [{k: r[k] for k in CURVE_KEYS if k in r} for r in rows]
+
+
+def run_ours(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
+    from pcail.train import run
+
+    config = train_config(cell, data)
+    result = run(config, out_dir=run_dir, resume=True)
+    rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").open()]
+    return {
+        "config": config.to_dict(),
+        "score": result.score,
+        "iterations": result.iterations,
+        "timesteps": result.timesteps,
+        "wall_s": result.wall_s,
+        "curve": _curve(rows),
+    }
+
+
+def demo_arrays(data: Path, env_id: str, out: Path) -> Path:
+    """Our loaded demonstrations as a plain ``.npz`` for the peer script."""
+    from pcail.data.loading import load_dataset
+    from pcail.trainer.setup import spaces_of
+
+    dataset = load_dataset(str(data), env_id=env_id)
+    _, act_space = spaces_of(env_id)
+    obs = np.asarray(dataset.obs, dtype=np.float32)
+    nxt = obs if dataset.next_obs is None else np.asarray(dataset.next_obs)
+    nxt = np.where(np.isfinite(nxt), nxt, obs)
+    dones = (
+        np.zeros(len(obs)) if dataset.terminals is None else dataset.terminals
+    ).astype(bool)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    np.savez(
+        out,
+        obs=obs,
+        acts=np.clip(dataset.acts, act_space.low, act_space.high),
+        next_obs=nxt,
+        dones=dones,
+    )
+    return out
+
+
+def run_imitation(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
+    from pcail.algorithms.networks import HIDDEN
+    from pcail.bench.imitation_peer import ensure_venv
+
+    config = train_config(cell, data)
+    params, ppo = config.params, config.ppo_params
+    python = ensure_venv(RUN_ROOT / "imitation-venv")
+    run_dir.mkdir(parents=True, exist_ok=True)
+    job = {
+        "env_id": config.env_id,
+        "data": str(demo_arrays(data, config.env_id, run_dir / "demos.npz")),
+        "timesteps": config.total_timesteps,
+        "seed": config.seed,
+        "hidden": list(HIDDEN),
+        "ppo": dataclasses.asdict(ppo),
+        "disc": {
+            "batch_size": params.disc_batch_size,
+            "updates": params.disc_updates,
+            "lr": params.disc_lr,
+        },
+        "eval_every": config.eval_every,
+        "eval_episodes": config.eval_episodes,
+        "out": str(run_dir / "result.json"),
+    }
+    (run_dir / "job.json").write_text(json.dumps(job, indent=1))
+    with (run_dir / "log.txt").open("w") as log:
+        proc = subprocess.run(
+            [str(python), str(SCRIPT), str(run_dir / "job.json")],
+            stdout=log,
+            stderr=subprocess.STDOUT,
+            timeout=PEER_TIMEOUT_S,
+        )
+    if proc.returncode != 0:
+        tail = (run_dir / "log.txt").read_text().strip().splitlines()[-3:]
+        raise RuntimeError(f"imitation script failed: {' '.join(tail)}")
+    result = json.loads((run_dir / "result.json").read_text())
+    return {"config": job, **{k: v for k, v in result.items() if k != "status"}}
+
+
+def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
+    """The generator alone on the true reward, evaluated like every side."""
+    import torch
+    from stable_baselines3.common.vec_env import VecNormalize
+
+    from pcail.trainer.evaluation import Evaluator, run_score
+    from pcail.trainer.setup import make_ppo, make_vec_env, seed_everything
+
+    env_id = cell.task.dataset.env_id
+    ppo = LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
+    seed_everything(cell.seed)
+    cfg = TrainConfig(
+        algo="gail",
+        env_id=env_id,
+        dataset="-",
+        seed=cell.seed,
+        total_timesteps=cell.task.total_timesteps,
+        ppo=ppo,
+    )
+    venv = VecNormalize(make_vec_env(env_id, ppo.n_envs, cell.seed), gamma=ppo.gamma)
+    model = make_ppo(venv, ppo, cell.seed, torch.device("cpu"))
+    evaluator = Evaluator(env_id, cfg.eval_episodes, cell.seed)
+    rows, evals, wall = [], [], 0.0
+    try:
+        for k in range(cfg.n_iterations):
+            start = time.perf_counter()
+            model.learn(cfg.steps_per_iteration, reset_num_timesteps=False)
+            wall += time.perf_counter() - start
+            values = model.logger.name_to_value
+            row = {
+                "time/timesteps": float(model.num_timesteps),
+                "gen/approx_kl": float(values.get("train/approx_kl", np.nan)),
+                "gen/std": float(values.get("train/std", np.nan)),
+            }
+            if (k + 1) % cfg.eval_every == 0 or k + 1 == cfg.n_iterations:
+
+                def policy(obs: np.ndarray, det: bool = True) -> np.ndarray:
+                    return model.predict(obs, deterministic=det)[0]
+
+                result = evaluator(policy, venv.normalize_obs)
+                sampled = evaluator(lambda o: policy(o, False), venv.normalize_obs)
+                evals.append(float(np.mean(result.returns)))
+                row["eval/return_mean"] = evals[-1]
+                row["eval/return_stochastic_mean"] = float(np.mean(sampled.returns))
+            rows.append(row)
+    finally:
+        evaluator.close()
+    return {
+        "config": {"env_id": env_id, "ppo": dataclasses.asdict(ppo), "true_reward": 1},
+        "score": run_score(evals),
+        "iterations": cfg.n_iterations,
+        "timesteps": int(model.num_timesteps),
+        "wall_s": wall,
+        "curve": rows,
+    }
+
+
+def run_cell(job: tuple[Cell, str, str]) -> tuple[str, dict[str, Any] | str]:
+    """One cell in a worker process: its record, or the error text."""
+    import torch
+
+    torch.set_num_threads(1)
+    cell, root, run_root = job
+    run_dir = Path(run_root) / cell.cell_id
+    try:
+        data = dataset_path(cell.task.dataset, Path(run_root))
+        if cell.side == "ours":
+            record = run_ours(cell, data, run_dir)
+        elif cell.side == "imitation":
+            record = run_imitation(cell, data, run_dir)
+        else:
+            record = run_ppo(cell, run_dir)
+    except Exception as exc:  # a failed cell is reported and the rest go on
+        return cell.cell_id, f"{type(exc).__name__}: {exc}"
+    path = cell.path(Path(root))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps({"cell": cell.cell_id, **record}))
+    tmp.replace(path)
+    return cell.cell_id, record
+
+
+def run_cells(
+    todo: Sequence[Cell],
+    root: Path,
+    *,
+    jobs: int = 2,
+    run_root: Path = RUN_ROOT,
+    log: Callable[[str], None] = print,
+) -> dict[str, str]:
+    """Run the cells not stored yet in ``jobs`` processes; returns the failures."""
+    missing = [c for c in todo if not c.path(root).is_file()]
+    done = len(todo) - len(missing)
+    log(f"{done} of {len(todo)} cells stored; running {len(missing)}")
+    failures: dict[str, str] = {}
+    if not missing:
+        return failures
+    from tqdm import tqdm
+
+    args = [(c, str(root), str(run_root)) for c in missing]
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    with (
+        mp.get_context("spawn").Pool(jobs) as pool,
+        tqdm(total=len(missing), desc="peer cells", unit="cell") as bar,
+    ):
+        for cell_id, out in pool.imap_unordered(run_cell, args):
+            bar.update()
+            if isinstance(out, str):
+                failures[cell_id] = out
+                log(f"{cell_id}: failed: {out}")
+            else:
+                log(f"{cell_id}: score {out['score']:.1f} in {out['wall_s']:.0f} s")
+    return failures
+
+
+def run_score_of(curve: Sequence[dict[str, float]], key: str) -> float:
+    """The mean of the last 5 values of ``key`` in a curve (NaN if none)."""
+    values = [r[key] for r in curve if key in r]
+    return float(np.mean(values[-5:])) if values else float("nan")
+
+
+def load_cells(root: Path) -> dict[str, dict[str, Any]]:
+    """Every stored cell record by cell id."""
+    return {
+        str(p.relative_to(root).with_suffix("")): json.loads(p.read_text())
+        for p in sorted(root.glob("*/*/s*.json"))
+    }

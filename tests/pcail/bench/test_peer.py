@@ -1,0 +1,154 @@
+"""`pcail bench peer`: cells, their store and resume, the report's verdicts."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from pcail.bench.cli import register
+from pcail.bench.peer import (
+    CURVE_KEYS,
+    Cell,
+    PeerTask,
+    cells,
+    demo_arrays,
+    load_cells,
+    peer_tasks,
+    run_cells,
+    run_score_of,
+)
+from pcail.bench.peer_report import side_summary, verdicts, write_report
+from pcail.bench.suites import PENDULUM_PNGAIL
+
+TINY = PeerTask(PENDULUM_PNGAIL, 2048, ("ours", "ppo"))
+
+
+def test_tasks_cover_the_issue_and_cells_are_seed_major():
+    keys = [t.key for t in peer_tasks()]
+    assert keys == [
+        "pendulum-pngail",
+        "hopper-2iwil",
+        "hopper-expert",
+        "halfcheetah-expert",
+    ]
+    expert = peer_tasks()[2]
+    assert expert.expert_return is not None and expert.expert_return > 2000
+    todo = cells(peer_tasks()[:2], ("ours", "imitation"), (0, 1))
+    assert [c.cell_id for c in todo[:4]] == [
+        "pendulum-pngail/ours/s0",
+        "pendulum-pngail/imitation/s0",
+        "hopper-2iwil/ours/s0",
+        "hopper-2iwil/imitation/s0",
+    ]
+    assert len(todo) == 8 and all(c.seed == 1 for c in todo[4:])
+
+
+def test_demo_arrays_are_what_our_loader_reads(tmp_path, peer_demos):
+    path = demo_arrays(
+        peer_demos / "pn-gail/Pendulum-v1_mixture.npy",
+        "Pendulum-v1",
+        tmp_path / "d.npz",
+    )
+    data = np.load(path)
+    assert data["obs"].shape == (1000, 3) and data["acts"].shape == (1000, 1)
+    assert data["next_obs"].shape == (1000, 3) and np.isfinite(data["next_obs"]).all()
+    # PN-GAIL stores half the torque; our loader doubles it, clipped to [-2, 2]
+    assert np.abs(data["acts"]).max() <= 2.0 and np.abs(data["acts"]).max() > 1.0
+
+
+@pytest.mark.slow
+def test_cells_are_stored_once_with_their_curves(tmp_path):
+    root, runs = tmp_path / "store", tmp_path / "runs"
+    todo = cells((TINY,), ("ours", "ppo"), (0,))
+    assert run_cells(todo, root, jobs=1, run_root=runs, log=lambda _: None) == {}
+    stored = load_cells(root)
+    assert set(stored) == {"pendulum-pngail/ours/s0", "pendulum-pngail/ppo/s0"}
+    ours = stored["pendulum-pngail/ours/s0"]
+    assert ours["timesteps"] == 2048 and np.isfinite(ours["score"])
+    assert set(ours["curve"][-1]) == set(CURVE_KEYS)
+    assert ours["config"]["eval_stochastic"] is True
+    ppo = stored["pendulum-pngail/ppo/s0"]
+    assert "eval/return_stochastic_mean" in ppo["curve"][-1]
+    assert ppo["score"] == run_score_of(ppo["curve"], "eval/return_mean")
+    before = Cell(TINY, "ours", 0).path(root).stat().st_mtime_ns
+    lines: list[str] = []
+    assert run_cells(todo, root, jobs=1, run_root=runs, log=lines.append) == {}
+    assert lines == ["2 of 2 cells stored; running 0"]
+    assert Cell(TINY, "ours", 0).path(root).stat().st_mtime_ns == before
+
+
+def _record(score: float, kl: float, pmed: float, n: int = 20) -> dict:
+    curve = [
+        {
+            "time/timesteps": 1000.0 * (i + 1),
+            "gen/approx_kl": kl,
+            "gen/std": 0.5,
+            "disc/policy_median": pmed,
+            "eval/return_mean": score,
+            "eval/return_stochastic_mean": score - 10,
+        }
+        for i in range(n)
+    ]
+    return {
+        "score": score,
+        "iterations": n,
+        "timesteps": 1000 * n,
+        "wall_s": 10.0,
+        "curve": curve,
+    }
+
+
+def test_verdicts_name_what_fails():
+    task = peer_tasks()[0]
+    ours = side_summary([_record(-600, 0.08, 0.97), _record(-620, 0.08, 0.97)])
+    peer = side_summary([_record(-500, 0.02, 0.6), _record(-520, 0.02, 0.6)])
+    text = "\n".join(verdicts(task, {"ours": ours, "imitation": peer}))
+    assert "OVER 0.05" in text and "OVER 0.95" in text
+    assert "BEHIND" in text and "NOT met" in text
+    assert ours["stochastic"].mean == pytest.approx(-620)
+    good = side_summary([_record(-400, 0.02, 0.6), _record(-450, 0.02, 0.6)])
+    text = "\n".join(verdicts(task, {"ours": good, "imitation": peer}))
+    assert "OVER" not in text and "at least as good" in text and "met" in text
+
+
+def test_expert_check_against_85_percent():
+    hopper = peer_tasks()[2]
+    assert hopper.expert_return is not None
+    low = side_summary([_record(0.5 * hopper.expert_return, 0.02, 0.6)])
+    high = side_summary([_record(0.9 * hopper.expert_return, 0.02, 0.6)])
+    assert "FAILS the 85 % bar" in "\n".join(verdicts(hopper, {"ours": low}))
+    assert "passes the 85 % bar" in "\n".join(verdicts(hopper, {"ours": high}))
+
+
+def test_report_has_a_table_and_a_figure_per_measured_task(tmp_path):
+    records = {
+        "pendulum-pngail/ours/s0": _record(-500, 0.02, 0.6),
+        "pendulum-pngail/ours/s1": _record(-550, 0.02, 0.6),
+        "pendulum-pngail/imitation/s0": _record(-600, 0.02, 0.6),
+    }
+    path = write_report(peer_tasks(), records, tmp_path)
+    text = path.read_text()
+    assert "| ours | 2 | 20 | -525 +- 35 |" in text
+    assert "| imitation | 1 | 20 | -600 +- 0 | -600 one seed: no interval |" in text
+    assert (tmp_path / "figures" / "pendulum-pngail.png").stat().st_size > 5000
+    assert text.count("Not measured yet.") == 3
+
+
+def test_cli_refuses_an_unknown_task_by_name(capsys):
+    import argparse
+
+    parser = argparse.ArgumentParser()
+    register(parser.add_subparsers())
+    args = parser.parse_args(["bench", "peer", "--tasks", "walker", "--report-only"])
+    assert args.func(args) == 2
+    assert "--tasks: no task 'walker'" in capsys.readouterr().out
+
+
+def test_stored_cell_is_plain_json(tmp_path):
+    cell = Cell(TINY, "ours", 3)
+    path = cell.path(tmp_path)
+    path.parent.mkdir(parents=True)
+    path.write_text(json.dumps({"cell": cell.cell_id, **_record(-1, 0.01, 0.5)}))
+    assert list(load_cells(tmp_path)) == ["pendulum-pngail/ours/s3"]
