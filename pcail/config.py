@@ -88,27 +88,40 @@ class PPOParams:
     approx_kl exceeds 1.5 * target_kl (SB3's rule); 0 turns the guard off."""
 
 
+_MUJOCO = PPOParams(n_envs=8, n_steps=256, batch_size=256, target_kl=0.02)
+
 PPO_DEFAULTS: dict[str, PPOParams] = {
     "Pendulum-v1": PPOParams(
         n_envs=4,
-        n_steps=256,
-        batch_size=64,
+        n_steps=512,
+        batch_size=256,
         n_epochs=10,
         learning_rate=1e-3,
         gamma=0.9,
         gae_lambda=0.95,
         use_sde=True,
         sde_sample_freq=4,
+        target_kl=0.02,
     ),
-    "Hopper-v5": PPOParams(),
-    "Walker2d-v5": PPOParams(),
-    "HalfCheetah-v5": PPOParams(),
-    "Swimmer-v5": PPOParams(gamma=0.9999),
-    "Ant-v5": PPOParams(),
-    "pcail/USVRecon-v0": PPOParams(n_envs=8, n_steps=256, gamma=0.99),
+    "Hopper-v5": _MUJOCO,
+    "Walker2d-v5": _MUJOCO,
+    "HalfCheetah-v5": _MUJOCO,
+    "Swimmer-v5": dataclasses.replace(_MUJOCO, gamma=0.9999),
+    "Ant-v5": _MUJOCO,
+    "pcail/USVRecon-v0": _MUJOCO,
 }
-"""Per-environment PPO defaults: 1M timesteps give about 490 iterations on the
-MuJoCo tasks (2048 per iteration) and 200k give 195 on Pendulum (1024)."""
+"""Per-task PPO defaults, chosen by measurement (docs/benchmarks.md, "PPO
+settings"): 2048 transitions per iteration everywhere, collected by several
+envs with one batched policy call per step, minibatches of 256 and the
+trust-region guard ``target_kl = 0.02``. Without the guard GAIL's generator
+left its trust region (Pendulum: median approx_kl 2-9 over a run's second
+half with the earlier 4 x 256, lr 1e-3 settings; -1383 +- 170 at 200k). With
+it, on the PN-GAIL Pendulum file at 200k (GAIL, seeds 0-2): 4 x 512,
+minibatch 256: -623 (median approx_kl 0.02); 4 x 256, minibatch 64: -953
+(seed 0); SB3-like 4 x 512, lr 3e-4, gamma 0.99, no gSDE: -738 (seed 0).
+The MuJoCo setting is the one the project's Hopper and Ant experts were
+trained with (true reward: Hopper 3112 at 300k); 1M timesteps give 489
+iterations, 200k on Pendulum 98."""
 
 
 @dataclasses.dataclass(frozen=True)

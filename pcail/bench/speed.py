@@ -12,6 +12,14 @@ actions through the same vectorised env, no learning) is the ceiling. BC
 methods take no environment steps; their gradient steps per second are shown.
 
 PCAIL's overhead over GAIL is ``rate_gail / rate_pcail - 1`` (budget: 15 %).
+
+Whole-process rates (:func:`whole_process`): ``pcail train`` as a fresh
+process on Hopper-v5 (2IWIL pairs, :data:`WHOLE_TIMESTEPS` timesteps, task
+defaults, evaluations included), timesteps over the process's wall time, for
+``gail`` and ``pcail`` in the order gail, pcail, pcail, gail, set against raw
+Hopper-v5 stepping (one env, random actions, no learning) measured before and
+after in the same call: the target is ``gail >= 0.4 raw`` and
+``pcail >= 0.85 gail``.
 The ``imitation`` library's GAIL runs on the same pairs and budget in a
 virtual environment of its own (:mod:`pcail.bench.imitation_peer`), between
 two runs of our GAIL. The environment's rate is measured before and after
@@ -39,6 +47,8 @@ HOPPER = pairs_dataset("hopper", "Hopper-v5")
 TASKS: tuple[DatasetSpec, ...] = (HOPPER, USV_OPERATORS)
 BC_STEPS = 2000
 """Gradient steps of the BC methods in a speed run."""
+WHOLE_TIMESTEPS = 61_440
+"""Budget of a whole-process run (30 iterations of 2048)."""
 
 
 def env_step_rate(env_id: str, steps: int, seed: int = 0) -> float:
@@ -61,6 +71,76 @@ def env_step_rate(env_id: str, steps: int, seed: int = 0) -> float:
     elapsed = time.perf_counter() - start
     venv.close()
     return calls * n_envs / elapsed
+
+
+def raw_env_rate(env_id: str, steps: int, seed: int = 0) -> float:
+    """Steps per second of one plain env under random actions (no learning)."""
+    from pcail.envs.factory import make_env
+
+    env = make_env(env_id)
+    env.reset(seed=seed)
+    env.action_space.seed(seed)
+    start = time.perf_counter()
+    for _ in range(steps):
+        _, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            env.reset()
+    elapsed = time.perf_counter() - start
+    env.close()
+    return steps / elapsed
+
+
+def process_rate(algo: str, env_id: str, dataset: Path, timesteps: int) -> float:
+    """Timesteps per second of a whole ``pcail train`` process, start to exit."""
+    import subprocess
+    import sys
+
+    with tempfile.TemporaryDirectory() as out:
+        cmd = [
+            sys.executable,
+            "-m",
+            "pcail.cli.main",
+            "train",
+            "--algo",
+            algo,
+            "--env",
+            env_id,
+            "--dataset",
+            str(dataset),
+            "--total-timesteps",
+            str(timesteps),
+            "--device",
+            "cpu",
+            "--out",
+            out,
+        ]
+        start = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        return timesteps / (time.perf_counter() - start)
+
+
+def whole_process(
+    root: Path, timesteps: int = WHOLE_TIMESTEPS, log: Any = print
+) -> dict[str, Any]:
+    """Raw stepping, then gail, pcail, pcail, gail as processes, then raw again."""
+    env_id, path = HOPPER.env_id, dataset_path(HOPPER, root)
+    raw = [raw_env_rate(env_id, 20_000)]
+    runs: dict[str, list[float]] = {"gail": [], "pcail": []}
+    for algo in ("gail", "pcail", "pcail", "gail"):
+        runs[algo].append(process_rate(algo, env_id, path, timesteps))
+        log(f"whole process {algo}: {runs[algo][-1]:.0f} timesteps/s")
+    raw.append(raw_env_rate(env_id, 20_000))
+    rate = {algo: float(np.mean(v)) for algo, v in runs.items()}
+    return {
+        "env_id": env_id,
+        "timesteps": timesteps,
+        "raw_env": float(np.mean(raw)),
+        "raw_env_runs": raw,
+        "runs": runs,
+        **rate,
+        "gail_vs_raw": rate["gail"] / float(np.mean(raw)),
+        "pcail_vs_gail": rate["pcail"] / rate["gail"],
+    }
 
 
 def method_rate(
@@ -153,6 +233,8 @@ def measure(
             out["pcail_overhead"][env_id] = (
                 gail["steps_per_s"] / pcail["steps_per_s"] - 1
             )
+    out["whole_process"] = whole_process(root, log=log)
+    loads.append(os.getloadavg()[0])
     if imitation:
         out["imitation"] = _versus_imitation(root, timesteps, log)
         loads.append(os.getloadavg()[0])
@@ -223,6 +305,9 @@ def speed_markdown(data: dict[str, Any]) -> list[str]:
         lines.append(
             f"- PCAIL overhead over GAIL on {e}: {100 * o:+.1f} % (budget +15 %)."
         )
+    whole = data.get("whole_process")
+    if whole is not None:
+        lines += ["", *whole_process_lines(whole)]
     peer = data.get("imitation")
     if peer is not None:
         lines += ["", *imitation_lines(peer)]
@@ -246,4 +331,21 @@ def imitation_lines(peer: dict[str, Any]) -> list[str]:
         f"{_num(ours.get('steps_per_s'))} timesteps/s"
         + (f" (runs: {runs})" if runs else "")
         + f", eval return {_num(ours.get('score'), 1)}.",
+    ]
+
+
+def whole_process_lines(whole: dict[str, Any]) -> list[str]:
+    """The whole-process rates against raw stepping, in words."""
+    gail, pcail = whole["gail_vs_raw"], whole["pcail_vs_gail"]
+    return [
+        f"- Whole `pcail train` processes on {whole['env_id']} "
+        f"({whole['timesteps']} timesteps, set-up and evaluations included): "
+        f"gail {whole['gail']:.0f} timesteps/s "
+        f"({', '.join(_num(x) for x in whole['runs']['gail'])}), pcail "
+        f"{whole['pcail']:.0f} ({', '.join(_num(x) for x in whole['runs']['pcail'])});"
+        f" raw {whole['env_id']} stepping with random actions "
+        f"{whole['raw_env']:.0f} steps/s.",
+        f"- gail reaches {gail:.2f} of raw stepping (target 0.40: "
+        f"{'met' if gail >= 0.4 else 'NOT met'}); pcail runs at {pcail:.2f} of "
+        f"gail's rate (target 0.85: {'met' if pcail >= 0.85 else 'NOT met'}).",
     ]
