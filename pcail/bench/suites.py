@@ -21,7 +21,7 @@ import dataclasses
 import functools
 from typing import Any, Literal
 
-from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, PPOParams, TrainConfig
+from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, TrainConfig
 
 Source = Literal["peer", "bundled", "generated"]
 
@@ -62,20 +62,20 @@ class TaskSpec:
 
     Attributes:
         dataset: the demonstrations.
-        total_timesteps: generator timesteps of every adversarial run.
-        ppo: PPO hyper-parameters (``None``: the task's defaults).
+        total_timesteps: generator timesteps of every adversarial run, at the
+            task's PPO defaults (a suite never shrinks rollouts to buy
+            iterations).
         label_fractions: labeled fractions of the label-using methods; the
             first is the one of the main tables.
     """
 
     dataset: DatasetSpec
     total_timesteps: int
-    ppo: PPOParams | None = None
     label_fractions: tuple[float, ...] = (0.2,)
 
     @property
     def iterations(self) -> int:
-        ppo = self.ppo or PPO_DEFAULTS[self.dataset.env_id]
+        ppo = PPO_DEFAULTS[self.dataset.env_id]
         return -(-self.total_timesteps // (ppo.n_envs * ppo.n_steps))
 
 
@@ -161,7 +161,6 @@ class Suite:
             eval_episodes=self.eval_episodes,
             checkpoint_every=self.checkpoint_every,
             device="cpu",
-            ppo=task.ppo,
             params=self.params,
             tags=("bench", f"suite:{self.name}", spec.run_id),
         )
@@ -242,19 +241,8 @@ SMOKE = Suite(
     name="smoke",
     description="every method on Pendulum and Hopper pairs, two iterations: minutes",
     tasks=(
-        TaskSpec(
-            PENDULUM_PNGAIL,
-            total_timesteps=512,
-            ppo=dataclasses.replace(
-                PPO_DEFAULTS["Pendulum-v1"], n_envs=2, n_steps=128, n_epochs=2
-            ),
-            label_fractions=(0.2, 0.05),
-        ),
-        TaskSpec(
-            pairs_dataset("hopper", "Hopper-v5"),
-            total_timesteps=256,
-            ppo=PPOParams(n_steps=128, n_epochs=2),
-        ),
+        TaskSpec(PENDULUM_PNGAIL, total_timesteps=4096, label_fractions=(0.2, 0.05)),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), total_timesteps=4096),
     ),
     seeds=(0,),
     params=_TINY,
@@ -263,45 +251,35 @@ SMOKE = Suite(
     checkpoint_every=1,
 )
 
-_CPU_MUJOCO = PPOParams(n_steps=512)
-_CPU_STEPS = 100_000
+_CPU_MUJOCO_STEPS = 300_000
+_CPU_PENDULUM_STEPS = 200_000
 # Tasks in order of interest: a suite cut short has the Hopper pairs (the
-# paper's figure, issue 4's bc-conf measurement) first.
+# paper's figure, issue 4's bc-conf measurement) first. Every task runs at its
+# PPO defaults (2048 transitions per iteration): budgets are never bought by
+# shrinking rollouts, so the suite has 98-147 iterations and PCAIL's
+# phase-aware schedule (window = 100 iterations) barely acts; the schedule's
+# evidence is the paper-scale suites'.
 CPU = Suite(
     name="cpu",
     description=(
-        "Pendulum, USV, Hopper, HalfCheetah at 100k timesteps (about 196 "
-        "iterations), every method, 3 seeds: hours on 2 cores"
+        "Pendulum, USV at 200k and Hopper, HalfCheetah at 300k timesteps (98-147 "
+        "iterations at the tasks' PPO defaults), every method, 3 seeds: a day on "
+        "2 cores"
     ),
     tasks=(
-        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_MUJOCO_STEPS),
         TaskSpec(
             PENDULUM_PNGAIL,
-            _CPU_STEPS,
-            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
+            _CPU_PENDULUM_STEPS,
             label_fractions=(0.2, 0.05, 0.01),
         ),
+        TaskSpec(USV_OPERATORS, _CPU_PENDULUM_STEPS),
+        TaskSpec(progression_dataset("hopper", "Hopper-v5"), _CPU_MUJOCO_STEPS),
+        TaskSpec(pairs_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_MUJOCO_STEPS),
         TaskSpec(
-            USV_OPERATORS,
-            _CPU_STEPS,
-            ppo=dataclasses.replace(PPO_DEFAULTS["pcail/USVRecon-v0"], n_steps=64),
+            progression_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_MUJOCO_STEPS
         ),
-        TaskSpec(
-            progression_dataset("hopper", "Hopper-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO
-        ),
-        TaskSpec(
-            pairs_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_STEPS, ppo=_CPU_MUJOCO
-        ),
-        TaskSpec(
-            progression_dataset("halfcheetah", "HalfCheetah-v5"),
-            _CPU_STEPS,
-            ppo=_CPU_MUJOCO,
-        ),
-        TaskSpec(
-            PENDULUM_BUNDLED,
-            _CPU_STEPS,
-            ppo=dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=128),
-        ),
+        TaskSpec(PENDULUM_BUNDLED, _CPU_PENDULUM_STEPS),
     ),
 )
 

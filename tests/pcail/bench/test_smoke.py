@@ -102,10 +102,10 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     assert (outcome.done_before, outcome.ran, outcome.failed) == (27, 1, 0)
     assert (folder / "metrics.jsonl").read_text() == lines
     config = json.loads((folder / "config.json").read_text())
-    config["total_timesteps"] = 4096
+    config["total_timesteps"] = 8192
     (folder / "config.json").write_text(json.dumps(config))
     assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
-    config["total_timesteps"] = 512
+    config["total_timesteps"] = 4096
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
 

@@ -49,7 +49,8 @@ def test_every_config_field_is_a_flag():
     assert (config.algo, config.env_id, config.seed) == ("pcail", "Hopper-v5", 3)
     assert config.total_timesteps == 1_000_000 and config.label_fraction == 0.1
     assert config.ppo_params.n_steps == 1024 and config.ppo_params.use_sde
-    assert config.ppo_params.batch_size == 64  # the rest keep the env's defaults
+    assert config.ppo_params.batch_size == 256  # the rest keep the env's defaults
+    assert config.ppo_params.target_kl == 0.02
     assert (
         config.params.alpha0 == 0.5 and config.params.progress_signal == "disc_reward"
     )
