@@ -146,8 +146,12 @@ class AlgoParams:
     """PCAIL: horizon H in iterations of the promise target Delta_k (Eq. 8)."""
     promise_anchors: int = 1024
     """PCAIL: demonstration samples (fixed, seeded) that carry a promise target."""
-    promise_target: Literal["disc_reward"] = "disc_reward"
-    """PCAIL: definition of the promise target (one function per definition)."""
+    promise_target: Literal["likelihood_gain", "fixed_disc", "disc_reward"] = (
+        "likelihood_gain"
+    )
+    """PCAIL: definition of the promise target Delta (pcail.algorithms.promise)."""
+    promise_prior: float = 0.8
+    """PCAIL: p0, a demonstration's promise before evidence, in (0, 1)."""
     alpha0: float = 1.0
     """PCAIL scheduler: alpha(0)."""
     ema: float = 0.95
@@ -162,6 +166,10 @@ class AlgoParams:
     """PCAIL scheduler: alpha decrease when progress rises (rho > eps)."""
     progress_signal: Literal["true_return", "disc_reward"] = "true_return"
     """PCAIL scheduler: R_k from true training returns or the mean learned reward."""
+    progress_scale: Literal["demo_range", "raw"] = "demo_range"
+    """PCAIL scheduler: true returns as a share of the demonstrations' return
+    range (demo_range; the task's random-to-expert range for data without
+    rewards) or as measured (raw, the paper's literal reading)."""
     alpha_fixed: float = 0.5
     """PCAIL-S: the fixed alpha."""
     classifier_steps: int = 3000
@@ -192,12 +200,13 @@ _PROMISE = (
     "promise_horizon",
     "promise_anchors",
     "promise_target",
+    "promise_prior",
 )
 _BC = ("bc_steps", "bc_batch_size", "bc_lr", "bc_eval_every")
 _SCHEDULE = ("alpha0", "ema", "window", "eps", "step_up", "step_down")
 
 PARAMS_USED: dict[str, tuple[str, ...]] = {
-    "pcail": (*_PROMISE, *_SCHEDULE, "progress_signal"),
+    "pcail": (*_PROMISE, *_SCHEDULE, "progress_signal", "progress_scale"),
     "pcail-d": _ASSESSOR,
     "pcail-s": (*_PROMISE, "alpha_fixed"),
     "gail": _DISC,
@@ -228,6 +237,11 @@ class TrainConfig:
     """Fraction of transitions labeled (seeded whole segments) if no label_file."""
     label_file: str | None = None
     """A label-set JSON file; overrides label_fraction."""
+    label_threshold: float = 0.9
+    """Simulated labels: a segment is optimal (y = 1) when its mean ground-truth
+    confidence is at least this, else sub-optimal (y = 0), as in Eq. 5."""
+    soft_labels: bool = False
+    """Simulated labels carry the segment's mean confidence instead of 0/1."""
     seed: int = 0
     """Seed of everything random in the run."""
     total_timesteps: int = 1_000_000
@@ -271,6 +285,15 @@ class TrainConfig:
         for name in _AT_LEAST_ONE:
             if getattr(self, name) < 1:
                 raise ConfigError(name, f"must be >= 1, got {getattr(self, name)}")
+        if not 0.0 < self.label_threshold <= 1.0:
+            raise ConfigError(
+                "label_threshold", f"must lie in (0, 1], got {self.label_threshold}"
+            )
+        if not 0.0 < self.params.promise_prior < 1.0:
+            raise ConfigError(
+                "params.promise_prior",
+                f"must lie strictly between 0 and 1, got {self.params.promise_prior}",
+            )
         if self.checkpoint_every < 0:
             raise ConfigError("checkpoint_every", "must be >= 0")
         if self.ppo is None:
@@ -314,7 +337,14 @@ class TrainConfig:
         return cls.from_dict(data)
 
 
-_PROBABILITIES = {"alpha0", "alpha_fixed", "ema", "gae_lambda", "gamma"}
+_PROBABILITIES = {
+    "alpha0",
+    "alpha_fixed",
+    "ema",
+    "gae_lambda",
+    "gamma",
+    "promise_prior",
+}
 _SIGNED = {"sde_sample_freq"}
 _MAY_BE_ZERO = {
     "ent_coef",
@@ -344,6 +374,8 @@ def numeric_bounds(group: str, name: str) -> tuple[float | None, float | None, b
     if group == "config":
         if name == "label_fraction":
             return 0.0, 1.0, False
+        if name == "label_threshold":
+            return 0.0, 1.0, True
         if name in _AT_LEAST_ONE:
             return 1.0, None, False
         if name == "checkpoint_every":

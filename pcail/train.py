@@ -67,9 +67,11 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
             "ground-truth confidence to simulate them from: give a label_file",
         )
     rng = np.random.default_rng([config.seed, 1])
-    return simulate_labels(dataset, config.label_fraction, rng=rng).to_step_labels(
-        dataset
+    threshold = None if config.soft_labels else config.label_threshold
+    labels = simulate_labels(
+        dataset, config.label_fraction, rng=rng, threshold=threshold
     )
+    return labels.to_step_labels(dataset)
 
 
 def _file_logger(out_dir: Path) -> logging.Logger:
@@ -97,6 +99,7 @@ def run(
     from pcail.trainer.setup import (
         demo_tensors,
         resolve_device,
+        return_range,
         seed_everything,
         spaces_of,
     )
@@ -128,10 +131,21 @@ def run(
     demos = demo_tensors(dataset, labels, act_space, device)
     files = RunDirReporter(out_dir)
     sink: Reporter = files if reporter is None else MultiReporter([files, reporter])
-    trainer_cls = {"bc": BCTrainer, "bc-conf": ConfidenceBCTrainer}.get(
-        config.algo, AdversarialTrainer
-    )
-    trainer = trainer_cls(config, demos, rng, out_dir, sink, device, log=run_log.info)
+    trainer: AdversarialTrainer | BCTrainer
+    if config.algo in ("bc", "bc-conf"):
+        bc_cls = BCTrainer if config.algo == "bc" else ConfidenceBCTrainer
+        trainer = bc_cls(config, demos, rng, out_dir, sink, device, log=run_log.info)
+    else:
+        trainer = AdversarialTrainer(
+            config,
+            demos,
+            rng,
+            out_dir,
+            sink,
+            device,
+            log=run_log.info,
+            return_range=return_range(dataset, config.env_id),
+        )
     prep = trainer.prepare()
     run_log.info("prepared: %s", json.dumps(prep))
     if state is not None:

@@ -43,6 +43,8 @@ class MethodContext:
             on raw observations, without gradient.
         rng: the run's generator for all sampling.
         log: a line for the run's log.
+        return_range: (low, high) true return that maps to 0 and 1 on PCAIL's
+            progress scale, or None (see ``pcail.trainer.setup.return_range``).
     """
 
     params: AlgoParams
@@ -51,6 +53,7 @@ class MethodContext:
     policy_log_prob: Callable[[torch.Tensor, torch.Tensor], torch.Tensor]
     rng: np.random.Generator
     log: Callable[[str], None] = print
+    return_range: tuple[float, float] | None = None
 
 
 def bce(logits: torch.Tensor, target: float | torch.Tensor) -> torch.Tensor:
@@ -136,7 +139,7 @@ class AdversarialMethod(nn.Module):
         return {}
 
     def before_disc_update(
-        self, batch: PolicyBatch, progress: float
+        self, batch: PolicyBatch, progress: float | None
     ) -> dict[str, float]:
         """Per-iteration update of the method's scores; returns metrics."""
         return {}
@@ -159,12 +162,13 @@ class AdversarialMethod(nn.Module):
         return {}
 
     # -- the loop ------------------------------------------------------------
-    def update(self, batch: PolicyBatch, progress: float) -> dict[str, float]:
+    def update(self, batch: PolicyBatch, progress: float | None) -> dict[str, float]:
         """One iteration: the method's scores, then ``disc_updates`` D steps.
 
         Args:
             batch: this iteration's policy samples.
-            progress: ``R_k``, this iteration's progress signal (PCAIL's scheduler).
+            progress: ``R_k``, this iteration's progress signal (PCAIL's
+                scheduler); None until a training episode has ended.
         """
         metrics = {"disc/policy_median": self.policy_median(batch)}
         metrics.update(self.before_disc_update(batch, progress))

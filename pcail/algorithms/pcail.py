@@ -22,16 +22,25 @@ sample, labeled ones included. Ablations: ``pcail-d`` (no dual score:
 
 from __future__ import annotations
 
+import math
+from collections import deque
 from typing import Any, ClassVar, TypeVar
 
+import numpy as np
 import torch
 
 from pcail.algorithms.assessor import AssessorTrainer, DualScoreAssessor
 from pcail.algorithms.base import AdversarialMethod
 from pcail.algorithms.demos import PolicyBatch
-from pcail.algorithms.promise import PROMISE_TARGETS
+from pcail.algorithms.promise import PROMISE_TARGETS, PromiseInputs, r_squared
 
 T = TypeVar("T", float, torch.Tensor)
+
+HELD_OUT = 0.2
+"""Share of the promise anchors kept out of the head's training, for R^2."""
+R2_WINDOW = 20
+"""Iterations over which a promise head under R^2 = 0.05 is said to predict nothing."""
+R2_FLOOR = 0.05
 
 
 class PhaseAwareScheduler:
@@ -160,12 +169,32 @@ class PCAIL(AdversarialMethod):
                 self.ctx.rng.choice(len(d), size=n, replace=False), device=d.obs.device
             )
             self.register_buffer("anchors", anchors)
+            self.n_train = n - int(HELD_OUT * n)
             self.promise = PROMISE_TARGETS[p.promise_target](
-                d.obs[anchors],
-                d.obs.mean(0),
-                d.obs.std(0),
-                p.promise_neighbours,
-                p.promise_horizon,
+                PromiseInputs(
+                    anchor_obs=d.obs[anchors],
+                    anchor_acts=d.acts[anchors],
+                    obs_mean=d.obs.mean(0),
+                    obs_std=d.obs.std(0),
+                    act_mean=d.acts.mean(0),
+                    act_std=d.acts.std(0),
+                    neighbours=p.promise_neighbours,
+                    horizon=p.promise_horizon,
+                    prior=p.promise_prior,
+                    policy_log_prob=self.ctx.policy_log_prob,
+                    reward=self._reward_sa,
+                )
+            )
+            head = self.assessor.promise_head
+            assert head is not None
+            with torch.no_grad():  # the head starts at the prior: p = p0 everywhere
+                head.weight.zero_()
+                head.bias.fill_(math.log(p.promise_prior / (1 - p.promise_prior)))
+            self.r2_history: deque[float] = deque(maxlen=R2_WINDOW)
+            self.r2_warned = False
+            self.ctx.log(
+                f"{self.name}: promise target {p.promise_target!r} on {n} anchors "
+                f"({n - self.n_train} held out for assess/promise_r2)"
             )
         self.scheduler = PhaseAwareScheduler(
             alpha0=p.alpha0,
@@ -184,8 +213,47 @@ class PCAIL(AdversarialMethod):
     def fixed_alpha(self) -> float:
         return self.params.alpha0
 
+    def _reward_sa(self, obs: torch.Tensor, acts: torch.Tensor) -> torch.Tensor:
+        """The current discriminator's ``-log D(s, a)`` (PCAIL's D reads no s')."""
+        zeros = torch.zeros(len(obs), device=obs.device)
+        return self.reward(obs, acts, obs, zeros)
+
+    def progress_value(self, ret: float) -> float:
+        """``R_k`` on the scheduler's scale (``progress_scale``, ALGORITHMS.md)."""
+        p, span = self.params, self.ctx.return_range
+        if p.progress_scale == "raw" or p.progress_signal != "true_return" or not span:
+            return ret
+        low, high = span
+        return (ret - low) / (high - low)
+
+    def _promise_r2(self, target: torch.Tensor) -> dict[str, float]:
+        """R^2 of the head on the held-out anchors; logs once when it predicts
+        nothing over a window (median under 0.05)."""
+        held = self.anchors[self.n_train :]
+        if len(held) < 2:
+            return {}
+        with torch.no_grad():
+            pred = self.assessor.promise_raw(self.trainer.x[held])
+        r2 = r_squared(pred, target[self.n_train :])
+        if not np.isfinite(r2):
+            return {}
+        self.r2_history.append(r2)
+        window = self.r2_history
+        if len(window) == window.maxlen and not self.r2_warned:
+            median = float(np.median(window))
+            if median < R2_FLOOR:
+                self.r2_warned = True
+                self.ctx.log(
+                    f"{self.name}: the promise head predicts nothing: held-out "
+                    f"R^2 median {median:.3f} over the last {len(window)} "
+                    f"iterations (under {R2_FLOOR}); its promise is noise around "
+                    f"the prior p0 = {self.params.promise_prior}, so the targets "
+                    "while alpha is high carry no per-demonstration information"
+                )
+        return {"assess/promise_r2": r2}
+
     def before_disc_update(
-        self, batch: PolicyBatch, progress: float
+        self, batch: PolicyBatch, progress: float | None
     ) -> dict[str, float]:
         p = self.params
         metrics: dict[str, float] = {}
@@ -195,7 +263,11 @@ class PCAIL(AdversarialMethod):
         bce, cons, prom = [], [], []
         for step in range(p.assess_updates):
             if target is not None and step % 2 == 1:
-                prom.append(self.trainer.promise_step(self.anchors, target))
+                prom.append(
+                    self.trainer.promise_step(
+                        self.anchors[: self.n_train], target[: self.n_train]
+                    )
+                )
             else:
                 b, c = self.trainer.conf_step()
                 bce.append(b)
@@ -206,17 +278,10 @@ class PCAIL(AdversarialMethod):
                 metrics["assess/cons_loss"] = sum(cons) / len(cons)
             if prom:
                 metrics["assess/promise_loss"] = sum(prom) / len(prom)
+        if target is not None:
+            metrics.update(self._promise_r2(target))
         if self.with_scheduler:
-            self._alpha = self.scheduler.update(progress)
-            s = self.scheduler
-            metrics.update(
-                {
-                    "schedule/alpha": s.alpha,
-                    "schedule/rho": s.rho,
-                    "schedule/rbar": s.rbar,
-                    "schedule/return": float(progress),
-                }
-            )
+            metrics.update(self._schedule(progress))
         elif self.with_promise:
             metrics["schedule/alpha"] = self._alpha
         conf, promise = self.trainer.scores(
@@ -227,8 +292,32 @@ class PCAIL(AdversarialMethod):
         if promise is not None:
             metrics["assess/promise_mean"] = float(promise.mean())
         metrics["assess/target_mean"] = float(y.mean())
+        labels = self.demos.labels
+        groups = {
+            "optimal": labels >= 0.5,
+            "suboptimal": labels < 0.5,
+            "unlabeled": torch.isnan(labels),
+        }
+        for group, mask in groups.items():
+            if bool(mask.any()):
+                metrics[f"assess/target_mean_{group}"] = float(y[mask].mean())
+                metrics[f"assess/conf_mean_{group}"] = float(conf[mask].mean())
         self._targets = y
         return metrics
+
+    def _schedule(self, progress: float | None) -> dict[str, float]:
+        """Advance the scheduler on a real return; alpha stays alpha0 before one."""
+        if progress is None:
+            return {"schedule/alpha": self._alpha}
+        ret = self.progress_value(progress)
+        self._alpha = self.scheduler.update(ret)
+        s = self.scheduler
+        return {
+            "schedule/alpha": s.alpha,
+            "schedule/rho": s.rho,
+            "schedule/rbar": s.rbar,
+            "schedule/return": ret,
+        }
 
     @torch.no_grad()
     def step_scores(
@@ -261,6 +350,7 @@ class PCAIL(AdversarialMethod):
         }
         if self.with_promise:
             state["promise"] = self.promise.state()
+            state["r2"] = {"history": list(self.r2_history), "warned": self.r2_warned}
         return state
 
     def load_extra_state(self, state: dict[str, Any]) -> None:
@@ -268,6 +358,8 @@ class PCAIL(AdversarialMethod):
         self._alpha = state["alpha"]
         if self.with_promise:
             self.promise.load_state(state["promise"])
+            self.r2_history.extend(state["r2"]["history"])
+            self.r2_warned = state["r2"]["warned"]
 
 
 class PCAILWithoutDualScore(PCAIL):

@@ -48,7 +48,7 @@ class WGAIL(AdversarialMethod):
         return len(d) * torch.softmax(log_w, 0)
 
     def before_disc_update(
-        self, batch: PolicyBatch, progress: float
+        self, batch: PolicyBatch, progress: float | None
     ) -> dict[str, float]:
         k, p = self.iteration, self.params
         if 0 < k <= p.wgail_until and k % p.wgail_every == 0:

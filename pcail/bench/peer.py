@@ -287,8 +287,11 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
                 def policy(obs: np.ndarray, det: bool = True) -> np.ndarray:
                     return model.predict(obs, deterministic=det)[0]
 
-                result = evaluator(policy, venv.normalize_obs)
-                sampled = evaluator(lambda o: policy(o, False), venv.normalize_obs)
+                def normalize(obs: np.ndarray) -> np.ndarray:
+                    return np.asarray(venv.normalize_obs(obs))
+
+                result = evaluator(policy, normalize)
+                sampled = evaluator(lambda o: policy(o, False), normalize)
                 evals.append(float(np.mean(result.returns)))
                 row["eval/return_mean"] = evals[-1]
                 row["eval/return_stochastic_mean"] = float(np.mean(sampled.returns))

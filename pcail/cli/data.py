@@ -8,7 +8,8 @@ Subcommands::
     pcail data generate --list
     pcail data info PATH [--labels LABELS.json] [--env-id ID] [--json]
     pcail data label PATH --out LABELS.json [--fraction F] [--seed N]
-                          [--segment-length L] [--env-id ID]
+                          [--segment-length L] [--threshold T | --soft]
+                          [--env-id ID]
 
 The main CLI calls :func:`register`; ``python -m pcail.cli.data`` runs
 :func:`main` alone. Input errors print one line naming the file or flag and
@@ -136,6 +137,7 @@ def _label(args: argparse.Namespace) -> int:
             args.fraction,
             rng=np.random.default_rng(args.seed),
             segment_length=args.segment_length,
+            threshold=None if args.soft else args.threshold,
         )
     except LabelError as exc:
         raise LabelError(f"{args.path}: {exc}") from exc
@@ -214,6 +216,15 @@ def register(
     label.add_argument("--fraction", type=_fraction, default=0.2)
     label.add_argument("--seed", type=int, default=0)
     label.add_argument("--segment-length", type=_positive_int, default=20)
+    label.add_argument(
+        "--threshold",
+        type=_fraction,
+        default=0.9,
+        help="mean confidence from which a segment is optimal (1), else 0",
+    )
+    label.add_argument(
+        "--soft", action="store_true", help="keep each segment's mean confidence"
+    )
     label.add_argument("--env-id", help="the task (checked against the file's)")
     label.set_defaults(func=_label)
     return data

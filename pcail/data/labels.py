@@ -34,6 +34,11 @@ FORMAT = "pcail-labels"
 FORMAT_VERSION = 1
 DEFAULT_SEGMENT_LENGTH = 20
 """Steps per simulated segment (rows of unstructured data are 1-step segments)."""
+BINARY_THRESHOLD = 0.9
+"""Mean ground-truth confidence from which a simulated segment is optimal. The
+public files' optimal demonstrators sit at 1.0 and their sub-optimal ones at
+0.51 or below (PN-GAIL Pendulum) or about 0 (2IWIL), so 0.9 separates them;
+a generated progression's middle checkpoints fall on the sub-optimal side."""
 
 
 class LabelError(DatasetError):
@@ -245,6 +250,7 @@ def simulate_labels(
     *,
     rng: np.random.Generator,
     segment_length: int = DEFAULT_SEGMENT_LENGTH,
+    threshold: float | None = BINARY_THRESHOLD,
 ) -> LabelSet:
     """Label a seeded random choice of whole segments from ground truth.
 
@@ -252,14 +258,19 @@ def simulate_labels(
     steps (the last one shorter); segments are drawn without replacement
     until ``fraction`` of the transitions is covered, the last drawn one
     trimmed to hit the target exactly. Rows of unstructured data are
-    one-step trajectories, so their segments are single rows. A segment's
-    value is the mean ground-truth confidence over its steps.
+    one-step trajectories, so their segments are single rows. A segment is
+    optimal (1) when the mean ground-truth confidence over its steps is at
+    least ``threshold``, else sub-optimal (0): the binary labels of Eq. 5,
+    as a labeler gives them. With ``threshold=None`` it keeps that mean
+    (soft labels).
 
     Args:
         dataset: Demonstrations with a ``confidence`` array.
         fraction: Share of transitions to label, in [0, 1].
         rng: The random generator (the only source of randomness).
         segment_length: Steps per segment, >= 1.
+        threshold: Mean confidence from which a segment is optimal, in
+            (0, 1]; None keeps the mean itself.
 
     Returns:
         Version 1 of a label set bound to ``dataset`` by its content hash.
@@ -276,6 +287,8 @@ def simulate_labels(
         )
     if not 0.0 <= fraction <= 1.0:
         raise LabelError(f"fraction must lie in [0, 1], got {fraction}")
+    if threshold is not None and not 0.0 < threshold <= 1.0:
+        raise LabelError(f"threshold must lie in (0, 1], got {threshold}")
     if segment_length < 1:
         raise LabelError(f"segment_length must be >= 1, got {segment_length}")
     lengths = dataset.episode_ends - dataset.episode_starts
@@ -298,6 +311,8 @@ def simulate_labels(
             t1 -= int(covered[rank] - target)
         begin = dataset.episode_starts[seg_traj[k]]
         value = float(np.mean(dataset.confidence[begin + t0 : begin + t1]))
+        if threshold is not None:
+            value = float(value >= threshold)
         segments.append(
             Segment(
                 int(seg_traj[k]), t0, t1, min(max(value, 0.0), 1.0), "simulated", now
@@ -311,6 +326,7 @@ def simulate_labels(
             "simulated": True,
             "fraction": fraction,
             "segment_length": segment_length,
+            "threshold": threshold,
         },
     )
 

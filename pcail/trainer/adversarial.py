@@ -82,6 +82,7 @@ class AdversarialTrainer:
         reporter: Reporter,
         device: torch.device,
         log: Any = print,
+        return_range: tuple[float, float] | None = None,
     ) -> None:
         self.config, self.rng, self.out_dir = config, rng, out_dir
         self.reporter, self.device, self.log = reporter, device, log
@@ -105,10 +106,11 @@ class AdversarialTrainer:
             policy_log_prob=self._policy_log_prob,
             rng=rng,
             log=log,
+            return_range=return_range,
         )
         self.method: AdversarialMethod = METHODS[config.algo](demos, ctx).to(device)
         self.iteration = 0
-        self.last_return = 0.0
+        self.last_return: float | None = None  # no training episode has ended yet
         self.eval_returns: list[float] = []
         self.wall_s = 0.0
         self._iter_metrics: dict[str, float] = {}
@@ -137,10 +139,9 @@ class AdversarialTrainer:
         if returns:
             self.last_return = float(np.mean(returns))
             self._iter_metrics["rollout/return_mean"] = self.last_return
+        progress: float | None = self.last_return
         if self.config.params.progress_signal == "disc_reward":
             progress = float(rews.mean())
-        else:
-            progress = self.last_return
         self._iter_metrics.update(self.method.update(batch, progress))
         self._iter_metrics["rollout/learned_reward_mean"] = float(rews.mean())
 

@@ -127,6 +127,26 @@ def demo_tensors(
     )
 
 
+def return_range(dataset: Dataset, env_id: str) -> tuple[float, float] | None:
+    """The range that puts a true return on PCAIL's progress scale (0 to 1).
+
+    The demonstrations' lowest and highest trajectory return where they carry
+    rewards and differ; else the task's random-policy return and the
+    project's expert return (``experts.json``); else None (the scheduler then
+    reads raw returns).
+    """
+    if dataset.rews is not None and dataset.n_trajectories > 1:
+        returns = np.add.reduceat(np.asarray(dataset.rews), dataset.episode_starts)
+        if float(returns.max() - returns.min()) > 1e-6:
+            return float(returns.min()), float(returns.max())
+    from pcail.experts.policy import load_records
+
+    record = load_records().get(env_id)
+    if record is None:
+        return None
+    return float(record["random_return"]), float(record["return_mean"])
+
+
 def needs_labels(config: TrainConfig) -> bool:
     from pcail.algorithms import METHODS
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -9,7 +10,14 @@ from pathlib import Path
 import pytest
 
 from pcail.algorithms.base import MethodError
-from pcail.config import ALGORITHMS, AlgoParams, ConfigError, PPOParams, TrainConfig
+from pcail.config import (
+    ALGORITHMS,
+    PPO_DEFAULTS,
+    AlgoParams,
+    ConfigError,
+    PPOParams,
+    TrainConfig,
+)
 from pcail.reporting import NullReporter, read_metrics
 from pcail.train import run
 
@@ -41,7 +49,12 @@ ASSESS = {"assess/conf_mean", "assess/target_mean", "assess/conf_loss"}
 PROMISE = {"assess/promise_mean", "assess/promise_loss"}
 
 
+# Tests keep iterations short (1024 transitions); benchmarks use the defaults.
+PENDULUM_PPO = dataclasses.replace(PPO_DEFAULTS["Pendulum-v1"], n_steps=256)
+
+
 def pendulum(peer_demos: Path, algo: str, **kw) -> TrainConfig:
+    kw.setdefault("ppo", PENDULUM_PPO)
     return TrainConfig(
         algo=algo,
         env_id="Pendulum-v1",

@@ -116,7 +116,7 @@ def main(job_path):
         reward_net=reward_net,
         allow_variable_horizon=True,
     )
-    curve = []
+    curve: list = []
     start = time.perf_counter()
     eval_s = [0.0]
 

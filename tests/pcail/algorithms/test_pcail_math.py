@@ -19,7 +19,11 @@ from pcail.algorithms.pcail import (
 )
 from pcail.algorithms.promise import (
     DiscRewardPromise,
-    knn_mean_reward,
+    FixedDiscPromise,
+    LikelihoodGainPromise,
+    PromiseInputs,
+    knn_mean,
+    r_squared,
     standardise_clip,
 )
 from pcail.data.dataset import Dataset
@@ -130,11 +134,11 @@ def test_semi_conf_risk_values_and_non_negative_correction():
     assert risk.item() == pytest.approx(0.8 * math.log(2))
 
 
-def test_knn_mean_reward_and_standardise():
+def test_knn_mean_and_standardise():
     anchors = torch.tensor([[0.0, 0.0], [10.0, 10.0]])
     states = torch.tensor([[0.1, 0.0], [0.0, 0.2], [5.0, 5.0], [10.0, 9.0]])
     rews = torch.tensor([1.0, 3.0, 100.0, 7.0])
-    m = knn_mean_reward(anchors, states, rews, k=2)
+    m = knn_mean(anchors, states, rews, k=2)
     assert m.tolist() == pytest.approx([2.0, (100.0 + 7.0) / 2])
     z = standardise_clip(torch.tensor([1.0, 3.0]))
     assert z.tolist() == pytest.approx([-1 / math.sqrt(2), 1 / math.sqrt(2)])
@@ -154,13 +158,28 @@ def _batch(states: list[list[float]], rews: list[float]) -> PolicyBatch:
     )
 
 
-def test_promise_target_rises_where_the_policy_improves():
+def _inputs(anchors: torch.Tensor, acts: torch.Tensor, **fns) -> PromiseInputs:
+    d = anchors.shape[1]
+    return PromiseInputs(
+        anchor_obs=anchors,
+        anchor_acts=acts,
+        obs_mean=torch.zeros(d),
+        obs_std=torch.ones(d),
+        act_mean=torch.zeros(acts.shape[1]),
+        act_std=torch.ones(acts.shape[1]),
+        neighbours=1,
+        horizon=2,
+        prior=0.8,
+        policy_log_prob=fns.get("log_prob", lambda o, a: torch.zeros(len(o))),
+        reward=fns.get("reward", lambda o, a: torch.zeros(len(o))),
+    )
+
+
+def test_first_promise_target_rises_where_the_policy_improves():
     # Anchor A at the origin, anchor B far away. The policy's reward near A
     # rises by 1 per iteration; near B it stays at 5. H = 2, K = 1.
     anchors = torch.tensor([[0.0, 0.0], [10.0, 10.0]])
-    promise = DiscRewardPromise(
-        anchors, torch.zeros(2), torch.ones(2), neighbours=1, horizon=2
-    )
+    promise = DiscRewardPromise(_inputs(anchors, torch.zeros(2, 1)))
     deltas = [
         promise.update(_batch([[0.0, 0.1], [10.0, 10.1]], [float(k), 5.0]))
         for k in range(4)
@@ -171,3 +190,68 @@ def test_promise_target_rises_where_the_policy_improves():
     # The raw increase is (m_k - m_{k-H}) / H = 1 at A and 0 at B.
     raw = (promise.history[-1] - promise.history[0]) / 2
     assert raw.tolist() == pytest.approx([1.0, 0.0])
+
+
+PRIOR_LOGIT = math.log(0.8 / 0.2)
+
+
+def test_likelihood_gain_keeps_sign_and_scale_around_the_prior():
+    # Two anchors in the same state with different actions: the policy takes
+    # up the first (log-likelihood +1 per iteration) and drops the second
+    # (-0.5 per iteration). H = 2.
+    anchors = torch.zeros(2, 3)
+    acts = torch.tensor([[1.0], [-1.0]])
+    k = {"now": 0}
+
+    def log_prob(obs, a):
+        return torch.tensor([1.0, -0.5]) * k["now"]
+
+    promise = LikelihoodGainPromise(_inputs(anchors, acts, log_prob=log_prob))
+    targets = []
+    for step in range(4):
+        k["now"] = step
+        targets.append(promise.update(_batch([[0.0, 0.0, 0.0]], [0.0])))
+    # before H iterations of evidence: the prior p0 = 0.8 for every anchor
+    assert targets[0].tolist() == pytest.approx([PRIOR_LOGIT] * 2)
+    assert targets[1].tolist() == pytest.approx([PRIOR_LOGIT] * 2)
+    # Delta = (1, -0.5); tau = RMS = sqrt((1 + 0.25) / 2)
+    tau = math.sqrt(0.625)
+    assert targets[2].tolist() == pytest.approx(
+        [PRIOR_LOGIT + 1 / tau, PRIOR_LOGIT - 0.5 / tau]
+    )
+    p = torch.sigmoid(targets[3])
+    assert p[0] > 0.8 > p[1] and float(p.mean()) != pytest.approx(0.5)
+
+
+def test_fixed_disc_scores_both_horizons_with_the_current_discriminator():
+    # The policy moves its action toward anchor A's (0 -> 1) over two
+    # iterations while D changes every iteration. Both horizons are scored by
+    # the current D, so D's drift (a constant added to every reward) cancels.
+    anchors = torch.zeros(2, 1)
+    acts = torch.tensor([[1.0], [-5.0]])
+    drift = {"d": 0.0}
+
+    def reward(obs, a):
+        return -((a[:, 0] - 1.0) ** 2) + drift["d"]
+
+    promise = FixedDiscPromise(_inputs(anchors, acts, reward=reward))
+    for step, act in enumerate([0.0, 0.5, 1.0]):
+        drift["d"] = 100.0 * step
+        batch = PolicyBatch(
+            obs=torch.zeros(1, 1),
+            acts=torch.tensor([[act]]),
+            next_obs=torch.zeros(1, 1),
+            dones=torch.zeros(1),
+            rews=torch.zeros(1),
+        )
+        target = promise.update(batch)
+    # Delta = (r(1) - r(0)) / 2 = (0 - (-1)) / 2 = 0.5 at both anchors (K = 1,
+    # one policy sample): the same rise, scaled by its own RMS: +1 from p0.
+    assert target.tolist() == pytest.approx([PRIOR_LOGIT + 1.0] * 2)
+
+
+def test_r_squared():
+    t = torch.tensor([0.0, 1.0, 2.0, 3.0])
+    assert r_squared(t, t) == 1.0
+    assert r_squared(torch.full((4,), 1.5), t) == pytest.approx(0.0)
+    assert math.isnan(r_squared(t, torch.ones(4)))

@@ -43,7 +43,16 @@ def test_simulated_fraction_and_values(pendulum: Dataset) -> None:
     assert steps.shape == (1000,)
     labeled = ~np.isnan(steps)
     assert labeled.sum() == 200
-    np.testing.assert_allclose(steps[labeled], pendulum.confidence[labeled])
+    # binary, as in Eq. 5: optimal where the segment's mean confidence >= 0.9
+    np.testing.assert_array_equal(
+        steps[labeled], (pendulum.confidence[labeled] >= 0.9).astype(np.float32)
+    )
+    soft = simulate_labels(pendulum, 0.2, rng=np.random.default_rng(0), threshold=None)
+    np.testing.assert_allclose(
+        soft.to_step_labels(pendulum)[labeled], pendulum.confidence[labeled]
+    )
+    with pytest.raises(LabelError, match="threshold must lie in"):
+        simulate_labels(pendulum, 0.2, rng=np.random.default_rng(0), threshold=0.0)
     assert all(s.length <= 20 and s.labeler == "simulated" for s in labels.segments)
     assert labels.dataset_hash == pendulum.content_hash()
 
