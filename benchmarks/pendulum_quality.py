@@ -1,9 +1,12 @@
 """Eval return after 200k timesteps on Pendulum-v1 (PN-GAIL file, 20 % labeled).
 
-Runs gail, 2iwil and pcail with 3 seeds each, two runs at a time (one torch
-thread each), skipping finished runs and resuming interrupted ones from their
-checkpoints, then prints and writes the table to
-``benchmarks/results/pendulum_200k.md``.
+Runs gail, 2iwil and pcail with 5 seeds each at the library's defaults, two
+runs at a time (one torch thread each), skipping runs finished with the same
+config and resuming interrupted ones from their checkpoints, then prints and
+writes the table, with the diagnostics that say whether a run can be trusted
+(median ``gen/approx_kl`` and ``disc/policy_median`` over the second half,
+final ``gen/std``, PCAIL's alpha at the end and its median
+``assess/promise_r2``), to ``benchmarks/results/pendulum_200k.md``.
 
     .venv/bin/python benchmarks/pendulum_quality.py [--timesteps 200000] [--jobs 2]
 """
@@ -13,29 +16,67 @@ from __future__ import annotations
 import argparse
 import json
 import multiprocessing as mp
-import statistics
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 DATASET = ROOT.parent / "shared/data/peer-demos/pn-gail/Pendulum-v1_mixture.npy"
 ALGOS = ("gail", "2iwil", "pcail")
-SEEDS = (0, 1, 2)
+SEEDS = (0, 1, 2, 3, 4)
 
 
-def _one(job: tuple[str, int, int, str]) -> dict:
-    algo, seed, timesteps, out = job
+def _config(algo: str, seed: int, timesteps: int):
     from pcail.config import TrainConfig
-    from pcail.train import run
 
-    config = TrainConfig(
+    return TrainConfig(
         algo=algo,
         env_id="Pendulum-v1",
         dataset=str(DATASET),
         label_fraction=0.2,
         seed=seed,
         total_timesteps=timesteps,
+        device="cpu",
     )
-    return run(config, out_dir=out, resume=True).to_dict()
+
+
+def _one(job: tuple[str, int, int, str]) -> dict:
+    algo, seed, timesteps, out = job
+    from pcail.train import run
+
+    return run(_config(algo, seed, timesteps), out_dir=out, resume=True).to_dict()
+
+
+def _done(run_dir: Path, algo: str, seed: int, timesteps: int) -> bool:
+    config, result = run_dir / "config.json", run_dir / "result.json"
+    if not (config.exists() and result.exists()):
+        return False
+    return json.loads(config.read_text()) == _config(algo, seed, timesteps).to_dict()
+
+
+def diagnostics(run_dir: Path) -> dict[str, float]:
+    """Second-half medians of the trust-region and discriminator keys, and more."""
+    rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").open()]
+    half = rows[len(rows) // 2 :]
+
+    def med(key: str, among: list[dict]) -> float:
+        values = [r[key] for r in among if key in r]
+        return float(np.median(values)) if values else float("nan")
+
+    return {
+        "approx_kl": med("gen/approx_kl", half),
+        "policy_median": med("disc/policy_median", half),
+        "std": rows[-1].get("gen/std", float("nan")),
+        "alpha_end": rows[-1].get("schedule/alpha", float("nan")),
+        "promise_r2": med("assess/promise_r2", rows),
+        "target_high_alpha": med(
+            "assess/target_mean", [r for r in rows if r.get("schedule/alpha", 0) >= 0.9]
+        ),
+    }
+
+
+def _fmt(x: float, digits: int = 3) -> str:
+    return "-" if not np.isfinite(x) else f"{x:.{digits}f}"
 
 
 def main() -> None:
@@ -56,12 +97,10 @@ def main() -> None:
     for seed in SEEDS:  # seed-major: every method gets its first seeds early
         for algo in ALGOS:
             run_dir = out / f"{algo}-s{seed}"
-            done = run_dir / "result.json"
-            if (
-                done.exists()
-                and json.loads(done.read_text())["timesteps"] >= args.timesteps
-            ):
-                results[(algo, seed)] = json.loads(done.read_text())
+            if _done(run_dir, algo, seed, args.timesteps):
+                results[(algo, seed)] = json.loads(
+                    (run_dir / "result.json").read_text()
+                )
             else:
                 jobs.append((algo, seed, args.timesteps, str(run_dir)))
     if args.report_only:
@@ -75,29 +114,56 @@ def main() -> None:
                 f"({res['iterations']} iterations, {res['wall_s']:.0f} s)",
                 flush=True,
             )
+    write_report(out, results, args.timesteps)
+
+
+def write_report(out: Path, results: dict, timesteps: int) -> None:
+    from pcail.bench.stats import cell_stats
+
     lines = [
-        f"# Pendulum-v1, PN-GAIL 1:4 mixture, 20 % labeled, {args.timesteps} timesteps",
+        f"# Pendulum-v1, PN-GAIL 1:4 mixture, 20 % labeled, {timesteps} timesteps",
         "",
-        "Score: mean eval return of the last 5 evaluations (5 deterministic "
-        "episodes each).",
+        "Library defaults (PPO 4 x 512 per iteration, minibatch 256, target_kl "
+        "0.02). Score: mean eval return of the last 5 evaluations (5 "
+        "deterministic episodes each). IQM with its 95 % bootstrap interval over "
+        "seeds. Diagnostics are medians over seeds of: approx_kl and D(policy) "
+        "over each run's second half, the final policy std, PCAIL's final alpha, "
+        "its promise head's held-out R^2 and its mean demonstration target while "
+        "alpha >= 0.9.",
         "",
-        "| method | seed 0 | seed 1 | seed 2 | mean +- std | "
-        "iterations | wall s (mean) |",
-        "|---|---|---|---|---|---|---|",
+        "| method | "
+        + " | ".join(f"seed {s}" for s in SEEDS)
+        + " | mean +- std | IQM [95 % CI] | iterations | approx_kl | D(policy) "
+        "| std | alpha end | promise R^2 | target (alpha >= 0.9) | wall s |",
+        "|---|" + "---|" * (len(SEEDS) + 10),
     ]
     for algo in ALGOS:
-        rs = [results[(algo, s)] for s in SEEDS if (algo, s) in results]
-        scores = [r["score"] for r in rs]
-        std = statistics.stdev(scores) if len(scores) > 1 else 0.0
+        seeds = [s for s in SEEDS if (algo, s) in results]
+        if not seeds:
+            continue
+        rs = [results[(algo, s)] for s in seeds]
+        stats = cell_stats([r["score"] for r in rs])
+        diag = [diagnostics(out / f"{algo}-s{s}") for s in seeds]
+
+        def med(key: str, diag: list = diag) -> float:
+            return float(np.nanmedian([d[key] for d in diag]))
+
+        ci = (
+            "one seed"
+            if stats.ci is None
+            else f"[{stats.ci[0]:.0f}, {stats.ci[1]:.0f}]"
+        )
         cells = " | ".join(
-            f"{results[(algo, s)]['score']:.1f}"
-            if (algo, s) in results
-            else "not yet run"
+            f"{results[(algo, s)]['score']:.0f}" if (algo, s) in results else "-"
             for s in SEEDS
         )
         lines.append(
-            f"| {algo} | {cells} | {statistics.mean(scores):.1f} +- {std:.1f} | "
-            f"{rs[0]['iterations']} | {statistics.mean(r['wall_s'] for r in rs):.0f} |"
+            f"| {algo} | {cells} | {stats.mean:.0f} +- {stats.std:.0f} | "
+            f"{stats.iqm:.0f} {ci} | {rs[0]['iterations']} | {_fmt(med('approx_kl'))} "
+            f"| {_fmt(med('policy_median'))} | {_fmt(med('std'), 2)} "
+            f"| {_fmt(med('alpha_end'), 2)} | {_fmt(med('promise_r2'))} "
+            f"| {_fmt(med('target_high_alpha'))} "
+            f"| {np.mean([r['wall_s'] for r in rs]):.0f} |"
         )
     lines += ["", "Reproduce: `.venv/bin/python benchmarks/pendulum_quality.py`"]
     report = ROOT / "benchmarks/results/pendulum_200k.md"
@@ -107,4 +173,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    with np.errstate(all="ignore"):
+        main()
