@@ -24,9 +24,14 @@ from pathlib import Path
 from pcail.bench.suites import SUITES, get_suite
 
 DEFAULT_ROOT = Path("runs/bench")
-COMMITTED_ROOTS = {"cpu": Path("benchmarks/results/bench/cpu")}
+COMMITTED_ROOTS = {
+    "cpu": Path("benchmarks/results/bench/cpu"),
+    "paper-core": Path("benchmarks/results/bench/paper-core"),
+    "paper": Path("benchmarks/results/bench/paper-core"),
+}
 """Suites whose store is committed (results only), so that they resume on any
-clone: the ``cpu`` suite spans sessions and machines."""
+clone: they span sessions and machines. ``paper`` shares ``paper-core``'s
+store, so the 20 % cells run once for both."""
 PEER_ROOT = Path("benchmarks/results/bench/peer")
 """Where ``pcail bench peer`` stores its cells (committed, one small JSON each)."""
 PEER_REPORT = Path("docs/results/peer")

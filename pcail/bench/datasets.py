@@ -3,6 +3,10 @@
 - ``peer``: a public file under the peer-demos folder, taken from the
   ``PCAIL_PEER_DEMOS`` variable (default ``../shared/data/peer-demos`` from
   the repository root); read in place, never copied;
+- ``peer-progression``: UID's D1 files of one task under that folder, joined
+  in training order with confidence from each file's mean return
+  (:func:`pcail.data.importers.uid.load_progression`) and cached like a
+  generated set;
 - ``bundled``: a dataset shipped with the package
   (:func:`pcail.data.bundle.bundled_dataset_path`);
 - ``generated``: made once by the generator registry
@@ -17,9 +21,14 @@ marks its runs unavailable and the report says they are not yet measured.
 from __future__ import annotations
 
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pcail.bench.suites import DatasetSpec
+
+if TYPE_CHECKING:
+    from pcail.data.dataset import Dataset
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 
@@ -48,19 +57,44 @@ def dataset_path(spec: DatasetSpec, suite_dir: Path) -> Path:
                 "peer-demos folder"
             )
         return path
+    if spec.source == "peer-progression":
+        return _cached(spec, suite_dir, lambda: _uid_progression(spec))
     if spec.source == "bundled":
         from pcail.data.bundle import bundled_dataset_path
 
         return bundled_dataset_path(spec.ref)
+    from pcail.data.generators import generate
+
+    return _cached(
+        spec,
+        suite_dir,
+        lambda: generate(spec.ref, seed=spec.seed, **dict(spec.options)),
+    )
+
+
+def _uid_progression(spec: DatasetSpec) -> Dataset:
+    from pcail.data.importers.uid import load_progression
+
+    folder = peer_demos_root() / spec.ref
+    files = sorted(folder.glob("*_t[0-9]*.h5"))
+    if not files:
+        raise FileNotFoundError(
+            f"no UID files *_t<N>.h5 in {folder}; set PCAIL_PEER_DEMOS to the "
+            "peer-demos folder"
+        )
+    return load_progression(files, spec.env_id)
+
+
+def _cached(spec: DatasetSpec, suite_dir: Path, make: Callable[[], Dataset]) -> Path:
+    """``<suite folder>/datasets/<key>-s<seed>.npz``, made once by ``make``."""
     path = suite_dir / "datasets" / f"{spec.key}-s{spec.seed}.npz"
     if not path.is_file():
         from pcail.data.dataset import DatasetError
-        from pcail.data.generators import generate
 
         try:
-            dataset = generate(spec.ref, seed=spec.seed, **dict(spec.options))
+            dataset = make()
         except (DatasetError, FileNotFoundError, KeyError) as exc:
-            raise DatasetUnavailable(f"{spec.key}: cannot generate: {exc}") from exc
+            raise DatasetUnavailable(f"{spec.key}: cannot make it: {exc}") from exc
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(".tmp.npz")
         dataset.save(tmp)

@@ -10,7 +10,8 @@ Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
 
 A cell is *done* when its folder holds ``result.json`` of a run that was not
 stopped and its ``config.json`` equals the cell's config (the dataset path
-aside, so that moving the peer-demos folder does not void results). A cell
+aside, so that moving the peer-demos folder does not void results, and the
+tags aside, so that suites sharing a store share their common cells). A cell
 whose folder holds the same config but no final result was interrupted and
 *resumes* from its checkpoint; anything else starts *fresh*. The index
 records every cell's last outcome (``done``, ``failed`` with the error,
@@ -32,8 +33,13 @@ State = Literal["done", "resume", "fresh"]
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
-    """A config as plain JSON data without its dataset path."""
-    return {k: v for k, v in json.loads(json.dumps(config)).items() if k != "dataset"}
+    """A config as plain JSON data without its dataset path and tags (the suite's
+    name is a tag: a cell that two suites share is done for both)."""
+    return {
+        k: v
+        for k, v in json.loads(json.dumps(config)).items()
+        if k not in ("dataset", "tags")
+    }
 
 
 class SuiteStore:

@@ -23,7 +23,7 @@ from typing import Any, Literal
 
 from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, TrainConfig
 
-Source = Literal["peer", "bundled", "generated"]
+Source = Literal["peer", "peer-progression", "bundled", "generated"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -35,11 +35,13 @@ class DatasetSpec:
             folders and the report use it.
         env_id: the task.
         source: ``peer`` (a file under the peer-demos folder,
-            ``PCAIL_PEER_DEMOS``), ``bundled`` (a dataset shipped with the
+            ``PCAIL_PEER_DEMOS``), ``peer-progression`` (UID's D1 files of
+            one task under that folder, joined in training order and cached
+            under the suite folder), ``bundled`` (a dataset shipped with the
             package) or ``generated`` (made by a registered generator and
             cached under the suite folder).
-        ref: the path under the peer-demos folder, the bundled name or the
-            generator name.
+        ref: the path under the peer-demos folder (a folder for
+            ``peer-progression``), the bundled name or the generator name.
         title: a few words for the report.
         pairs_only: rows are bare state-action pairs (no next states).
         seed: the generator's seed.
@@ -225,6 +227,15 @@ def progression_dataset(task: str, env_id: str) -> DatasetSpec:
     )
 
 
+ANT_UID = DatasetSpec(
+    "ant-uid",
+    "Ant-v5",
+    "peer-progression",
+    "uid/TRAJ_h5_D1/Ant-v2",
+    "UID D1 progression (4 checkpoints; confidence = file return on [0, 1])",
+)
+
+
 # -- suites --------------------------------------------------------------------
 
 _TINY = AlgoParams(
@@ -283,38 +294,47 @@ CPU = Suite(
     ),
 )
 
-_SWEEP = (0.15, 0.10, 0.05, 0.03, 0.01)
-PAPER = Suite(
-    name="paper",
+_PAPER_STEPS = 1_000_000
+_PAPER_PENDULUM_STEPS = 500_000
+
+
+def _paper_tasks(label_fractions: tuple[float, ...]) -> tuple[TaskSpec, ...]:
+    def task(spec: DatasetSpec, steps: int = _PAPER_STEPS) -> TaskSpec:
+        return TaskSpec(spec, steps, label_fractions=label_fractions)
+
+    return (
+        task(PENDULUM_PNGAIL, _PAPER_PENDULUM_STEPS),
+        task(pairs_dataset("hopper", "Hopper-v5")),
+        task(pairs_dataset("walker2d", "Walker2d-v5")),
+        task(pairs_dataset("halfcheetah", "HalfCheetah-v5")),
+        task(pairs_dataset("swimmer", "Swimmer-v5")),
+        task(ANT_UID),
+        task(USV_OPERATORS),
+    )
+
+
+PAPER_CORE = Suite(
+    name="paper-core",
     description=(
-        "all seven tasks at 1M timesteps, label fractions 15/10/5/3/1 %, "
-        "5 seeds: a cluster's work"
+        "the paper's seven tasks (Pendulum 500k, the rest 1M timesteps: 244 and "
+        "489 iterations), every method, 20 % labeled, 5 seeds: the headline result"
     ),
-    tasks=(
-        TaskSpec(PENDULUM_PNGAIL, 1_000_000, label_fractions=_SWEEP),
-        TaskSpec(
-            pairs_dataset("hopper", "Hopper-v5"), 1_000_000, label_fractions=_SWEEP
-        ),
-        TaskSpec(
-            pairs_dataset("walker2d", "Walker2d-v5"), 1_000_000, label_fractions=_SWEEP
-        ),
-        TaskSpec(
-            pairs_dataset("halfcheetah", "HalfCheetah-v5"),
-            1_000_000,
-            label_fractions=_SWEEP,
-        ),
-        TaskSpec(
-            pairs_dataset("swimmer", "Swimmer-v5"), 1_000_000, label_fractions=_SWEEP
-        ),
-        TaskSpec(
-            progression_dataset("ant", "Ant-v5"), 1_000_000, label_fractions=_SWEEP
-        ),
-        TaskSpec(USV_OPERATORS, 1_000_000, label_fractions=_SWEEP),
-    ),
+    tasks=_paper_tasks((0.2,)),
     seeds=(0, 1, 2, 3, 4),
 )
 
-SUITES: dict[str, Suite] = {s.name: s for s in (SMOKE, CPU, PAPER)}
+_SWEEP = (0.2, 0.15, 0.10, 0.05, 0.03, 0.01)
+PAPER = Suite(
+    name="paper",
+    description=(
+        "paper-core plus label fractions 15/10/5/3/1 %, 5 seeds: a cluster's work; "
+        "shares its 20 % cells with paper-core"
+    ),
+    tasks=_paper_tasks(_SWEEP),
+    seeds=(0, 1, 2, 3, 4),
+)
+
+SUITES: dict[str, Suite] = {s.name: s for s in (SMOKE, CPU, PAPER_CORE, PAPER)}
 """Every suite by name."""
 
 

@@ -91,3 +91,62 @@ def load(path: Path, env_id: str | None = None) -> Dataset:
         ),
         provenance=provenance(path, SOURCE, env_id, original, setting=setting),
     )
+
+
+def load_progression(paths: list[Path], env_id: str | None = None) -> Dataset:
+    """UID's D1 files of one task as one dataset, in the order given.
+
+    Each file holds the episodes of one policy taken at a point of its
+    training (``t1`` earliest). Every step's confidence is its file's mean
+    episode return put on [0, 1] across the files, lowest 0 and highest 1:
+    ``c = (R_file - min R) / (max R - min R)``. With the D1 Ant files (mean
+    returns about -33 / 1062 / 1560 / 1788) that is 0 / 0.60 / 0.87 / 1.
+
+    Raises:
+        DatasetError: When fewer than two files are given or their mean
+            returns are all equal.
+    """
+    if len(paths) < 2:
+        raise DatasetError(f"a UID progression needs two files or more, got {paths}")
+    parts = [load(Path(p), env_id) for p in paths]
+    means = np.array(
+        [np.mean(np.add.reduceat(d.rews, d.episode_starts)) for d in parts]  # type: ignore[arg-type]
+    )
+    span = float(means.max() - means.min())
+    if span <= 0:
+        raise DatasetError(f"{paths}: every file has the same mean return")
+    conf = (means - means.min()) / span
+    offsets = np.cumsum([0] + [len(d) for d in parts[:-1]])
+
+    def cat(name: str) -> np.ndarray:
+        return np.concatenate([getattr(d, name) for d in parts])
+
+    return Dataset(
+        obs=cat("obs"),
+        acts=cat("acts"),
+        episode_starts=np.concatenate(
+            [d.episode_starts + off for d, off in zip(parts, offsets, strict=True)]
+        ),
+        env_id=parts[0].env_id,
+        next_obs=cat("next_obs"),
+        rews=cat("rews"),
+        terminals=cat("terminals"),
+        confidence=np.concatenate(
+            [
+                np.full(len(d), c, dtype=np.float32)
+                for d, c in zip(parts, conf, strict=True)
+            ]
+        ),
+        traj_meta=tuple(
+            {**meta, "file_mean_return": float(m), "confidence": float(c)}
+            for d, m, c in zip(parts, means, conf, strict=True)
+            for meta in d.traj_meta
+        ),
+        provenance={
+            "source": SOURCE,
+            "env_id": parts[0].env_id,
+            "files": [str(p) for p in paths],
+            "confidence": "file mean return on [0, 1] across the files",
+            "file_mean_returns": [float(m) for m in means],
+        },
+    )

@@ -1,0 +1,60 @@
+"""Suite `paper-core`: its matrix, the Ant UID progression, cells shared."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from pcail.bench.cli import COMMITTED_ROOTS
+from pcail.bench.datasets import dataset_path
+from pcail.bench.store import comparable
+from pcail.bench.suites import ANT_UID, PAPER, PAPER_CORE
+from pcail.config import ALGORITHMS
+from pcail.data.dataset import Dataset
+
+
+def test_matrix_is_every_method_on_seven_tasks_at_20_percent_and_5_seeds():
+    runs = PAPER_CORE.runs()
+    tasks = {t.dataset.key: t for t in PAPER_CORE.tasks}
+    assert list(tasks) == [
+        "pendulum-pngail",
+        "hopper-2iwil",
+        "walker2d-2iwil",
+        "halfcheetah-2iwil",
+        "swimmer-2iwil",
+        "ant-uid",
+        "usv-operators",
+    ]
+    assert tasks["pendulum-pngail"].total_timesteps == 500_000
+    assert {t.total_timesteps for k, t in tasks.items() if k != "pendulum-pngail"} == {
+        1_000_000
+    }
+    assert {r.seed for r in runs} == {0, 1, 2, 3, 4}
+    assert {r.label_fraction for r in runs} <= {0.2, None}
+    # AIRL needs next states: not on the four 2IWIL pair files
+    assert len(runs) == 5 * (7 * len(ALGORITHMS) - 4)
+    assert tasks["hopper-2iwil"].iterations == 489
+
+
+def test_paper_shares_the_20_percent_cells_and_the_store():
+    core = {r.run_id: r for r in PAPER_CORE.runs()}
+    paper = {r.run_id: r for r in PAPER.runs()}
+    assert set(core) < set(paper)
+    spec = core["hopper-2iwil/pcail/lf200/s3"]
+    a = PAPER_CORE.config(spec, "x.npy").to_dict()
+    b = PAPER.config(paper["hopper-2iwil/pcail/lf200/s3"], "x.npy").to_dict()
+    assert a["tags"] != b["tags"] and comparable(a) == comparable(b)
+    assert COMMITTED_ROOTS["paper"] == COMMITTED_ROOTS["paper-core"]
+
+
+def test_ant_progression_from_the_uid_files(tmp_path, peer_demos, monkeypatch):
+    monkeypatch.setenv("PCAIL_PEER_DEMOS", str(peer_demos))
+    path = dataset_path(ANT_UID, tmp_path)
+    data = Dataset.load(path)
+    assert data.env_id == "Ant-v5" and data.obs.shape[1] == 27
+    returns = data.provenance["file_mean_returns"]
+    assert returns == sorted(returns) and returns[0] < 0 < 1700 < returns[-1]
+    assert sorted(set(np.round(data.confidence, 2))) == pytest.approx(
+        [0.0, 0.6, 0.87, 1.0]
+    )
+    assert dataset_path(ANT_UID, tmp_path) == path  # cached
