@@ -3,7 +3,8 @@
 Only cells that are done count (:meth:`pcail.bench.store.SuiteStore.state`
 with the suite's current config), so results of an older budget never mix
 into a report. From each run folder: ``result.json`` (score, iterations,
-timesteps, wall time) and the evaluations in ``metrics.jsonl``: the learning
+timesteps, wall time) and the evaluations in its metrics (plain or
+compacted, :func:`pcail.bench.store.read_run_metrics`): the learning
 curve ``(time/timesteps, eval/return_mean)`` and, for the USV, the task
 metrics averaged over the same last 5 evaluations as the score.
 """
@@ -11,11 +12,10 @@ metrics averaged over the same last 5 evaluations as the score.
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 from pathlib import Path
 
-from pcail.bench.store import SuiteStore
+from pcail.bench.store import SuiteStore, read_run_metrics
 from pcail.bench.suites import Suite
 
 TASK_METRICS = ("success_rate", "path_efficiency", "safety_rate")
@@ -61,11 +61,8 @@ def _mean_defined(values: list[float]) -> float:
     return sum(kept) / len(kept) if kept else math.nan
 
 
-def _evaluations(path: Path) -> list[dict[str, float]]:
-    if not path.is_file():
-        return []
-    lines = (json.loads(line) for line in path.read_text().splitlines() if line)
-    return [m for m in lines if "eval/return_mean" in m]
+def _evaluations(folder: Path) -> list[dict[str, float]]:
+    return [m for m in read_run_metrics(folder) if "eval/return_mean" in m]
 
 
 def load_records(suite: Suite, root: str | Path) -> list[RunRecord]:
@@ -78,7 +75,7 @@ def load_records(suite: Suite, root: str | Path) -> list[RunRecord]:
         result = store.result(spec.run_id)
         assert result is not None
         folder = store.run_dir(spec.run_id)
-        evals = _evaluations(folder / "metrics.jsonl")
+        evals = _evaluations(folder)
         last = evals[-LAST_EVALS:]
         records.append(
             RunRecord(

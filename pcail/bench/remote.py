@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from pcail.bench.runner import Job, Outcome, plan
-from pcail.bench.store import SuiteStore, comparable
+from pcail.bench.store import SuiteStore, compact_run, comparable
 from pcail.bench.suites import Suite
 from pcail.config import ConfigError, TrainConfig
 
@@ -63,6 +63,7 @@ def _write_local(store: SuiteStore, job: Job, run: Any, series: dict) -> None:
         "remote_id": run.id,
     }
     (folder / "result.json").write_text(json.dumps(result, indent=2))
+    compact_run(folder)
 
 
 def submit_suite(

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from pcail.bench.datasets import DatasetUnavailable, dataset_path
-from pcail.bench.store import SuiteStore
+from pcail.bench.store import SuiteStore, compact_run
 from pcail.bench.suites import Suite
 
 
@@ -114,6 +114,8 @@ def execute(job: Job) -> dict[str, Any]:
             "error": f"{type(exc).__name__}: {exc}",
             "traceback": traceback.format_exc(),
         }
+    if not result.stopped:
+        compact_run(Path(job.out_dir))
     return {"run_id": job.run_id, "status": "done", "result": result.to_dict()}
 
 

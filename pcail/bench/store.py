@@ -4,7 +4,10 @@ Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
 
     index.json                 {"suite": name, "runs": {run_id: entry}}
     runs/<run_id>/             one pcail.train.run folder per cell
-                               (config.json, metrics.jsonl, result.json, ...)
+                               (config.json, metrics.jsonl, result.json, ...);
+                               once done, compacted: config.json, result.json,
+                               run.log and metrics.jsonl.gz (REPORT_KEYS only,
+                               6 significant digits, gzip)
     datasets/                  generated datasets, cached
     report.md, figures/        pcail bench report
 
@@ -30,6 +33,75 @@ from typing import Any, Literal
 from pcail.config import TrainConfig
 
 State = Literal["done", "resume", "fresh"]
+
+REPORT_KEYS = (
+    "step",
+    "time/timesteps",
+    "time/wall_s",
+    "rollout/return_mean",
+    "gen/approx_kl",
+    "gen/std",
+    "disc/policy_median",
+    "disc/accuracy",
+    "schedule/alpha",
+    "schedule/rho",
+    "schedule/rbar",
+    "schedule/return",
+    "assess/promise_r2",
+    "assess/promise_mean",
+    "assess/conf_mean",
+    "assess/target_mean",
+)
+"""Per-iteration keys a compacted run keeps (with every ``eval/*`` key and the
+per-label-group ``assess/target_mean_*`` and ``assess/conf_mean_*``)."""
+COMPACT = "metrics.jsonl.gz"
+KEEP_FILES = ("config.json", "result.json", "run.log", COMPACT)
+
+
+def _kept(key: str) -> bool:
+    return (
+        key in REPORT_KEYS
+        or key.startswith("eval/")
+        or key.startswith(("assess/target_mean_", "assess/conf_mean_"))
+    )
+
+
+def _round(value: Any) -> Any:
+    return float(f"{value:.6g}") if isinstance(value, float) else value
+
+
+def compact_run(folder: Path) -> None:
+    """Shrink a finished run folder to what reports and resumes need (above)."""
+    import gzip
+    import shutil
+
+    rows = read_run_metrics(folder)
+    lines = "".join(
+        json.dumps({k: _round(v) for k, v in row.items() if _kept(k)}) + "\n"
+        for row in rows
+    )
+    tmp = folder / f"{COMPACT}.tmp"
+    with gzip.open(tmp, "wt", compresslevel=9) as f:
+        f.write(lines)
+    tmp.replace(folder / COMPACT)
+    for path in folder.iterdir():
+        if path.name not in KEEP_FILES:
+            shutil.rmtree(path) if path.is_dir() else path.unlink()
+
+
+def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
+    """A run folder's metrics rows, from ``metrics.jsonl`` or its compacted copy."""
+    import gzip
+
+    plain, packed = folder / "metrics.jsonl", folder / COMPACT
+    if plain.is_file():
+        text = plain.read_text()
+    elif packed.is_file():
+        with gzip.open(packed, "rt") as f:
+            text = f.read()
+    else:
+        return []
+    return [json.loads(line) for line in text.splitlines() if line]
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:

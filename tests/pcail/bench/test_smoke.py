@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from pcail.bench.runner import plan, run_suite
-from pcail.bench.store import SuiteStore
+from pcail.bench.store import KEEP_FILES, SuiteStore, read_run_metrics
 from pcail.bench.suites import SMOKE, uses_labels
 from pcail.cli.main import main
 from pcail.config import ALGORITHMS
@@ -85,6 +85,15 @@ def test_every_run_is_stored_and_indexed(suite_dir):
         assert result["algo"] == spec.method and result["iterations"] == 2
 
 
+def test_done_runs_are_compacted_to_what_reports_read(suite_dir):
+    folder = SuiteStore(suite_dir, "smoke").run_dir("pendulum-pngail/pcail/lf200/s0")
+    assert sorted(p.name for p in folder.iterdir()) == sorted(KEEP_FILES)
+    rows = read_run_metrics(folder)
+    assert len(rows) == 2 and "eval/return_mean" in rows[-1]
+    assert "schedule/alpha" in rows[-1] and "assess/target_mean_unlabeled" in rows[-1]
+    assert "gen/value_loss" not in rows[-1] and "perf/steps_per_s" not in rows[-1]
+
+
 def test_second_invocation_runs_nothing(suite_dir, capsys):
     assert main(["bench", "run", "--suite", "smoke", "--out", str(suite_dir)]) == 0
     assert "28 of 28 were done, ran 0" in capsys.readouterr().out
@@ -94,13 +103,17 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     store = SuiteStore(suite_dir, "smoke")
     run_id = "pendulum-pngail/pcail/lf200/s0"
     folder = store.run_dir(run_id)
-    lines = (folder / "metrics.jsonl").read_text()
-    (folder / "result.json").unlink()  # as if killed after its last checkpoint
+    def evals() -> list[float]:
+        rows = read_run_metrics(folder)
+        return [r["eval/return_mean"] for r in rows if "eval/return_mean" in r]
+
+    before = evals()
+    (folder / "result.json").unlink()  # as if killed before its result
     todo = plan(SMOKE, store)
     assert [(j.run_id, j.resume) for j in todo.jobs] == [(run_id, True)]
     outcome = run_suite(SMOKE, suite_dir, jobs=1, progress=False)
     assert (outcome.done_before, outcome.ran, outcome.failed) == (27, 1, 0)
-    assert (folder / "metrics.jsonl").read_text() == lines
+    assert evals() == before and len(before) == 2
     config = json.loads((folder / "config.json").read_text())
     config["total_timesteps"] = 8192
     (folder / "config.json").write_text(json.dumps(config))
