@@ -25,6 +25,7 @@ from pcail.bench.paper import (
     PAPER_USV_OPERATORS,
 )
 from pcail.bench.records import TASK_METRICS, RunRecord, load_records
+from pcail.bench.signals import signals_section
 from pcail.bench.stats import CellStats
 from pcail.bench.store import SuiteStore
 from pcail.bench.suites import Suite, TaskSpec, applies
@@ -403,6 +404,7 @@ def write_report(
         ("Learning curves", curves),
         ("Baselines", _baselines(table, datasets, suite.methods)),
         ("Ablation (Table I)", _ablation(table, datasets)),
+        ("PCAIL's signals", signals_section(suite, store, fig_dir, rel)),
         (
             "Against confidence-weighted BC",
             _versus(

@@ -19,6 +19,7 @@ SECTIONS = (
     "Learning curves",
     "Baselines",
     "Ablation (Table I)",
+    "PCAIL's signals",
     "Against confidence-weighted BC",
     "Label-fraction robustness (Fig. 6/8)",
     "USV task (Fig. 7)",
@@ -154,6 +155,11 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     for key in ("pendulum-pngail", "hopper-2iwil"):
         assert (out / "figures" / f"curves_{key}.png").stat().st_size > 1000
         assert f"figures/curves_{key}.png" in parts["Learning curves"]
+        assert (out / "figures" / f"signals_{key}.png").stat().st_size > 1000
+    # one PCAIL run per dataset, two iterations each, alpha at alpha0 = 1
+    signals = parts["PCAIL's signals"]
+    assert "| pendulum-pngail | 1 | 2 | 1.00 | - |" in signals
+    assert "| hopper-2iwil | 1 | 2 | 1.00 | - |" in signals
     table = parts["Baselines"]
     for method in ALGORITHMS:
         assert f"| {method} | " in table
