@@ -220,7 +220,8 @@ def run_imitation(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
     job = {
         "env_id": config.env_id,
         "data": str(demo_arrays(data, config.env_id, run_dir / "demos.npz")),
-        "timesteps": config.total_timesteps,
+        # whole iterations, as ours rounds up (the library rounds down)
+        "timesteps": config.n_iterations * config.steps_per_iteration,
         "seed": config.seed,
         "hidden": list(HIDDEN),
         "ppo": dataclasses.asdict(ppo),

@@ -122,7 +122,7 @@ def main(job_path):
 
     def on_round(r):
         values = learner.logger.name_to_value
-        row = {"round": r, "timesteps": int(learner.num_timesteps)}
+        row = {"round": r, "time/timesteps": int(learner.num_timesteps)}
         for key, value in values.items():
             for name in ("approx_kl", "std"):
                 if key.endswith(f"train/{name}"):
