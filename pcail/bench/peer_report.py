@@ -17,20 +17,13 @@ from typing import Any
 
 import numpy as np
 
+from pcail.bench.diagnostics import KL_LIMIT, POLICY_MEDIAN_LIMIT, second_half_median
 from pcail.bench.peer import PeerTask, run_score_of
 from pcail.bench.stats import CellStats, cell_stats
 
-KL_LIMIT = 0.05
-POLICY_MEDIAN_LIMIT = 0.95
 PENDULUM_TARGET = -561.0
 """imitation 1.0.1's GAIL on the PN-GAIL file at 200k (issue 14's measurement)."""
 EXPERT_SHARE = 0.85
-
-
-def second_half_median(curve: Sequence[dict[str, float]], key: str) -> float:
-    values = [r[key] for r in curve[len(curve) // 2 :] if key in r]
-    values = [v for v in values if np.isfinite(v)]
-    return float(np.median(values)) if values else float("nan")
 
 
 def _fmt(x: float, digits: int = 0) -> str:

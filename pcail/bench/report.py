@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from pcail.bench import figures, tables
+from pcail.bench.diagnostics import diagnostics_section
 from pcail.bench.paper import (
     ISSUE_REFERENCES,
     PAPER_BUDGET,
@@ -405,6 +406,7 @@ def write_report(
         ("Baselines", _baselines(table, datasets, suite.methods)),
         ("Ablation (Table I)", _ablation(table, datasets)),
         ("PCAIL's signals", signals_section(suite, store, fig_dir, rel)),
+        ("Trust diagnostics", diagnostics_section(suite, store)),
         (
             "Against confidence-weighted BC",
             _versus(

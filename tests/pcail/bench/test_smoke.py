@@ -20,6 +20,7 @@ SECTIONS = (
     "Baselines",
     "Ablation (Table I)",
     "PCAIL's signals",
+    "Trust diagnostics",
     "Against confidence-weighted BC",
     "Label-fraction robustness (Fig. 6/8)",
     "USV task (Fig. 7)",
@@ -104,6 +105,7 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     store = SuiteStore(suite_dir, "smoke")
     run_id = "pendulum-pngail/pcail/lf200/s0"
     folder = store.run_dir(run_id)
+
     def evals() -> list[float]:
         rows = read_run_metrics(folder)
         return [r["eval/return_mean"] for r in rows if "eval/return_mean" in r]
@@ -160,6 +162,11 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     signals = parts["PCAIL's signals"]
     assert "| pendulum-pngail | 1 | 2 | 1.00 | - |" in signals
     assert "| hopper-2iwil | 1 | 2 | 1.00 | - |" in signals
+    trust = parts["Trust diagnostics"]
+    assert "| pendulum-pngail | gail | 1 |" in trust
+    assert (
+        "| hopper-2iwil | airl |" not in trust and "| hopper-2iwil | bc |" not in trust
+    )
     table = parts["Baselines"]
     for method in ALGORITHMS:
         assert f"| {method} | " in table
