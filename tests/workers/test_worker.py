@@ -10,7 +10,7 @@ import pytest
 TINY_PCAIL = {
     "algo": "pcail",
     "env_id": "Pendulum-v1",
-    "total_timesteps": 2048,
+    "total_timesteps": 4096,  # two iterations of Pendulum's 4 x 512
     "eval_every": 1,
     "eval_episodes": 1,
     "checkpoint_every": 1,
@@ -70,7 +70,7 @@ def test_submitted_run_comes_back_with_metrics_alpha_and_score(
     done = stack.wait_status(run["id"], "succeeded", "failed", "errored")
     assert done["status"] == "succeeded", done["traceback"]
     assert done["iterations"] == 2
-    assert done["timesteps"] == 2048
+    assert done["timesteps"] == 4096
     assert done["score"] is not None
     assert done["worker"]
     points = _points(stack, run["id"])
@@ -101,7 +101,7 @@ def test_cancel_mid_run_keeps_metrics(embedded, pendulum_file) -> None:
         "eval_every": 50,
     }
     run = _submit(embedded, config)
-    embedded.wait(run["id"], lambda r: r["progress_done"] >= 2 * 1024)
+    embedded.wait(run["id"], lambda r: r["progress_done"] >= 2 * 2048)
     r = embedded.api.call("POST", f"/runs/{run['id']}/cancel")
     assert r.status_code == 200 and r.json()["cancel_requested"]
     done = embedded.wait_status(
@@ -121,11 +121,11 @@ def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
         **TINY_PCAIL,
         "algo": "gail",
         "dataset": pendulum_file,
-        "total_timesteps": 7 * 1024,
+        "total_timesteps": 7 * 2048,
         "eval_every": 100,
     }
     run = _submit(distributed, config)
-    distributed.wait(run["id"], lambda r: r["progress_done"] >= 3 * 1024)
+    distributed.wait(run["id"], lambda r: r["progress_done"] >= 3 * 2048)
     worker.kill9()
     lost = distributed.wait_status(run["id"], "lost", timeout=30)
     assert "heartbeat" in lost["error"]
