@@ -30,11 +30,42 @@ const SPECS: Spec[] = [
     extraAxes: [{ scale: "rbar", side: 1, label: "Rbar", grid: { show: false } }],
   },
   {
+    title: "Promise head R² on held-out anchors (under 0.05: predicts nothing)",
+    keys: [{ key: "assess/promise_r2", label: "R²" }],
+  },
+  {
+    title: "Demonstration targets by label group (near 0: expert-like)",
+    keys: [
+      { key: "assess/target_mean", label: "all" },
+      { key: "assess/target_mean_optimal", label: "labeled optimal" },
+      { key: "assess/target_mean_suboptimal", label: "labeled sub-optimal" },
+      { key: "assess/target_mean_unlabeled", label: "unlabeled" },
+    ],
+  },
+  {
+    title: "Confidence by label group",
+    keys: [
+      { key: "assess/conf_mean", label: "all" },
+      { key: "assess/conf_mean_optimal", label: "labeled optimal" },
+      { key: "assess/conf_mean_suboptimal", label: "labeled sub-optimal" },
+      { key: "assess/conf_mean_unlabeled", label: "unlabeled" },
+    ],
+  },
+  {
     title: "Discriminator",
     keys: [
       { key: "disc/loss", label: "loss" },
       { key: "disc/accuracy", label: "accuracy" },
+      { key: "disc/policy_median", label: "median D on policy samples" },
     ],
+  },
+  {
+    title: "Generator trust region and exploration",
+    keys: [
+      { key: "gen/approx_kl", label: "approx KL" },
+      { key: "gen/std", label: "policy std", scale: "std" },
+    ],
+    extraAxes: [{ scale: "std", side: 1, label: "std", grid: { show: false } }],
   },
   {
     title: "Assessor losses",
