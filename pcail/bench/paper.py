@@ -27,3 +27,12 @@ ISSUE_REFERENCES = (
     "GAIL on all pairs after 500k steps: 283-751",
 )
 """Measurements with the ``imitation`` library quoted in issue 4 (Hopper)."""
+
+PAPER_USV_PCAIL = {
+    "success_rate": 0.87,
+    "path_efficiency": 1.25,
+    "safety_rate": 0.96,
+}
+"""The paper's PCAIL on the USV task (Fig. 7; source: issue 18). The paper's USV
+return (356) is on its Unity task's reward scale, not this simulation's: it is
+not compared."""

@@ -24,6 +24,7 @@ from pcail.bench.paper import (
     PAPER_BUDGET,
     PAPER_SCORES,
     PAPER_USV_OPERATORS,
+    PAPER_USV_PCAIL,
 )
 from pcail.bench.records import TASK_METRICS, RunRecord, load_records
 from pcail.bench.signals import signals_section
@@ -267,14 +268,11 @@ def _usv(
             ]
         )
     )
-    lines.append(
-        _row(
-            [
-                "paper's human operators",
-                *(f"{PAPER_USV_OPERATORS[n]:.2f}" for n in TASK_METRICS),
-            ]
-        )
-    )
+    for name, figures_of in (
+        ("paper's human operators", PAPER_USV_OPERATORS),
+        ("paper's PCAIL", PAPER_USV_PCAIL),
+    ):
+        lines.append(_row([name, *(f"{figures_of[n]:.2f}" for n in TASK_METRICS)]))
     for m, row in table.items():
         lines.append(
             _row(
@@ -294,7 +292,9 @@ def _usv(
         "",
         "Success and safety: fraction of evaluation episodes; path efficiency: "
         "path length over the straight line, successful episodes only, lower "
-        f"is better. The paper's figures for the methods: {NA}.",
+        "is better. The paper's figures for the other methods: "
+        f"{NA}. The paper's USV return (356) is on its own task's reward scale "
+        "(a Unity lake), not this simulation's, so returns are not compared.",
     ]
     return lines, tables.metric_claim(table, key, demo)
 
