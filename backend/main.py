@@ -14,6 +14,7 @@ from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import JSONResponse
 
 from backend import reaper
+from backend.apidocs import mount_docs
 from backend.api.main import api_router
 from backend.artifacts import make_store
 from backend.db import session_factory
@@ -62,7 +63,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="PCAIL run service",
         version="0.1.0",
         openapi_url=f"{API_PREFIX}/openapi.json",
-        docs_url=f"{API_PREFIX}/docs",
+        docs_url=None,
+        redoc_url=None,
         lifespan=lifespan,
     )
     app.state.settings = settings
@@ -78,6 +80,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     _add_error_handlers(app)
     _limit_uploads(app, settings)
     app.include_router(api_router, prefix=API_PREFIX)
+    mount_docs(app, API_PREFIX)
     mount_frontend(app, settings.frontend_dir or FRONTEND_DIST)
     return app
 

@@ -1,0 +1,57 @@
+"""API documentation pages (Swagger UI and ReDoc) from installed assets.
+
+The JavaScript and CSS come from the ``fastapi-offline`` package's static
+folder, served by the service itself: the pages render with no request
+outside it (FastAPI's defaults load both from a CDN, a blank page offline).
+``/docs`` leads to Swagger UI, ``/api/v1/redoc`` is ReDoc.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from fastapi import FastAPI
+from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
+from fastapi.responses import HTMLResponse, RedirectResponse
+from fastapi.staticfiles import StaticFiles
+
+ASSETS_URL = "/api/v1/docs-assets"
+
+
+def assets_dir() -> Path:
+    """The folder holding ``swagger-ui-bundle.js``, ``swagger-ui.css``, ``redoc.standalone.js``."""
+    import fastapi_offline
+
+    return Path(fastapi_offline.__file__).resolve().parent / "static"
+
+
+def mount_docs(app: FastAPI, prefix: str) -> None:
+    """Add ``{prefix}/docs``, ``{prefix}/redoc``, their assets and ``/docs``."""
+    openapi_url = f"{prefix}/openapi.json"
+    title = f"{app.title} — API"
+    app.mount(ASSETS_URL, StaticFiles(directory=assets_dir()), name="docs-assets")
+
+    @app.get(f"{prefix}/docs", include_in_schema=False)
+    async def swagger_ui() -> HTMLResponse:
+        return get_swagger_ui_html(
+            openapi_url=openapi_url,
+            title=title,
+            swagger_js_url=f"{ASSETS_URL}/swagger-ui-bundle.js",
+            swagger_css_url=f"{ASSETS_URL}/swagger-ui.css",
+            swagger_favicon_url=f"{ASSETS_URL}/favicon.png",
+            swagger_ui_parameters={"persistAuthorization": True},
+        )
+
+    @app.get(f"{prefix}/redoc", include_in_schema=False)
+    async def redoc() -> HTMLResponse:
+        return get_redoc_html(
+            openapi_url=openapi_url,
+            title=title,
+            redoc_js_url=f"{ASSETS_URL}/redoc.standalone.js",
+            redoc_favicon_url=f"{ASSETS_URL}/favicon.png",
+            with_google_fonts=False,
+        )
+
+    @app.get("/docs", include_in_schema=False)
+    async def docs_home() -> RedirectResponse:
+        return RedirectResponse(f"{prefix}/docs")
