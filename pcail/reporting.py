@@ -81,6 +81,43 @@ class RunDirReporter(JsonlReporter):
         )
 
 
+class LogReporter(NullReporter):
+    """Writes one line per evaluation to a log (the run's ``run.log``).
+
+    ``iteration 12, 24,576 / 100,000 timesteps (1,850 steps/s): eval return
+    -812.4 ± 40.1, alpha 0.75``: the run's progress readable in its log.
+    """
+
+    def __init__(self, write: Any) -> None:
+        self.write = write
+        self._latest: dict[str, float] = {}
+        self._total = 0
+
+    def on_progress(self, done: int, total: int) -> None:
+        self._total = int(total)
+
+    def on_metrics(self, step: int, metrics: Mapping[str, float]) -> None:
+        self._latest.update({k: float(v) for k, v in metrics.items()})
+        if "eval/return_mean" not in metrics:
+            return
+        latest = self._latest
+        parts = [f"iteration {step}"]
+        if "time/timesteps" in latest:
+            done = f"{latest['time/timesteps']:,.0f}"
+            parts.append(
+                f"{done} / {self._total:,} timesteps" if self._total else done
+            )
+        line = ", ".join(parts)
+        if "perf/steps_per_s" in latest:
+            line += f" ({latest['perf/steps_per_s']:,.0f} steps/s)"
+        line += f": eval return {float(metrics['eval/return_mean']):.1f}"
+        if "eval/return_std" in metrics:
+            line += f" ± {float(metrics['eval/return_std']):.1f}"
+        if "schedule/alpha" in latest:
+            line += f", alpha {latest['schedule/alpha']:.3g}"
+        self.write(line)
+
+
 class MultiReporter(NullReporter):
     """Fans out to several reporters; stops when any of them asks to."""
 

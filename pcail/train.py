@@ -20,7 +20,7 @@ import numpy as np
 
 from pcail.config import ConfigError, TrainConfig
 from pcail.data.dataset import Dataset
-from pcail.reporting import MultiReporter, Reporter, RunDirReporter
+from pcail.reporting import LogReporter, MultiReporter, Reporter, RunDirReporter
 
 log = logging.getLogger("pcail.train")
 
@@ -127,7 +127,9 @@ def run(
     )
     demos = demo_tensors(dataset, labels, act_space, device)
     files = RunDirReporter(out_dir)
-    sink: Reporter = files if reporter is None else MultiReporter([files, reporter])
+    sink: Reporter = MultiReporter(
+        [files, LogReporter(run_log.info), *([] if reporter is None else [reporter])]
+    )
     trainer_cls = {"bc": BCTrainer, "bc-conf": ConfidenceBCTrainer}.get(
         config.algo, AdversarialTrainer
     )

@@ -78,9 +78,13 @@ class DatabaseReporter(NullReporter):
             self.flush(complete_only=True)
 
     def on_progress(self, done: int, total: int) -> None:
-        """The iteration is complete: write its points (progress goes with a beat)."""
+        """The iteration is complete: write its points and the progress together.
+
+        Progress goes in the same transaction as the iteration's metrics, so
+        the runs table never lags behind the charts (the heartbeat repeats it).
+        """
         self._progress = (int(done), int(total))
-        self.flush(complete_only=False)
+        self.flush(complete_only=False, progress=self._progress)
 
     def on_rollout(self, recording: Mapping[str, Any]) -> None:
         """Store a recorded episode as an artifact and index it."""
@@ -130,16 +134,31 @@ class DatabaseReporter(NullReporter):
             self._thread.join(timeout=self.heartbeat_s + 5)
         self._heartbeat()
 
-    def flush(self, *, complete_only: bool) -> None:
-        """Write buffered points (all, or only steps before the newest)."""
+    def flush(
+        self, *, complete_only: bool, progress: tuple[int, int] | None = None
+    ) -> None:
+        """Write buffered points (all, or only steps before the newest).
+
+        With ``progress`` (done, total), the run's progress is written in the
+        same transaction.
+        """
         if complete_only:
             ready = [p for p in self._buffer if p[0] < self._newest]
             held = [p for p in self._buffer if p[0] >= self._newest]
         else:
             ready, held = self._buffer, []
-        if ready:
+        if ready or progress is not None:
             with self.factory() as session, session.begin():
-                self.points_written += metrics.write_points(session, self.run_id, ready)
+                if ready:
+                    self.points_written += metrics.write_points(
+                        session, self.run_id, ready
+                    )
+                if progress is not None:
+                    session.execute(
+                        update(Run)
+                        .where(Run.id == self.run_id, Run.attempt == self.attempt)
+                        .values(progress_done=progress[0], progress_total=progress[1])
+                    )
         self._buffer = held
 
     def _beat(self) -> None:

@@ -86,6 +86,8 @@ def test_submitted_run_comes_back_with_metrics_alpha_and_score(
         "GET", f"/runs/{run['id']}/rollouts/{rollouts[0]['id']}/recording"
     ).json()
     assert recording["env_id"] == "Pendulum-v1"
+    log = stack.api.call("GET", f"/runs/{run['id']}/log").json()["text"]
+    assert log.count(": eval return ") == 2, log  # one line per evaluation
     health = stack.api.call("GET", "/health").json()
     assert health["status"] == "ok"
     assert any(w["alive"] for w in health["workers"])
