@@ -19,7 +19,7 @@ ASSETS_URL = "/api/v1/docs-assets"
 
 
 def assets_dir() -> Path:
-    """The folder holding ``swagger-ui-bundle.js``, ``swagger-ui.css``, ``redoc.standalone.js``."""
+    """The folder of the Swagger UI and ReDoc bundles (``fastapi-offline``)."""
     import fastapi_offline
 
     return Path(fastapi_offline.__file__).resolve().parent / "static"

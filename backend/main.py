@@ -14,8 +14,8 @@ from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import JSONResponse
 
 from backend import reaper
-from backend.apidocs import mount_docs
 from backend.api.main import api_router
+from backend.apidocs import mount_docs
 from backend.artifacts import make_store
 from backend.db import session_factory
 from backend.frontend import mount_frontend

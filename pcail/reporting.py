@@ -104,9 +104,7 @@ class LogReporter(NullReporter):
         parts = [f"iteration {step}"]
         if "time/timesteps" in latest:
             done = f"{latest['time/timesteps']:,.0f}"
-            parts.append(
-                f"{done} / {self._total:,} timesteps" if self._total else done
-            )
+            parts.append(f"{done} / {self._total:,} timesteps" if self._total else done)
         line = ", ".join(parts)
         if "perf/steps_per_s" in latest:
             line += f" ({latest['perf/steps_per_s']:,.0f} steps/s)"

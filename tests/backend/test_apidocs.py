@@ -10,6 +10,8 @@ from backend.main import create_app
 from backend.server import prepare
 from tests.backend.conftest import make_settings
 
+LINK = r"""(?:src|href|url)\s*[=:]\s*['"]([^'"]+)['"]"""
+
 
 def test_api_docs_load_only_from_the_service(tmp_path, sqlite_url):
     settings = make_settings(tmp_path, sqlite_url)
@@ -21,7 +23,7 @@ def test_api_docs_load_only_from_the_service(tmp_path, sqlite_url):
     for page in ("/api/v1/docs", "/api/v1/redoc"):
         answer = client.get(page)
         assert answer.status_code == 200, page
-        urls = re.findall(r"""(?:src|href|url)\s*[=:]\s*['"]([^'"]+)['"]""", answer.text)
+        urls = re.findall(LINK, answer.text)
         assert urls, page
         for url in urls:
             assert url.startswith("/"), f"{page} loads {url} from outside the service"
