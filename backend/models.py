@@ -317,6 +317,8 @@ class Run(Base):
     iterations: Mapped[int | None]
     timesteps: Mapped[int | None]
     out_prefix: Mapped[str | None] = mapped_column(Text)
+    notes: Mapped[str] = mapped_column(Text, default="", server_default="")
+    """A researcher's free-text note on the run (``PUT /runs/{id}/notes``)."""
 
     tags: Mapped[list[RunTag]] = relationship(
         cascade="all, delete-orphan", lazy="selectin", order_by="RunTag.tag"

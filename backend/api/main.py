@@ -5,19 +5,35 @@ from fastapi import APIRouter
 from backend.api.routes import (
     algorithms,
     auth,
+    dataset_deletes,
     datasets,
     drive,
     envs,
     health,
     labels,
+    presets,
     replays,
+    run_files,
     runs,
     sweeps,
     users,
 )
 
 api_router = APIRouter()
-for module in (health, auth, users, datasets, labels, runs, sweeps, algorithms, envs):
+for module in (
+    health,
+    auth,
+    users,
+    datasets,
+    dataset_deletes,
+    labels,
+    runs,
+    run_files,
+    sweeps,
+    algorithms,
+    envs,
+    presets,
+):
     api_router.include_router(module.router)
 api_router.include_router(drive.router)
 api_router.include_router(replays.router)

@@ -66,11 +66,18 @@ class RunPublic(RunBase):
     score: float | None
     iterations: int | None
     timesteps: int | None
+    notes: str = ""
 
     @field_validator("tags", mode="before")
     @classmethod
     def _tag_names(cls, value: Any) -> Any:
         return [getattr(t, "tag", t) for t in value]
+
+
+class RunNotes(BaseModel):
+    """A run's note (plain text, shown on its page)."""
+
+    notes: str = Field(max_length=20_000)
 
 
 class MetricSeries(BaseModel):

@@ -6,6 +6,7 @@ import re
 import tempfile
 from pathlib import Path
 from typing import Annotated
+from zipfile import BadZipFile
 
 import numpy as np
 from fastapi import APIRouter, Form, HTTPException, Query, Request, UploadFile, status
@@ -41,7 +42,9 @@ def read_dataset_file(
         return service.load_cached(path, row.env_id)
     except (OSError, DatasetError) as exc:
         raise HTTPException(
-            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
+            status.HTTP_409_CONFLICT,
+            f"The file of dataset {row.name!r} cannot be read any more "
+            f"({Path(row.path).name}); ask an admin to check the artifact store.",
         ) from exc
 
 
@@ -58,7 +61,38 @@ def _get(session: SessionDep, dataset_id: int) -> Dataset:
 
 def _name_free(session: SessionDep, name: str) -> None:
     if session.scalar(select(Dataset.id).where(Dataset.name == name)):
-        raise HTTPException(status.HTTP_409_CONFLICT, f"dataset {name!r} exists")
+        raise HTTPException(status.HTTP_409_CONFLICT, name_taken(name))
+
+
+def name_taken(name: str) -> str:
+    """What to do when a dataset name is taken."""
+    return (
+        f"A dataset named {name!r} already exists: choose another name, or "
+        "delete the existing one first (Datasets page, if it is yours and no "
+        "run uses it)."
+    )
+
+
+_ARCHIVE_MISSING = re.compile(r"\('?(\w+) is not a file in the archive'?\)")
+
+
+def upload_problem(exc: Exception, path: Path, filename: str) -> str:
+    """A refusal of an uploaded file as a sentence: no server paths, no internals."""
+    if isinstance(exc, DatasetError):
+        text = str(exc).replace(str(path), filename).replace(f"{path.parent}/", "")
+        if "pickle" in text.lower():
+            return (
+                f"{filename} holds Python objects (pickled arrays), which the "
+                "service never loads; save plain numeric arrays (numpy.savez)."
+            )
+        text = _ARCHIVE_MISSING.sub(r"(it has no \1 array)", text)
+        if text.startswith(f"{filename}: "):
+            text = text[len(filename) + 2 :]
+        return f"{filename} was not added: {text}."
+    return (
+        f"{filename} was not added: it is not a readable file of that format "
+        "(damaged, or not what its name says)."
+    )
 
 
 @router.post("", response_model=DatasetPublic, status_code=status.HTTP_201_CREATED)
@@ -118,10 +152,18 @@ async def upload_dataset(
                 source="upload",
                 user_id=user.id,
             )
-        except DatasetError as exc:
+        except (
+            DatasetError,
+            OSError,
+            ValueError,
+            KeyError,
+            EOFError,
+            BadZipFile,
+        ) as exc:
             session.rollback()
             raise HTTPException(
-                status.HTTP_422_UNPROCESSABLE_CONTENT, str(exc)
+                status.HTTP_422_UNPROCESSABLE_CONTENT,
+                upload_problem(exc, path, filename),
             ) from exc
         key = f"datasets/{row.content_hash[:16]}/{filename}"
         store.put_file(key, path)

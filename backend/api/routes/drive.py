@@ -17,6 +17,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import JSONResponse
 from sqlalchemy import select
 
+from backend.api.routes.datasets import name_taken
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
 from backend.deps import CurrentUser, Labeler, Researcher, SessionDep, _user_of
@@ -77,7 +78,7 @@ def create_recording_dataset(
     """A new, empty dataset to record driven episodes into."""
     _drivable(body.env_id)
     if session.scalar(select(Dataset.id).where(Dataset.name == body.name)):
-        raise HTTPException(status.HTTP_409_CONFLICT, f"dataset {body.name!r} exists")
+        raise HTTPException(status.HTTP_409_CONFLICT, name_taken(body.name))
     row = recording.create_recording_dataset(
         session,
         request.app.state.artifacts,

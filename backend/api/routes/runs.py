@@ -124,7 +124,13 @@ def list_runs(
     status_: Annotated[list[RunStatus] | None, Query(alias="status")] = None,
     algo: str | None = None,
     env_id: str | None = None,
-    tag: str | None = None,
+    tag: Annotated[
+        list[Annotated[str, Field(max_length=200)]] | None,
+        Query(
+            max_length=20,
+            description="Part of a tag; several: the run has a tag matching each.",
+        ),
+    ] = None,
     sweep_id: int | None = None,
     q: Annotated[
         str | None, Query(max_length=200, description="Part of the run's name.")
@@ -149,8 +155,10 @@ def list_runs(
         where.append(Run.env_id == env_id)
     if sweep_id is not None:
         where.append(Run.sweep_id == sweep_id)
-    if tag:
-        where.append(Run.id.in_(select(RunTag.run_id).where(RunTag.tag == tag)))
+    for part in (t.strip() for t in tag or []):
+        if part:
+            matching = func.lower(RunTag.tag).contains(part.lower(), autoescape=True)
+            where.append(Run.id.in_(select(RunTag.run_id).where(matching)))
     if q:
         where.append(Run.name.contains(q, autoescape=True))
     if ids:

@@ -210,7 +210,11 @@ export interface paths {
         get: operations["get_dataset_api_v1_datasets__dataset_id__get"];
         put?: never;
         post?: never;
-        delete?: never;
+        /**
+         * Delete Dataset
+         * @description Delete a dataset, its label sets and its file (owner or admin, unused).
+         */
+        delete: operations["delete_dataset_api_v1_datasets__dataset_id__delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -270,7 +274,13 @@ export interface paths {
         get: operations["trajectory_arrays_api_v1_datasets__dataset_id__trajectories__index__get"];
         put?: never;
         post?: never;
-        delete?: never;
+        /**
+         * Delete Last Recorded Trajectory
+         * @description Delete the last driven episode of a recording dataset.
+         *
+         *     Its driver, the dataset's owner or an admin may.
+         */
+        delete: operations["delete_last_recorded_trajectory_api_v1_datasets__dataset_id__trajectories__index__delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -686,6 +696,51 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/runs/{run_id}/files/{name}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Download
+         * @description A file of the run, as an attachment.
+         *
+         *     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
+         *     its normalisation and config); ``checkpoint``: the latest checkpoint as a
+         *     zip (what ``resume`` reads); ``config``: the run's config as JSON;
+         *     ``metrics.csv``: every metric point, a row per step and a column per key.
+         */
+        get: operations["download_api_v1_runs__run_id__files__name__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/notes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        /**
+         * Set Notes
+         * @description Replace the run's note (its owner or an admin).
+         */
+        put: operations["set_notes_api_v1_runs__run_id__notes_put"];
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/sweeps": {
         parameters: {
             query?: never;
@@ -804,6 +859,29 @@ export interface paths {
          * @description One task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``).
          */
         get: operations["get_env_api_v1_envs__env_id__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/presets": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Presets
+         * @description Every task's launch presets (quick, standard, paper) at its PPO defaults.
+         *
+         *     Expected times come from the measured training speed (``steps_per_s``,
+         *     ``speed_source`` says whether it was measured on that task).
+         */
+        get: operations["list_presets_api_v1_presets_get"];
         put?: never;
         post?: never;
         delete?: never;
@@ -1559,6 +1637,26 @@ export interface components {
             safety_rate: number | null;
         };
         /**
+         * PresetPublic
+         * @description A budget of a task: what to fill in and about how long it takes.
+         */
+        PresetPublic: {
+            /** Name */
+            name: string;
+            /** Label */
+            label: string;
+            /** Total Timesteps */
+            total_timesteps: number;
+            /** Eval Every */
+            eval_every: number;
+            /** Iterations */
+            iterations: number;
+            /** Expected S */
+            expected_s: number;
+            /** Explanation */
+            explanation: string;
+        };
+        /**
          * RecordingDatasetCreate
          * @description A new, empty dataset that driven episodes are recorded into.
          */
@@ -1665,6 +1763,14 @@ export interface components {
             last_step: number | null;
         };
         /**
+         * RunNotes
+         * @description A run's note (plain text, shown on its page).
+         */
+        RunNotes: {
+            /** Notes */
+            notes: string;
+        };
+        /**
          * RunPublic
          * @description A run with where it is in its lifecycle and its result.
          */
@@ -1732,6 +1838,11 @@ export interface components {
             iterations: number | null;
             /** Timesteps */
             timesteps: number | null;
+            /**
+             * Notes
+             * @default
+             */
+            notes: string;
         };
         /**
          * RunStatus
@@ -1896,6 +2007,24 @@ export interface components {
             status_counts?: {
                 [key: string]: number;
             };
+        };
+        /**
+         * TaskPresets
+         * @description A task's presets, its speed and PCAIL's schedule window.
+         */
+        TaskPresets: {
+            /** Env Id */
+            env_id: string;
+            /** Steps Per S */
+            steps_per_s: number;
+            /** Speed Source */
+            speed_source: string;
+            /** Steps Per Iteration */
+            steps_per_iteration: number;
+            /** Schedule Window */
+            schedule_window: number;
+            /** Presets */
+            presets: components["schemas"]["PresetPublic"][];
         };
         /**
          * TrajectoryArrays
@@ -2449,6 +2578,35 @@ export interface operations {
             };
         };
     };
+    delete_dataset_api_v1_datasets__dataset_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                dataset_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
     dataset_summary_api_v1_datasets__dataset_id__summary_get: {
         parameters: {
             query?: never;
@@ -2538,6 +2696,36 @@ export interface operations {
                 content: {
                     "application/json": components["schemas"]["TrajectoryArrays"];
                 };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    delete_last_recorded_trajectory_api_v1_datasets__dataset_id__trajectories__index__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                dataset_id: number;
+                index: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Validation Error */
             422: {
@@ -2879,7 +3067,8 @@ export interface operations {
                 status?: components["schemas"]["RunStatus"][] | null;
                 algo?: string | null;
                 env_id?: string | null;
-                tag?: string | null;
+                /** @description Part of a tag; several: the run has a tag matching each. */
+                tag?: string[] | null;
                 sweep_id?: number | null;
                 /** @description Part of the run's name. */
                 q?: string | null;
@@ -3348,6 +3537,75 @@ export interface operations {
             };
         };
     };
+    download_api_v1_runs__run_id__files__name__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                run_id: number;
+                /** @description Which file. */
+                name: "policy" | "checkpoint" | "config" | "metrics.csv";
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The file. */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": unknown;
+                    "application/octet-stream": unknown;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    set_notes_api_v1_runs__run_id__notes_put: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RunNotes"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
     list_sweeps_api_v1_sweeps_get: {
         parameters: {
             query?: {
@@ -3544,6 +3802,26 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    list_presets_api_v1_presets_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["TaskPresets"][];
                 };
             };
         };
