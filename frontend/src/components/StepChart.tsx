@@ -12,6 +12,8 @@ import { useEffect, useRef } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import "./StepChart.css";
+import { axisOptions } from "../lib/axes";
+import { legendValue } from "./Chart";
 
 export type ChartSeries = { label: string; values: (number | null)[] };
 export type ChartBand = { t0: number; t1: number; label: number; selected?: boolean };
@@ -86,9 +88,11 @@ export function StepChart(props: Props) {
       scales: { x: { time: false } },
       legend: { live: true },
       cursor: { drag: { x: true, y: false, setScale: false } },
+      axes: [axisOptions({}, false), axisOptions({}, true)],
       series: [
-        { label: "step" },
+        { label: "step", value: legendValue },
         ...series.map((s, i) => ({
+          value: legendValue,
           label: s.label,
           stroke: COLORS[i % COLORS.length],
           width: 1.5,

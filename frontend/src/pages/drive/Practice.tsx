@@ -7,6 +7,8 @@ import { useEffect, useRef } from "react";
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import type { Schemas } from "../../api/client";
+import { legendValue } from "../../components/Chart";
+import { axisOptions } from "../../lib/axes";
 
 type Summary = Schemas["PracticeSummary"];
 type Episode = Schemas["PracticeEpisode"];
@@ -35,6 +37,13 @@ export function practiceCurves(episodes: Episode[]) {
   };
 }
 
+/** `3 episodes, 1 finished (2 stopped early are not counted)`. */
+export function totalsText(all: number, finished: number): string {
+  const stopped = all - finished;
+  const head = `${all} ${all === 1 ? "episode" : "episodes"}, ${finished} finished`;
+  return stopped > 0 ? `${head} (${stopped} stopped early ${stopped === 1 ? "is" : "are"} not counted)` : head;
+}
+
 const percent = (v: number | null | undefined) =>
   v === null || v === undefined ? "–" : `${Math.round(100 * v)} %`;
 
@@ -49,15 +58,16 @@ function Curve({ episodes }: { episodes: Episode[] }) {
         height: 220,
         scales: { x: { time: false }, rate: { range: [0, 1] }, eff: { auto: true } },
         axes: [
-          { label: "episode", incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500] },
-          { scale: "rate", label: "rate" },
-          { scale: "eff", side: 1, label: "path efficiency", grid: { show: false } },
+          axisOptions({ label: "episode", incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500] }, false),
+          axisOptions({ scale: "rate", label: "rate" }, true),
+          axisOptions({ scale: "eff", side: 1, label: "path efficiency", grid: { show: false } }, true),
         ],
         series: [
-          { label: "episode" },
-          { label: "success rate", scale: "rate", stroke: "#1d8a4a", width: 2 },
-          { label: "safety rate", scale: "rate", stroke: "#2f6fed", width: 2 },
+          { label: "episode", value: legendValue },
+          { label: "success rate", scale: "rate", stroke: "#1d8a4a", width: 2, value: legendValue },
+          { label: "safety rate", scale: "rate", stroke: "#2f6fed", width: 2, value: legendValue },
           {
+            value: legendValue,
             label: "path efficiency",
             scale: "eff",
             stroke: "#d98a00",
@@ -81,37 +91,39 @@ export function Practice({ summary }: { summary: Summary | undefined }) {
     <section aria-label="Practice summary">
       <h2>Practice</h2>
       <p aria-label="Practice totals">
-        {summary.finished} finished episodes · success {percent(summary.success_rate)} · path
+        {totalsText(episodes.length, summary.finished)} · success {percent(summary.success_rate)} · path
         efficiency{" "}
         {summary.path_efficiency === null ? "–" : summary.path_efficiency.toFixed(2)} · safety{" "}
         {percent(summary.safety_rate)}
       </p>
       {episodes.length > 0 && <Curve episodes={episodes} />}
       {episodes.length > 0 && (
-        <table aria-label="Practice episodes">
+        <div className="table-scroll">
+        <table className="grid practice" aria-label="Practice episodes">
           <thead>
             <tr>
-              <th>#</th>
-              <th>session</th>
-              <th>outcome</th>
-              <th>path efficiency</th>
-              <th>safe</th>
-              <th>steps</th>
+              <th className="num">#</th>
+              <th className="num">Session</th>
+              <th>Outcome</th>
+              <th className="num">Path efficiency</th>
+              <th>Safe</th>
+              <th className="num">Steps</th>
             </tr>
           </thead>
           <tbody>
             {episodes.map((e, i) => (
               <tr key={`${e.session_id}-${e.episode}`}>
-                <td>{i + 1}</td>
-                <td>{e.session_id}</td>
-                <td>{e.outcome}</td>
-                <td>{e.path_efficiency === null ? "–" : e.path_efficiency.toFixed(2)}</td>
-                <td>{e.safe ? "yes" : "no"}</td>
-                <td>{e.steps}</td>
+                <td className="num">{i + 1}</td>
+                <td className="num">{e.session_id}</td>
+                <td>{e.outcome === "truncated" ? "stopped early (not counted)" : e.outcome}</td>
+                <td className="num">{e.path_efficiency === null || e.path_efficiency === undefined ? "–" : e.path_efficiency.toFixed(2)}</td>
+                <td>{e.outcome === "truncated" ? "–" : e.safe ? "yes" : "no"}</td>
+                <td className="num">{e.steps}</td>
               </tr>
             ))}
           </tbody>
         </table>
+        </div>
       )}
     </section>
   );

@@ -41,7 +41,7 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
         <select value={rollout.id} onChange={(e) => onChoose(Number(e.target.value))}>
           {rollouts.map((r) => (
             <option key={r.id} value={r.id}>
-              {String((r.info as { iteration?: number }).iteration ?? r.step)} (step {r.step}, episode {r.episode})
+              {String((r.info as { iteration?: number }).iteration ?? r.step)} (episode {r.episode})
             </option>
           ))}
         </select>
@@ -63,7 +63,8 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
               key={key}
               title={`Histogram of ${key}`}
               data={[centers, h.counts] as uPlot.AlignedData}
-              series={[{ label: `${key} of ${values.length} ${over} (mean ${values.length ? mean(values).toFixed(3) : "—"})`, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
+              series={[{ label: key, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
+              caption={`${key} of ${values.length} ${over}, mean ${values.length ? mean(values).toFixed(3) : "—"}`}
               xLabel={key}
               yLabel={over}
               bars
