@@ -5,6 +5,7 @@ import { BrowserRouter, Navigate, Route, Routes, useLocation } from "react-route
 import type { Role } from "./api/client";
 import { AuthProvider, useAuth } from "./auth";
 import { Layout } from "./components/Layout";
+import { NotFound } from "./components/NotFound";
 import { SignInPage } from "./pages/signin/SignInPage";
 import { routes } from "./routes";
 
@@ -63,7 +64,7 @@ export function App() {
                   }
                 />
               ))}
-              <Route path="*" element={<p role="alert">No such page.</p>} />
+              <Route path="*" element={<NotFound title="No such page" detail="The address does not match a page of the dashboard." />} />
             </Route>
           </Routes>
         </BrowserRouter>

@@ -17,6 +17,9 @@ export function Layout() {
             </NavLink>
           ))}
         </nav>
+        <a className="docs-link" href="/docs" title="The REST API's documentation (Swagger UI; ReDoc at /api/v1/redoc)">
+          API docs
+        </a>
         <span className="who" aria-label="Signed in as">
           {user?.email} <span className="role">{role}</span>
         </span>

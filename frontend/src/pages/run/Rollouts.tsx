@@ -42,7 +42,6 @@ export function Rollouts({ runId, rollouts, shown, onShow, live }: {
         <thead>
           <tr>
             <th className="num">Iteration</th>
-            <th className="num">Step</th>
             <th className="num">Episode</th>
             <th className="num">Return</th>
             <th className="num">Length</th>
@@ -52,8 +51,7 @@ export function Rollouts({ runId, rollouts, shown, onShow, live }: {
         <tbody>
           {[...rollouts].reverse().map((r) => (
             <tr key={r.id} data-rollout-id={r.id}>
-              <td className="num">{String((r.info as { iteration?: number }).iteration ?? "—")}</td>
-              <td className="num">{r.step}</td>
+              <td className="num">{String((r.info as { iteration?: number }).iteration ?? r.step)}</td>
               <td className="num">{r.episode}</td>
               <td className="num">{formatNumber(r.ret)}</td>
               <td className="num">{r.length ?? "—"}</td>

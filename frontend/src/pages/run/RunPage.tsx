@@ -5,17 +5,27 @@ import { Link, useNavigate, useParams } from "react-router-dom";
 import { api, unwrap } from "../../api/client";
 import { allows, useAuth } from "../../auth";
 import { StatusBadge } from "../../components/StatusBadge";
-import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
+import { ApiError } from "../../api/client";
+import { NotFound } from "../../components/NotFound";
+import { formatNumber } from "../../lib/format";
 import type { XAxis } from "../../lib/series";
 import { actionsFor } from "../runs/RunsTable";
 import { Rollouts } from "./Rollouts";
+import { LabelSetName, RunDownloads, RunNotes, RunProgress } from "./RunExtras";
 import { RunCharts } from "./RunCharts";
 import { ACTIVE, useRun, useRunMetrics } from "./useRunData";
 import { Valuation } from "./Valuation";
 
 export function RunPage() {
-  const runId = Number(useParams().id);
-  const { role } = useAuth();
+  const raw = useParams().id ?? "";
+  if (!/^\d{1,10}$/.test(raw) || Number(raw) < 1) {
+    return <NotFound title="No such run" detail={`"${raw}" is not a run number; runs are numbered 1, 2, 3…`} />;
+  }
+  return <RunView key={raw} runId={Number(raw)} />;
+}
+
+function RunView({ runId }: { runId: number }) {
+  const { role, user } = useAuth();
   const navigate = useNavigate();
   const queryClient = useQueryClient();
   const run = useRun(runId);
@@ -57,12 +67,16 @@ export function RunPage() {
     onSettled: () => queryClient.invalidateQueries({ queryKey: ["run", runId] }),
   });
 
+  if (run.error instanceof ApiError && run.error.status === 404) {
+    return <NotFound title={`Run ${runId} does not exist`} detail="It may have been deleted, or the link has a wrong number." />;
+  }
   if (run.error) return <p role="alert" className="error">{(run.error as Error).message}</p>;
   if (!run.data) return <p aria-busy="true">Loading run {runId}…</p>;
   const r = run.data;
   const config = r.config as { params?: { eps?: number }; seed?: number };
   const eps = config.params?.eps ?? 0.005;
   const canManage = allows(role, "researcher");
+  const canEditNotes = role === "admin" || (canManage && user?.id === r.created_by_id);
 
   return (
     <article aria-labelledby="run-title">
@@ -97,14 +111,11 @@ export function RunPage() {
         <div><dt>Environment</dt><dd>{r.env_id}</dd></div>
         <div><dt>Seed</dt><dd>{config.seed ?? "—"}</dd></div>
         <div><dt>Score</dt><dd>{formatNumber(r.score)}</dd></div>
-        <div>
+        <div className="wide">
           <dt>Progress</dt>
-          <dd>
-            <progress aria-label="Progress" max={r.progress_total || 1} value={Math.min(r.progress_done, r.progress_total || 1)} />{" "}
-            {r.progress_done} / {r.progress_total}
-          </dd>
+          <dd><RunProgress run={r} series={series} /></dd>
         </div>
-        <div><dt>Duration</dt><dd>{formatDuration(runSeconds(r))}</dd></div>
+        <div><dt>Labels</dt><dd aria-label="Label set"><LabelSetName run={r} /></dd></div>
         <div><dt>Attempt</dt><dd>{r.attempt}</dd></div>
         <div><dt>Tags</dt><dd>{r.tags.join(", ") || "—"}</dd></div>
         {r.parent_id && <div><dt>Cloned from</dt><dd><Link to={`/runs/${r.parent_id}`}>run {r.parent_id}</Link></dd></div>}
@@ -150,6 +161,16 @@ export function RunPage() {
       <section aria-labelledby="rollouts-title">
         <h2 id="rollouts-title">Rollouts</h2>
         <Rollouts runId={runId} rollouts={rollouts.data ?? []} shown={shown} onShow={setShown} live={active || (rollouts.data?.length ?? 0) > 0} />
+      </section>
+
+      <section aria-labelledby="notes-title">
+        <h2 id="notes-title">Notes</h2>
+        <RunNotes run={r} canEdit={canEditNotes} />
+      </section>
+
+      <section aria-labelledby="downloads-title">
+        <h2 id="downloads-title">Downloads</h2>
+        <RunDownloads run={r} />
       </section>
 
       <section aria-labelledby="config-title">

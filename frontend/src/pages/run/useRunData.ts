@@ -13,12 +13,15 @@ export const ACTIVE = new Set(["pending", "running"]);
 export function useRun(runId: number) {
   return useQuery({
     queryKey: ["run", runId],
+    retry: (count, error) => (error as { status?: number }).status !== 404 && count < 1,
     queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}", { params: { path: { run_id: runId } } })),
     refetchInterval: (q) => (q.state.data && ACTIVE.has(q.state.data.status) ? 5000 : false),
   });
 }
 
 export function useRunMetrics(runId: number, run: RunPublic | undefined) {
+  // Metrics are read once the run is known to exist (no request for a missing run).
+  const known = run !== undefined;
   const queryClient = useQueryClient();
   const [series, setSeries] = useState<Series[] | null>(null);
   const [lastStep, setLastStep] = useState<number | null>(null);
@@ -26,20 +29,27 @@ export function useRunMetrics(runId: number, run: RunPublic | undefined) {
 
   const [loads, setLoads] = useState(0);
   useEffect(() => {
+    if (!known) return;
     let live = true;
     unwrap(
       api.GET("/api/v1/runs/{run_id}/metrics", {
         params: { path: { run_id: runId }, query: { max_points: 5000 } },
       }),
-    ).then((body) => {
-      if (!live) return;
-      setSeries(body.series);
-      setLastStep(body.last_step ?? -1);
-    });
+    ).then(
+      (body) => {
+        if (!live) return;
+        setSeries(body.series);
+        setLastStep(body.last_step ?? -1);
+      },
+      () => {
+        // The run itself says why (not found, signed out); the charts stay empty.
+        if (live) setSeries([]);
+      },
+    );
     return () => {
       live = false;
     };
-  }, [runId, loads]);
+  }, [runId, loads, known]);
   useEffect(() => setSeries(null), [runId]);
   // However the end is noticed (stream or poll), read the whole series once more.
   const wasActive = useRef(active);

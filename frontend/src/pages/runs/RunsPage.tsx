@@ -10,6 +10,12 @@ const STATUSES = ["pending", "running", "succeeded", "failed", "errored", "cance
 type Status = (typeof STATUSES)[number];
 const PAGE_SIZES = [25, 50, 100, 500];
 
+/** `ablation, hopper` → every run with a tag containing each part. */
+export function splitTags(text: string): string[] | undefined {
+  const parts = text.split(",").map((t) => t.trim()).filter(Boolean);
+  return parts.length ? parts : undefined;
+}
+
 export function RunsPage() {
   const { role } = useAuth();
   const canManage = allows(role, "researcher");
@@ -48,7 +54,7 @@ export function RunsPage() {
     status: filters.status ? [filters.status as Status] : undefined,
     algo: filters.algo || undefined,
     env_id: filters.env_id || undefined,
-    tag: filters.tag || undefined,
+    tag: splitTags(filters.tag),
     q: filters.q || undefined,
     sweep_id: filters.sweep_id ?? undefined,
     sort: sort.key,
@@ -152,8 +158,15 @@ export function RunsPage() {
           </select>
         </div>
         <div className="filter">
-          <label htmlFor="filter-tag">Tag</label>
-          <input id="filter-tag" value={filters.tag} onChange={(e) => update({ tag: e.target.value })} size={10} />
+          <label htmlFor="filter-tag">Tags contain</label>
+          <input
+            id="filter-tag"
+            value={filters.tag}
+            onChange={(e) => update({ tag: e.target.value })}
+            size={14}
+            placeholder="abl, hopper"
+            title="Parts of tags, separated by commas: a run matches when it has a tag containing each part."
+          />
         </div>
         <div className="filter">
           <label htmlFor="filter-q">Name contains</label>
@@ -186,7 +199,8 @@ export function RunsPage() {
           {(runs.error as Error).message}
         </p>
       )}
-      {runs.data && (
+      {runs.data && count > 0 && (
+        <div className="table-scroll">
         <RunsTable
           runs={runs.data.data}
           selected={selected}
@@ -197,8 +211,11 @@ export function RunsPage() {
           onAction={onAction}
           busy={act.isPending ? act.variables?.run.id : null}
         />
+        </div>
       )}
-      {runs.data && count === 0 && <p className="muted">No runs match.</p>}
+      {runs.data && count === 0 && (
+        <EmptyRuns filtered={Object.values(filters).some(Boolean)} canLaunch={canManage} onClear={() => setParams(new URLSearchParams(), { replace: true })} />
+      )}
       <nav className="pager" aria-label="Pages">
         <button type="button" disabled={page === 0} onClick={() => update({ page: String(page - 1) }, true)}>
           Previous page
@@ -215,5 +232,31 @@ export function RunsPage() {
         </button>
       </nav>
     </section>
+  );
+}
+
+function EmptyRuns({ filtered, canLaunch, onClear }: { filtered: boolean; canLaunch: boolean; onClear: () => void }) {
+  if (filtered) {
+    return (
+      <p className="muted">
+        No run matches these filters.{" "}
+        <button type="button" onClick={onClear}>
+          Clear the filters
+        </button>
+      </p>
+    );
+  }
+  return (
+    <div className="panel empty-state">
+      <h2>No runs yet</h2>
+      {canLaunch ? (
+        <p>
+          Train a first policy: <Link to="/launch">launch a run</Link>. The quick preset trains PCAIL on the bundled
+          Pendulum demonstrations in a few minutes, with evaluations to chart.
+        </p>
+      ) : (
+        <p>Runs appear here once a researcher launches one. Meanwhile you can label demonstrations on the Labeling page.</p>
+      )}
+    </div>
   );
 }

@@ -27,7 +27,7 @@ describe("RunsTable", () => {
     );
     const row = screen.getAllByRole("row")[1];
     const cells = within(row).getAllByRole("cell").map((c) => c.textContent);
-    expect(cells.slice(1, 11)).toEqual(["1", "—", "running", "pcail", "Pendulum-v1", "3", "smoke", "-150.3", " 50%", "2m 05s"]);
+    expect(cells.slice(1, 11)).toEqual(["1", "—", "running", "pcail", "Pendulum-v1", "3", "smoke", "-150.3", " 50% · 2/s · 2m 05s left", "2m 05s"]);
     expect(screen.getByRole("progressbar", { name: "Progress of run 1" })).toHaveAttribute("value", "256");
   });
 

@@ -4,6 +4,7 @@ import { Link } from "react-router-dom";
 import type { RunPublic } from "../../api/client";
 import { StatusBadge } from "../../components/StatusBadge";
 import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
+import { formatCount, runProgress } from "../../lib/progress";
 
 export type SortKey = "id" | "name" | "status" | "algo" | "env_id" | "score" | "started_at" | "progress";
 export type Sort = { key: SortKey; order: "asc" | "desc" };
@@ -87,7 +88,7 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
       <tbody>
         {runs.map((run) => {
           const seed = (run.config as { seed?: number }).seed;
-          const total = run.progress_total || 0;
+          const p = runProgress(run);
           return (
             <tr key={run.id} data-run-id={run.id} data-status={run.status}>
               <td>
@@ -119,12 +120,12 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
               </td>
               <td className="num">{formatNumber(run.score)}</td>
               <td>
-                <progress
-                  aria-label={`Progress of run ${run.id}`}
-                  max={total || 1}
-                  value={Math.min(run.progress_done, total || 1)}
-                />{" "}
-                <span className="muted">{total ? Math.round((100 * run.progress_done) / total) : 0}%</span>
+                <progress aria-label={`Progress of run ${run.id}`} max={p.total || 1} value={p.total ? p.done : 0} />{" "}
+                <span className="muted" title={`${formatCount(p.done)} of ${formatCount(p.total)} timesteps`}>
+                  {Math.floor(100 * p.fraction)}%
+                  {run.status === "running" && p.stepsPerS ? ` · ${formatCount(p.stepsPerS)}/s` : ""}
+                  {run.status === "running" && p.etaS !== null ? ` · ${formatDuration(p.etaS)} left` : ""}
+                </span>
               </td>
               <td className="num">{formatDuration(runSeconds(run))}</td>
               {canManage && (
