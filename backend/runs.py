@@ -57,7 +57,10 @@ def resolve_dataset(
     if dataset_id is not None:
         row = session.get(models.Dataset, dataset_id)
         if row is None:
-            raise ConfigError("dataset_id", f"no dataset with id {dataset_id}")
+            raise ConfigError(
+                "dataset_id",
+                f"dataset {dataset_id} does not exist (any more); choose another",
+            )
     else:
         name = config.get("dataset")
         if not isinstance(name, str) or not name:

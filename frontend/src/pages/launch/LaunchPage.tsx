@@ -8,7 +8,9 @@ import { useQuery } from "@tanstack/react-query";
 import { useEffect, useMemo, useState, type FormEvent } from "react";
 import { useNavigate, useSearchParams } from "react-router-dom";
 import { ApiError, api, unwrap } from "../../api/client";
+import { formatDuration } from "../../lib/format";
 import { FieldInput } from "./FieldInput";
+import { defaultDataset, expectedText, presetValues, scheduleWarning, type TaskPresets } from "./presets";
 import {
   PICKED,
   buildConfig,
@@ -36,6 +38,11 @@ export function LaunchPage() {
     queryKey: ["datasets", "all"],
     queryFn: () => unwrap(api.GET("/api/v1/datasets", { params: { query: { limit: 500 } } })),
   });
+  const presetList = useQuery({
+    queryKey: ["presets"],
+    queryFn: () => unwrap(api.GET("/api/v1/presets")) as Promise<TaskPresets[]>,
+    staleTime: Infinity,
+  });
   const source = useQuery({
     queryKey: ["run", fromId],
     enabled: fromId !== null,
@@ -59,6 +66,9 @@ export function LaunchPage() {
   const [serverError, setServerError] = useState<ApiError | null>(null);
   const [busy, setBusy] = useState(false);
   const [loadedFrom, setLoadedFrom] = useState<number | null>(null);
+  /** The chosen budget: a preset's name, or "custom" once the budget is edited (or cloned). */
+  const [preset, setPreset] = useState<string>(fromId !== null ? "custom" : "quick");
+  const task = presetList.data?.find((t) => t.env_id === envId);
 
   const fields: ConfigField[] = useMemo(
     () => algorithms.data?.find((a) => a.name === algo)?.fields ?? algorithms.data?.[0]?.fields ?? [],
@@ -91,10 +101,19 @@ export function LaunchPage() {
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [fields, defaults, source.data, fromId]);
 
+  // A preset fills in the budget (and follows the task); editing the budget makes it "custom".
+  useEffect(() => {
+    const chosen = task?.presets.find((p) => p.name === preset);
+    if (!chosen || fields.length === 0) return;
+    setValues((old) => ({ ...old, ...presetValues(chosen) }));
+  }, [task, preset, fields, defaults]);
+
   const matching = (env: string) => datasets.data?.data.filter((d) => d.env_id === env) ?? [];
   useEffect(() => {
-    if (datasetId === null || !datasets.data?.data.some((d) => d.id === datasetId)) {
-      setDatasetId(matching(envId)[0]?.id ?? null);
+    const current = datasets.data?.data.find((d) => d.id === datasetId);
+    if (!current || current.env_id !== envId) {
+      setDatasetId(defaultDataset(datasets.data?.data ?? [], envId)?.id ?? null);
+      setLabelSetId(null);
     }
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [datasets.data, envId]);
@@ -116,7 +135,9 @@ export function LaunchPage() {
   const datasetProblem = sweep
     ? [...sweepEnvs].filter((e) => !sweepDatasets[e] && !matching(e)[0]).map((e) => `no dataset for ${e}`)[0] ?? null
     : datasetId === null
-      ? "choose a dataset"
+      ? matching(envId).length === 0
+        ? `there is no ${envId} dataset yet (see below)`
+        : "choose a dataset"
       : null;
   const sweepProblem = sweep && (sweepAlgos.size === 0 || sweepEnvs.size === 0) ? "choose at least one algorithm and one environment" : null;
   const shown = (fieldName: string) => submitted || touched.has(fieldName);
@@ -193,9 +214,14 @@ export function LaunchPage() {
   return (
     <form onSubmit={submit} aria-labelledby="launch-title" noValidate>
       <h1 id="launch-title">{fromId ? `Launch a clone of run ${fromId}` : "Launch a run"}</h1>
-      {serverError && (
+      {serverError && Object.keys(serverError.fields).length === 0 && (
         <p role="alert" className="error">
           The service refused the launch: {serverError.message}
+        </p>
+      )}
+      {serverError && Object.keys(serverError.fields).length > 0 && (
+        <p role="status" className="error">
+          The service refused the launch; the field it names is marked below.
         </p>
       )}
       <div className="panel">
@@ -237,13 +263,14 @@ export function LaunchPage() {
                   setLabelSetId(null);
                 }}
               >
-                <option value="">choose…</option>
-                {datasets.data?.data.map((d) => (
+                <option value="">{matching(envId).length ? "choose…" : `no ${envId} dataset`}</option>
+                {matching(envId).map((d) => (
                   <option key={d.id} value={d.id}>
-                    {d.name} ({d.env_id}, {d.n_trajectories} trajectories)
+                    {d.name} ({d.n_trajectories} trajectories{d.source === "bundled" ? ", bundled" : ""})
                   </option>
                 ))}
               </select>
+              {datasets.data && matching(envId).length === 0 && <NoDataHint env={envId} />}
               {submitted && datasetProblem && <span className="problem" role="alert">dataset: {datasetProblem}</span>}
               {(pickerProblem("dataset") || pickerProblem("dataset_id")) && (
                 <span className="problem" role="alert">
@@ -309,6 +336,30 @@ export function LaunchPage() {
             )}
           </div>
         )}
+        <fieldset className="presets" aria-describedby="budget-doc">
+          <legend>Budget</legend>
+          {task?.presets.map((p) => (
+            <label key={p.name} className="preset">
+              <input type="radio" name="preset" checked={preset === p.name} onChange={() => setPreset(p.name)} />{" "}
+              <strong>{p.label}</strong>: {p.total_timesteps.toLocaleString("en-US")} timesteps, an evaluation every{" "}
+              {p.eval_every} iterations, <span className="expected">about {formatDuration(p.expected_s)}</span>
+              <span className="doc">{p.explanation}</span>
+            </label>
+          ))}
+          <label className="preset">
+            <input type="radio" name="preset" checked={preset === "custom"} onChange={() => setPreset("custom")} /> <strong>Custom</strong>:
+            the total_timesteps and eval_every below
+          </label>
+          <p className="doc" id="budget-doc" data-testid="budget-expected">
+            This run: {values.total_timesteps ? Number(values.total_timesteps).toLocaleString("en-US") : "?"} timesteps,{" "}
+            {expectedText(values, task)}.
+          </p>
+          {!sweep && scheduleWarning(algo, values, task) && (
+            <p className="warning" role="note" data-testid="schedule-warning">
+              {scheduleWarning(algo, values, task)}
+            </p>
+          )}
+        </fieldset>
         <div className="form-grid" style={{ marginTop: "0.7rem" }}>
           <div className="field">
             <label htmlFor="pick-seeds">Seeds</label>
@@ -357,6 +408,7 @@ export function LaunchPage() {
                   onChange={(v) => {
                     setValues({ ...values, [f.name]: v });
                     setTouched(new Set(touched).add(f.name));
+                    if (f.name === "total_timesteps" || f.name === "eval_every") setPreset("custom");
                   }}
                 />
               ))}
@@ -372,5 +424,19 @@ export function LaunchPage() {
         </span>
       </div>
     </form>
+  );
+}
+
+/** Where to get demonstrations for a task that has none registered. */
+function NoDataHint({ env }: { env: string }) {
+  const v2 = env.replace(/-v5$/, "-v2");
+  return (
+    <div className="doc no-data" role="note">
+      No {env} demonstrations are registered. Public ones: the 2IWIL mixtures (
+      <code>demonstrations/{v2}_mixture.npy</code> of kristery/Imitation-Learning-from-Imperfect-Demonstration) upload
+      as they are on the <a href="/datasets">Datasets</a> page; a Minari dataset imports on the server with{" "}
+      <code>pcail data import NAME --format minari --out OUT.npz</code>, then <code>POST /datasets</code> registers it
+      (docs/datasets.md).
+    </div>
   );
 }
