@@ -30,3 +30,5 @@ def test_api_docs_load_only_from_the_service(tmp_path, sqlite_url):
             assert client.get(url).status_code == 200, url
         assert "fonts.googleapis" not in answer.text
     assert client.get("/docs/x").status_code == 404
+    bundle = client.get("/api/v1/docs-assets/redoc.standalone.js").text
+    assert "cdn.redoc.ly" not in bundle and len(bundle) > 100_000

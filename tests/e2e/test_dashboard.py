@@ -13,7 +13,9 @@ import re
 import httpx
 from playwright.sync_api import expect
 
-from tests.e2e.stack import shot
+from tests.e2e.stack import ROOT, shot
+
+BUNDLED = ROOT / "pcail" / "data" / "bundled" / "pendulum_mixture.npz"
 
 TINY = {
     "total_timesteps": "512",
@@ -68,7 +70,14 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
     page = browser_page
     stack.open_as(page, "researcher", "/launch")
     page.get_by_role("heading", name="Launch a run").wait_for()
-    assert _field(page, "total_timesteps").input_value() == "1000000"  # default
+    with stack.http() as client:
+        presets = {t["env_id"]: t for t in client.get("/presets").json()}
+        before = client.get("/runs").json()["count"]
+    quick = presets["Pendulum-v1"]["presets"][0]
+    # The quick preset is the default: a few minutes, with evaluations.
+    expect(page.get_by_role("radio", name=re.compile("^Quick look"))).to_be_checked()
+    expect(_field(page, "total_timesteps")).to_have_value(str(quick["total_timesteps"]))
+    assert _field(page, "eval_every").input_value() == str(quick["eval_every"])
     assert (
         _field(page, "Dataset")
         .locator("option:checked")
@@ -84,17 +93,44 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
     assert _field(page, "total_timesteps").get_attribute("aria-invalid") == "true"
     shot(page, "dashboard-launch-invalid")
 
-    # A value only the server can judge comes back under its field.
+    # A task without data lists none of another task's and says where to get some.
     _field(page, "total_timesteps").fill("512")
+    expect(page.get_by_role("radio", name=re.compile("^Custom"))).to_be_checked()
     _field(page, "Environment").select_option("Hopper-v5")
+    expect(_field(page, "Dataset").locator("option")).to_have_count(1)
+    hint = page.get_by_role("note").filter(has_text="pcail data import")
+    expect(hint).to_be_visible()
     page.get_by_role("button", name="Launch", exact=True).click()
-    refused = page.get_by_role("alert").filter(has_text="The service refused")
+    expect(page.get_by_text("there is no Hopper-v5 dataset yet")).to_be_visible()
+    shot(page, "dashboard-launch-no-data")
+
+    # A value only the server can judge (a dataset deleted meanwhile) comes
+    # back under its field, once.
+    with stack.http() as client:
+        doomed = client.post(
+            "/datasets/upload",
+            files={"file": ("pendulum.npz", BUNDLED.read_bytes())},
+            data={"name": "soon gone"},
+        )
+        assert doomed.status_code == 201, doomed.text
+    page.reload()
+    _field(page, "Dataset").locator("option", has_text="soon gone").wait_for(
+        state="attached"
+    )
+    _field(page, "Dataset").select_option(str(doomed.json()["id"]))
+    with stack.http("admin") as client:
+        gone = client.delete(f"/datasets/{doomed.json()['id']}")
+        assert gone.status_code == 204, gone.text
+    _field(page, "total_timesteps").fill("512")
+    page.get_by_role("button", name="Launch", exact=True).click()
+    refused = page.get_by_role("alert").filter(has_text="does not exist")
     refused.wait_for()
-    assert "Hopper-v5 has 11 x 3" in refused.inner_text()
+    assert refused.count() == 1  # said once, under the field
     assert _field(page, "Dataset").get_attribute("aria-invalid") == "true"
     with stack.http() as client:
-        assert client.get("/runs").json()["count"] == 0
+        assert client.get("/runs").json()["count"] == before
 
+    page.reload()
     _field(page, "Environment").select_option("Pendulum-v1")
     page.get_by_text("PPO (the environment's defaults)").click()
     page.get_by_text("Method hyper-parameters").click()
@@ -125,6 +161,10 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
     returns = page.get_by_role("img", name="Evaluation and training return")
     assert int(returns.get_attribute("data-points")) >= 2
     assert '"total_timesteps": 512' in page.get_by_label("Run config").inner_text()
+    expect(page.get_by_test_id("progress-text")).to_have_text(
+        "512 / 512 timesteps (100 %)"
+    )
+    expect(page.get_by_label("Run log")).to_contain_text(": eval return ")
     page.get_by_role("img", name="Histogram of confidence").wait_for()
     shot(page, "dashboard-run")
 

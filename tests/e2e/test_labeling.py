@@ -127,11 +127,15 @@ def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> 
     page.get_by_text("3D view in step").wait_for()
     page.get_by_role("slider", name="Step").fill("40")
     viewer = page.frame_locator("iframe.replay")
-    expect(viewer.get_by_role("slider", name="frame")).to_have_value("40")
+    # One play control: the viewer's own bar is hidden, the page's drives both.
+    expect(viewer.locator(".pcail-replay-bar")).to_be_hidden()
+    assert page.get_by_role("button", name="Play").count() == 1
+    scrub = viewer.locator(".pcail-replay-scrub")
+    expect(scrub).to_have_value("40")
     page.get_by_role("button", name="Play").click()
     expect(page.get_by_label("Current step")).not_to_have_text("40 / 199")
     page.get_by_role("button", name="Pause").click()
-    shown = int(viewer.get_by_role("slider", name="frame").input_value())
+    shown = int(scrub.input_value())
     assert shown > 40
     expect(page.get_by_label("Current step")).to_have_text(f"{shown} / 199")
     shot(page, "labeling")

@@ -6,6 +6,7 @@
  *   ghost_dataset=<id>&ghost_trajectory=<k>   overlay a demonstration (runs)
  *   replay=<url>&timeline=<url>    any replay file and its timeline
  *   api=<url>                      the API root (default: the page's parent)
+ *   controls=0                     no play bar (the embedding page has its own)
  * The API token comes from the URL fragment (#token=...), then this tab's
  * sessionStorage or localStorage key "pcail.token".
  */
@@ -23,6 +24,7 @@
   const viewer = new PcailReplay.Viewer(document.getElementById("viewer"), {
     token,
     clientUrl: new URL("client/", location.href).href,
+    controls: params.get("controls") !== "0",
   });
   window.viewer = viewer;
   const title = document.getElementById("title");

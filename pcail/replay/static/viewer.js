@@ -80,6 +80,7 @@
       this.token = opts.token || null;
       this.clientUrl = opts.clientUrl || new URL("client/", document.baseURI).href;
       this.autoplay = opts.autoplay !== false;
+      this.controls = opts.controls !== false;
       this.timeline = null;
       this.frames = 0;
       this.dt = 0;
@@ -231,6 +232,8 @@
         el("label", {}, [this.loopBox, document.createTextNode(" loop")]),
         el("label", {}, [this.followBox, document.createTextNode(" follow")]),
       ]);
+      // A page with its own play control and slider (Labeling) hides this bar.
+      if (!this.controls) bar.style.display = "none";
       const main = el("div", { class: "pcail-replay-main" }, [
         el("div", { class: "pcail-replay-stage" }, [this.iframe, this.status]),
         el("aside", { class: "pcail-replay-side" }, [this.values]),

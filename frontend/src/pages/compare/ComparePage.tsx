@@ -1,7 +1,8 @@
 /**
- * Compare: evaluation curves of the chosen runs (`?ids=1,2,3`), one chart
- * per task, grouped by method with the mean and a ±1 std band across seeds;
- * and the final scores as a methods x tasks table.
+ * Compare: curves of any metric of the chosen runs (`?ids=1,2,3&metric=`),
+ * one chart per task, grouped by method, by tag or not at all (`group=`),
+ * with the mean and a ±1 std band across a group's runs; the final scores as
+ * a methods x tasks table; and the fields where the runs' configs differ.
  */
 import { useQueries, useQuery } from "@tanstack/react-query";
 import { useMemo, useState } from "react";
@@ -11,11 +12,25 @@ import { api, unwrap, type RunPublic } from "../../api/client";
 import { Chart, PALETTE } from "../../components/Chart";
 import { ScoreTableView } from "./ScoreTableView";
 import { StatusBadge } from "../../components/StatusBadge";
+import { configDiff } from "../../lib/configDiff";
 import { formatNumber } from "../../lib/format";
 import { alignCurves, byKey, smooth, xValues } from "../../lib/series";
-import { groupBy, meanBand, scoreTable, type Curve } from "../../lib/stats";
+import { groupBy as groupOf, meanBand, scoreTable, type Curve } from "../../lib/stats";
 
-const KEYS = ["eval/return_mean", "time/timesteps"];
+const DEFAULT_METRIC = "eval/return_mean";
+type GroupBy = "algo" | "tag" | "run";
+const GROUP_LABEL: Record<GroupBy, string> = { algo: "method", tag: "tag", run: "nothing (each run)" };
+
+/** The groups a run belongs to: its method, each of its tags, or itself. */
+export function groupsOf(run: RunPublic, by: GroupBy): string[] {
+  if (by === "algo") return [run.algo];
+  if (by === "tag") return run.tags.length ? run.tags : ["(no tag)"];
+  return [`run ${run.id}`];
+}
+
+function metricTitle(metric: string): string {
+  return metric === DEFAULT_METRIC ? "Evaluation return" : metric;
+}
 
 export function ComparePage() {
   const [params, setParams] = useSearchParams();
@@ -26,6 +41,23 @@ export function ComparePage() {
   const [smoothing, setSmoothing] = useState(0);
   const [showRuns, setShowRuns] = useState(false);
   const [idsText, setIdsText] = useState(ids.join(", "));
+  const metric = params.get("metric") || DEFAULT_METRIC;
+  const groupBy: GroupBy = (["algo", "tag", "run"] as const).find((g) => g === params.get("group")) ?? "algo";
+  const [allFields, setAllFields] = useState(false);
+  const KEYS = [metric, "time/timesteps"];
+  function setParam(name: string, value: string) {
+    const next = new URLSearchParams(params);
+    next.set(name, value);
+    setParams(next, { replace: true });
+  }
+  const keyLists = useQueries({
+    queries: ids.map((id) => ({
+      queryKey: ["metric-keys", id],
+      staleTime: 30_000,
+      queryFn: () => unwrap(api.GET("/api/v1/runs/{run_id}/metrics/keys", { params: { path: { run_id: id } } })),
+    })),
+  });
+  const allKeys = [...new Set(keyLists.flatMap((k) => k.data ?? []))].filter((k) => !k.startsWith("time/")).sort();
 
   const runs = useQuery({
     queryKey: ["runs", "compare", ids],
@@ -49,18 +81,24 @@ export function ComparePage() {
     metrics.forEach((m, i) => {
       if (!m.data) return;
       const keyed = byKey(m.data.series);
-      const ret = keyed["eval/return_mean"];
+      const ret = keyed[metric];
       if (!ret) return;
       out.set(ids[i], { x: xValues(ret.steps, "timesteps", { timesteps: keyed["time/timesteps"] }), y: ret.values });
     });
     return out;
     // eslint-disable-next-line react-hooks/exhaustive-deps
-  }, [metrics.map((m) => m.dataUpdatedAt).join(",")]);
+  }, [metrics.map((m) => m.dataUpdatedAt).join(","), metric]);
 
   const list: RunPublic[] = runs.data?.data ?? [];
-  const byEnv = groupBy(list, (r) => r.env_id);
-  const algos = [...new Set(list.map((r) => r.algo))];
-  const color = (algo: string) => PALETTE[algos.indexOf(algo) % PALETTE.length];
+  const byEnv = groupOf(list, (r) => r.env_id);
+  const groupNames = [...new Set(list.flatMap((r) => groupsOf(r, groupBy)))];
+  const color = (group: string) => PALETTE[groupNames.indexOf(group) % PALETTE.length];
+  const groupRuns = (runs: RunPublic[]) => {
+    const out = new Map<string, RunPublic[]>();
+    for (const r of runs) for (const g of groupsOf(r, groupBy)) out.set(g, [...(out.get(g) ?? []), r]);
+    return out;
+  };
+  const diff = configDiff(list.map((r) => r.config), { all: allFields });
 
   return (
     <section aria-labelledby="compare-title">
@@ -81,6 +119,24 @@ export function ComparePage() {
           Smoothing {smoothing.toFixed(2)}
           <input type="range" min={0} max={0.99} step={0.01} value={smoothing} onChange={(e) => setSmoothing(Number(e.target.value))} />
         </label>
+        <label>
+          Metric
+          <select value={metric} onChange={(e) => setParam("metric", e.target.value)}>
+            {[...new Set([DEFAULT_METRIC, ...allKeys])].map((k) => (
+              <option key={k}>{k}</option>
+            ))}
+          </select>
+        </label>
+        <label>
+          Group by
+          <select value={groupBy} onChange={(e) => setParam("group", e.target.value)}>
+            {(Object.keys(GROUP_LABEL) as GroupBy[]).map((g) => (
+              <option key={g} value={g}>
+                {GROUP_LABEL[g]}
+              </option>
+            ))}
+          </select>
+        </label>
         <label className="check">
           <input type="checkbox" checked={showRuns} onChange={(e) => setShowRuns(e.target.checked)} /> Show each run
         </label>
@@ -93,7 +149,7 @@ export function ComparePage() {
           const lines: { x: number[]; y: number[] }[] = [];
           const series: uPlot.Series[] = [];
           const bands: uPlot.Band[] = [];
-          for (const [algo, members] of groupBy(group, (r) => r.algo)) {
+          for (const [algo, members] of groupRuns(group)) {
             const own = members
               .map((r) => curves.get(r.id))
               .filter((c): c is Curve => c !== undefined)
@@ -104,11 +160,11 @@ export function ComparePage() {
             lines.push({ x: band.x, y: band.mean }, { x: band.x, y: band.hi }, { x: band.x, y: band.lo });
             series.push(
               { label: `${algo} mean (${own.length} run${own.length > 1 ? "s" : ""})`, stroke: color(algo), width: 2, spanGaps: true },
-              { label: `${algo} +1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false } },
-              { label: `${algo} -1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false } },
+              { label: `${algo} +1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false }, legend: false } as uPlot.Series,
+              { label: `${algo} -1 std`, stroke: `${color(algo)}44`, spanGaps: true, points: { show: false }, legend: false } as uPlot.Series,
             );
             bands.push({ series: [base + 1, base + 2], fill: `${color(algo)}22` });
-            if (showRuns) {
+            if (showRuns && groupBy !== "run") {
               members.forEach((r) => {
                 const c = curves.get(r.id);
                 if (!c) return;
@@ -117,16 +173,16 @@ export function ComparePage() {
               });
             }
           }
-          if (lines.length === 0) return <p key={env} className="muted">No evaluations yet on {env}.</p>;
+          if (lines.length === 0) return <p key={env} className="muted">No {metric} points yet on {env}.</p>;
           return (
             <Chart
               key={env}
-              title={`Evaluation return on ${env}`}
+              title={`${metricTitle(metric)} on ${env}`}
               data={alignCurves(lines) as uPlot.AlignedData}
               series={series}
               bands={bands}
               xLabel="timesteps"
-              yLabel="return"
+              yLabel={metric === DEFAULT_METRIC ? "return" : metric}
               height={280}
             />
           );
@@ -157,6 +213,38 @@ export function ComparePage() {
               ))}
             </tbody>
           </table>
+          <h2 id="diff-title">Config differences</h2>
+          <label className="check">
+            <input type="checkbox" checked={allFields} onChange={(e) => setAllFields(e.target.checked)} /> Show every field
+          </label>
+          {diff.length === 0 ? (
+            <p className="muted">The compared runs have the same config{list.length < 2 ? " (only one run)" : ""}.</p>
+          ) : (
+            <div className="table-scroll">
+              <table className="grid diff" aria-labelledby="diff-title">
+                <thead>
+                  <tr>
+                    <th>Field</th>
+                    {list.map((r) => (
+                      <th key={r.id}>run {r.id}</th>
+                    ))}
+                  </tr>
+                </thead>
+                <tbody>
+                  {diff.map((row) => (
+                    <tr key={row.key}>
+                      <th scope="row">{row.key}</th>
+                      {row.values.map((v, i) => (
+                        <td key={list[i].id} className={v === null ? "muted" : undefined}>
+                          {v ?? "—"}
+                        </td>
+                      ))}
+                    </tr>
+                  ))}
+                </tbody>
+              </table>
+            </div>
+          )}
         </>
       )}
     </section>

@@ -4,7 +4,8 @@
  * (researchers), and its trajectories with per-step charts. The chosen dataset
  * and trajectory live in the URL (`/datasets?dataset=1&trajectory=3`).
  */
-import { useQuery } from "@tanstack/react-query";
+import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
+import { useState } from "react";
 import { Link, useSearchParams } from "react-router-dom";
 import { api, unwrap } from "../../api/client";
 import { allows, useAuth } from "../../auth";
@@ -42,6 +43,36 @@ export function DatasetsPage() {
     enabled: datasetId !== null,
   });
   const chosen = datasets.data?.data.find((d) => d.id === datasetId);
+  const queryClient = useQueryClient();
+  const [confirming, setConfirming] = useState(false);
+  const [message, setMessage] = useState<{ text: string; bad?: boolean } | null>(null);
+  const remove = useMutation({
+    mutationFn: async (what: { dataset: number; name: string; trajectory?: number }) => {
+      if (what.trajectory === undefined) {
+        await unwrap(api.DELETE("/api/v1/datasets/{dataset_id}", { params: { path: { dataset_id: what.dataset } } }));
+        return `Deleted dataset "${what.name}".`;
+      }
+      await unwrap(
+        api.DELETE("/api/v1/datasets/{dataset_id}/trajectories/{index}", {
+          params: { path: { dataset_id: what.dataset, index: what.trajectory } },
+        }),
+      );
+      return `Deleted trajectory ${what.trajectory} of "${what.name}".`;
+    },
+    onSuccess: (text, what) => {
+      setMessage({ text });
+      setConfirming(false);
+      if (what.trajectory === undefined) choose(null);
+      else choose(what.dataset);
+      void queryClient.invalidateQueries({ queryKey: ["datasets"] });
+      void queryClient.invalidateQueries({ queryKey: ["trajectories", what.dataset] });
+    },
+    onError: (err) => {
+      setMessage({ text: (err as Error).message, bad: true });
+      setConfirming(false);
+    },
+  });
+  const lastIndex = trajectories.data ? Math.max(-1, ...trajectories.data.data.map((t) => t.index)) : -1;
 
   return (
     <div className="datasets-page">
@@ -51,6 +82,12 @@ export function DatasetsPage() {
           {datasets.error.message}
         </p>
       )}
+      {message && (
+        <p role={message.bad ? "alert" : "status"} className={message.bad ? "error" : "ok"}>
+          {message.text}
+        </p>
+      )}
+      <div className="table-scroll">
       <table className="grid" aria-label="Datasets">
         <thead>
           <tr>
@@ -81,6 +118,7 @@ export function DatasetsPage() {
           ))}
         </tbody>
       </table>
+      </div>
       {datasets.data && datasets.data.count === 0 && <p className="muted">No datasets yet.</p>}
       {allows(role, "researcher") && <UploadForm onUploaded={(id) => choose(id)} />}
 
@@ -90,6 +128,20 @@ export function DatasetsPage() {
             {chosen.name} <span className="muted">({chosen.env_id})</span>{" "}
             <Link to={`/labeling?dataset=${chosen.id}`}>Label this dataset</Link>
           </h2>
+          {allows(role, "researcher") && (
+            <p>
+              {confirming ? (
+                <button type="button" className="danger" disabled={remove.isPending} onClick={() => remove.mutate({ dataset: chosen.id, name: chosen.name })}>
+                  Confirm: delete dataset {chosen.name}
+                </button>
+              ) : (
+                <button type="button" className="danger" onClick={() => setConfirming(true)}>
+                  Delete this dataset
+                </button>
+              )}{" "}
+              <span className="muted">Its owner (or an admin) may, when no run uses it.</span>
+            </p>
+          )}
           <DatasetStats dataset={chosen} />
           <h2>Trajectories</h2>
           <table className="grid trajectories" aria-label="Trajectories">
@@ -99,6 +151,7 @@ export function DatasetsPage() {
                 <th className="num">Steps</th>
                 <th className="num">Return</th>
                 <th>Source</th>
+                {chosen.source === "drive" && <th>Mistake?</th>}
               </tr>
             </thead>
             <tbody>
@@ -117,6 +170,20 @@ export function DatasetsPage() {
                   <td className="num">{t.length}</td>
                   <td className="num">{fixed(t.ret)}</td>
                   <td>{String(t.meta.demonstrator ?? t.meta.operator ?? "–")}</td>
+                  {chosen.source === "drive" && (
+                    <td>
+                      {t.index === lastIndex && (
+                        <button
+                          type="button"
+                          className="danger"
+                          disabled={remove.isPending}
+                          onClick={() => remove.mutate({ dataset: chosen.id, name: chosen.name, trajectory: t.index })}
+                        >
+                          Delete trajectory {t.index}
+                        </button>
+                      )}
+                    </td>
+                  )}
                 </tr>
               ))}
             </tbody>

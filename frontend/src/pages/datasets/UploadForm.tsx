@@ -4,8 +4,16 @@ import { useRef, useState, type FormEvent } from "react";
 import { getToken, toApiError } from "../../api/client";
 
 type Props = { onUploaded: (datasetId: number) => void };
+type Uploaded = { id: number; name?: string; env_id?: string; n_trajectories?: number; n_transitions?: number };
 
-async function upload(file: File, name: string, envId: string): Promise<{ id: number }> {
+/** `Added "mine": 5 Pendulum-v1 trajectories, 1,000 steps.` */
+export function uploadedText(made: Uploaded): string {
+  const n = made.n_trajectories ?? 0;
+  const steps = (made.n_transitions ?? 0).toLocaleString("en-US");
+  return `Added "${made.name ?? `dataset ${made.id}`}": ${n} ${made.env_id ?? ""} ${n === 1 ? "trajectory" : "trajectories"}, ${steps} steps.`;
+}
+
+async function upload(file: File, name: string, envId: string): Promise<Uploaded> {
   const body = new FormData();
   body.set("file", file);
   body.set("name", name);
@@ -18,7 +26,7 @@ async function upload(file: File, name: string, envId: string): Promise<{ id: nu
   });
   const payload: unknown = await response.json().catch(() => null);
   if (!response.ok) throw toApiError(response.status, payload);
-  return payload as { id: number };
+  return payload as Uploaded;
 }
 
 export function UploadForm({ onUploaded }: Props) {
@@ -27,9 +35,12 @@ export function UploadForm({ onUploaded }: Props) {
   const [name, setName] = useState("");
   const [envId, setEnvId] = useState("");
   const formRef = useRef<HTMLFormElement>(null);
+  const [done, setDone] = useState<string | null>(null);
   const send = useMutation({
     mutationFn: () => upload(file as File, name, envId),
+    onMutate: () => setDone(null),
     onSuccess: (made) => {
+      setDone(uploadedText(made));
       void client.invalidateQueries({ queryKey: ["datasets"] });
       formRef.current?.reset();
       setFile(null);
@@ -67,6 +78,11 @@ export function UploadForm({ onUploaded }: Props) {
       <button type="submit" className="primary" disabled={!file || !name || send.isPending}>
         Upload
       </button>
+      {done && (
+        <span role="status" className="ok">
+          {done}
+        </span>
+      )}
       {send.error && (
         <span role="alert" className="error">
           {send.error.message}

@@ -50,7 +50,7 @@ export function LinkedReplay({ dataset, trajectory, onViewer }: Props) {
       ref={frame}
       className="replay"
       title={`3D replay of trajectory ${trajectory}`}
-      src={`/api/v1/viewer/?dataset=${dataset}&trajectory=${trajectory}`}
+      src={`/api/v1/viewer/?dataset=${dataset}&trajectory=${trajectory}&controls=0`}
     />
   );
 }

@@ -31,7 +31,7 @@ export function Progress({ coverage, suggestion, current, onPick }: Props) {
             <ul aria-label="Labelers" className="labelers">
               {coverage.labelers.map((l) => (
                 <li key={l.author ?? "?"}>
-                  {l.author ?? "deleted user"}: {l.labeled} steps in {l.segments} segments
+                  {l.author ?? "deleted user"}: {l.labeled} {l.labeled === 1 ? "step" : "steps"} in {l.segments} {l.segments === 1 ? "segment" : "segments"}
                 </li>
               ))}
             </ul>

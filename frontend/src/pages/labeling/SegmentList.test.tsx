@@ -104,7 +104,7 @@ describe("Progress", () => {
     );
     expect(screen.getByLabelText("Coverage")).toHaveTextContent("70 of 1000 steps labeled (50 optimal, 20 sub-optimal)");
     expect(within(screen.getByRole("list", { name: "Labelers" })).getAllByRole("listitem")[1]).toHaveTextContent(
-      "bob@x.org: 20 steps in 1 segments",
+      "bob@x.org: 20 steps in 1 segment",
     );
     expect(screen.getByText(/trajectory 3/)).toBeInTheDocument();
     await userEvent.click(screen.getByRole("button", { name: "Label suggested trajectory" }));
