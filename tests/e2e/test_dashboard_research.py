@@ -23,7 +23,8 @@ from tests.e2e.stack import ROOT, shot
 BUNDLED = ROOT / "pcail" / "data" / "bundled" / "pendulum_mixture.npz"
 
 AXES = """(name) => {
-  const fig = document.querySelector(`figure[aria-label="${name}"]`);
+  const fig = [...document.querySelectorAll(`[aria-label="${name}"]`)]
+    .find((e) => e.uplot);
   const u = fig && fig.uplot;
   if (!u) return null;
   const ctx = document.createElement("canvas").getContext("2d");
@@ -44,8 +45,8 @@ AXES = """(name) => {
 def _axes(page, name: str) -> list[dict]:
     try:
         page.wait_for_function(
-            f"() => document.querySelector('figure[aria-label=\"{name}\"]')?.uplot"
-            "?.axes[1]._values?.length > 0"
+            f"() => [...document.querySelectorAll('[aria-label=\"{name}\"]')]"
+            ".find((e) => e.uplot)?.uplot.axes[1]._values?.length > 0"
         )
     except Exception:
         shot(page, "research-charts-not-drawn")  # what the page showed instead
@@ -104,6 +105,12 @@ def test_charts_show_signs_and_thousands_and_a_log_scale(stack, browser_page) ->
     assert signed and all("," in v for v in signed if len(v) > 4), logged[1]
     _whole(logged)
     shot(page, "research-run-charts")
+
+    page.goto(f"/compare?ids={run_id}")  # the Compare chart: "return" beside -1,000
+    compared = _axes(page, "Evaluation return on Pendulum-v1")
+    assert compared[1]["label"] == "return"
+    assert all(v.startswith("-") and "," in v for v in compared[1]["values"] if v)
+    _whole(compared)
 
 
 def test_progress_shows_timesteps_speed_and_eta(stack, browser_page) -> None:
@@ -335,6 +342,8 @@ def test_datasets_uploads_confirm_refuse_in_sentences_and_delete(
     form.get_by_label("Name").fill("my upload")
     form.get_by_role("button", name="Upload").click()
     expect(form.get_by_role("status")).to_contain_text('Added "my upload"')
+    page.get_by_role("button", name="Trajectory 1", exact=True).click()
+    _whole(_axes(page, "Trajectory 1 per step"))  # the per-step chart too
     shot(page, "research-datasets-uploaded")
     form.get_by_label("Dataset file").set_input_files(
         {

@@ -28,6 +28,9 @@ describe("toApiError", () => {
   });
 
   it("says which status came back when the body has no detail", () => {
-    expect(toApiError(502, null).message).toBe("the service answered 502");
+    expect(toApiError(502, null).message).toBe(
+      "The service failed on this request (502); try again, or ask an admin to look at its log.",
+    );
+    expect(toApiError(418, null).message).toBe("The service refused this request (418).");
   });
 });

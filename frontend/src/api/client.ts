@@ -82,7 +82,10 @@ export function toApiError(status: number, body: unknown): ApiError {
     });
     return new ApiError(status, lines.join("; "), fields);
   }
-  return new ApiError(status, `the service answered ${status}`);
+  if (status >= 500 || status === 0) {
+    return new ApiError(status, `The service failed on this request (${status || "no answer"}); try again, or ask an admin to look at its log.`);
+  }
+  return new ApiError(status, `The service refused this request (${status}).`);
 }
 
 /**

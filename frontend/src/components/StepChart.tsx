@@ -103,6 +103,7 @@ export function StepChart(props: Props) {
     };
     const u = new uPlot(opts, [steps, ...series.map((s) => s.values)] as uPlot.AlignedData, el);
     chart.current = u;
+    (el as HTMLElement & { uplot?: uPlot }).uplot = u; // tests read its axes
     let downX: number | null = null;
     const down = (e: MouseEvent) => {
       downX = e.offsetX;

@@ -9,6 +9,7 @@ import "uplot/dist/uPlot.min.css";
 import type { Schemas } from "../../api/client";
 import { legendValue } from "../../components/Chart";
 import { axisOptions } from "../../lib/axes";
+import { totalsText } from "./practiceText";
 
 type Summary = Schemas["PracticeSummary"];
 type Episode = Schemas["PracticeEpisode"];
@@ -35,13 +36,6 @@ export function practiceCurves(episodes: Episode[]) {
     safety,
     efficiency: episodes.map((e) => e.path_efficiency ?? null),
   };
-}
-
-/** `3 episodes, 1 finished (2 stopped early are not counted)`. */
-export function totalsText(all: number, finished: number): string {
-  const stopped = all - finished;
-  const head = `${all} ${all === 1 ? "episode" : "episodes"}, ${finished} finished`;
-  return stopped > 0 ? `${head} (${stopped} stopped early ${stopped === 1 ? "is" : "are"} not counted)` : head;
 }
 
 const percent = (v: number | null | undefined) =>

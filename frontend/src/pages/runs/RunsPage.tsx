@@ -235,7 +235,7 @@ export function RunsPage() {
   );
 }
 
-function EmptyRuns({ filtered, canLaunch, onClear }: { filtered: boolean; canLaunch: boolean; onClear: () => void }) {
+export function EmptyRuns({ filtered, canLaunch, onClear }: { filtered: boolean; canLaunch: boolean; onClear: () => void }) {
   if (filtered) {
     return (
       <p className="muted">
