@@ -63,7 +63,7 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
               key={key}
               title={`Histogram of ${key}`}
               data={[centers, h.counts] as uPlot.AlignedData}
-              series={[{ label: key, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
+              series={[{ label: over, stroke: PALETTE[i], fill: `${PALETTE[i]}88` }]}
               caption={`${key} of ${values.length} ${over}, mean ${values.length ? mean(values).toFixed(3) : "—"}`}
               xLabel={key}
               yLabel={over}
