@@ -55,17 +55,16 @@ def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     return {name: known[name] for name in wanted}
 
 
-_linked: dict[tuple[str, int], set[int]] = {}
-"""Key ids already linked to a run, per database URL and run."""
-
-
 def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
-    linked = _linked.setdefault((_url(session), run_id), set())
-    new = set(key_ids) - linked
-    if new:
+    """Link the keys to the run (idempotent, one statement per write).
+
+    Not cached per run id: SQLite gives a deleted run's id to the next run,
+    and a cache would leave that run's keys unlinked (its metrics unlisted).
+    """
+    ids = sorted(set(key_ids))
+    if ids:
         stmt = _insert(session, RunMetricKey).on_conflict_do_nothing()
-        session.execute(stmt, [{"run_id": run_id, "key_id": k} for k in sorted(new)])
-        linked.update(new)
+        session.execute(stmt, [{"run_id": run_id, "key_id": k} for k in ids])
 
 
 def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:

@@ -239,3 +239,12 @@ def test_the_last_recorded_episode_can_be_deleted(api) -> None:
     assert after["n_trajectories"] == 1 and after["n_transitions"] == n
     listed = api.call("GET", f"/datasets/{dataset_id}/trajectories").json()
     assert [t["index"] for t in listed["data"]] == [0]
+
+
+def test_a_new_run_with_a_deleted_runs_id_lists_its_metrics(api) -> None:
+    first = _run(api, name="deleted")
+    assert api.call("DELETE", f"/runs/{first}").status_code == 204
+    second = _run(api, name="new")
+    assert second == first  # SQLite hands the id on
+    keys = api.call("GET", f"/runs/{second}/metrics/keys", "labeler").json()
+    assert keys == ["eval/return_mean", "time/timesteps"]
