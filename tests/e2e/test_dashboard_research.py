@@ -226,11 +226,12 @@ def test_run_page_names_labels_offers_downloads_and_keeps_notes(
 
     with stack.http("researcher") as client:
         me = client.get("/auth/me").json()["id"]
-        bundled = next(
-            d
-            for d in client.get("/datasets", params={"limit": 500}).json()["data"]
-            if d["source"] == "bundled"
-        )
+        # A dataset of its own: the labeling test expects the bundled one unlabeled.
+        bundled = client.post(
+            "/datasets/upload",
+            files={"file": ("pendulum.npz", BUNDLED.read_bytes())},
+            data={"name": "labeled for a run"},
+        ).json()
         labels = client.post(
             "/labels/sets", json={"dataset_id": bundled["id"], "name": "my labels"}
         )
