@@ -111,6 +111,7 @@ def test_charts_show_signs_and_thousands_and_a_log_scale(stack, browser_page) ->
     assert compared[1]["label"] == "return"
     assert all(v.startswith("-") and "," in v for v in compared[1]["values"] if v)
     _whole(compared)
+    shot(page, "research-compare-negative")
 
 
 def test_progress_shows_timesteps_speed_and_eta(stack, browser_page) -> None:

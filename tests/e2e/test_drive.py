@@ -13,6 +13,7 @@ import time
 import uuid
 
 import numpy as np
+from playwright.sync_api import expect
 
 from pcail.envs.usv.env import USVReconEnv
 from pcail.envs.usv.layout import Layout
@@ -151,3 +152,19 @@ def test_drive_to_a_collision_and_to_the_target_then_close_mid_episode(
         assert last["meta"]["outcome"] == "truncated"
         assert last["meta"]["end_reason"] == "disconnect"
         assert last["length"] >= 4 and last["meta"]["episode"] == 2
+
+    # The episode recorded by mistake (the disconnect) is deleted by its driver.
+    again = page.context.new_page()
+    stack.open_as(again, "researcher", f"/datasets?dataset={dataset['id']}")
+    again.get_by_role("button", name="Delete trajectory 2").click()
+    again.get_by_role("status").filter(has_text="Deleted trajectory 2").wait_for()
+    expect(again.get_by_role("button", name="Delete trajectory 1")).to_be_visible()
+    stats = again.locator("dt", has_text="Trajectories").locator(
+        "xpath=following-sibling::dd[1]"
+    )
+    expect(stats).to_have_text("2")  # the statistics follow
+    shot(again, "drive-dataset-deleted-episode")
+    with stack.http("researcher") as api:
+        rows = api.get(f"/datasets/{dataset['id']}/trajectories").json()["data"]
+    assert [r["meta"]["outcome"] for r in rows] == ["collision", "success"]
+    again.close()

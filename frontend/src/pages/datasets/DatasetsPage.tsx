@@ -66,6 +66,7 @@ export function DatasetsPage() {
       else choose(what.dataset);
       void queryClient.invalidateQueries({ queryKey: ["datasets"] });
       void queryClient.invalidateQueries({ queryKey: ["trajectories", what.dataset] });
+      void queryClient.invalidateQueries({ queryKey: ["dataset-summary", what.dataset] });
     },
     onError: (err) => {
       setMessage({ text: (err as Error).message, bad: true });
