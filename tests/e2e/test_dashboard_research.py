@@ -400,6 +400,19 @@ def test_dark_theme_and_a_phone_sized_window(stack, chromium) -> None:
         width = page.evaluate("document.documentElement.scrollWidth")
         assert width <= 392, width  # the table scrolls inside its box
         shot(page, "research-dark-phone-runs")
+        for path, name in (
+            ("/launch", "launch"),
+            ("/datasets", "datasets"),
+            (f"/compare?ids={run_id}", "compare"),
+            ("/labeling", "labeling"),
+            ("/drive", "drive"),
+        ):
+            page.goto(path)
+            page.get_by_role("heading", level=1).first.wait_for()
+            page.wait_for_timeout(500)
+            width = page.evaluate("document.documentElement.scrollWidth")
+            shot(page, f"research-dark-phone-{name}")
+            assert width <= 392, (path, width)
     finally:
         context.close()
     assert not errors, errors
