@@ -21,7 +21,8 @@ def ensure_admin(session: Session, settings: Settings) -> str | None:
     """Create the first admin when there is none.
 
     The password is ``PCAIL_ADMIN_PASSWORD``; without it a one-time password
-    is generated and returned (the caller prints it once). Never a default.
+    is generated and returned (the caller prints it once), and the admin must
+    replace it before doing anything else. Never a default.
 
     Returns:
         The generated password, or None when none was generated.
@@ -32,10 +33,11 @@ def ensure_admin(session: Session, settings: Settings) -> str | None:
     password = given or one_time_password()
     session.add(
         User(
-            email=settings.admin_email,
+            email=settings.admin_email.lower(),
             full_name="Administrator",
             role=Role.admin.value,
             password_hash=hash_password(password),
+            must_change_password=not given,
         )
     )
     session.commit()

@@ -74,14 +74,15 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _create_admin(settings: Settings, email: str) -> int:
-    from sqlalchemy import select
+    from sqlalchemy import func, select
 
     from backend.db import session_factory
     from backend.models import Role, User
     from backend.security import hash_password, one_time_password
 
+    email = email.lower()
     with session_factory(settings.sqlalchemy_url)() as session:
-        if session.scalar(select(User.id).where(User.email == email)):
+        if session.scalar(select(User.id).where(func.lower(User.email) == email)):
             print(f"{email} exists already")
             return 1
         password = one_time_password()
@@ -91,8 +92,12 @@ def _create_admin(settings: Settings, email: str) -> int:
                 full_name="Administrator",
                 role=Role.admin.value,
                 password_hash=hash_password(password),
+                must_change_password=True,
             )
         )
         session.commit()
-    print(f"admin {email} created; one-time password: {password}")
+    print(
+        f"admin {email} created; one-time password: {password} "
+        "(to be replaced at the first sign-in)"
+    )
     return 0

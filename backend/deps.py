@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
+import hmac
+from collections.abc import Callable, Iterator, Mapping
 from datetime import UTC, datetime
+from http.cookies import CookieError, SimpleCookie
 from typing import Annotated
 
-from fastapi import Depends, HTTPException, Query, Request, status
+from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.security import OAuth2PasswordBearer
 from sqlalchemy import select
 from sqlalchemy.orm import Session
@@ -36,21 +38,41 @@ def get_db(settings: SettingsDep) -> Iterator[Session]:
 SessionDep = Annotated[Session, Depends(get_db)]
 
 
-def get_current_user(
-    session: SessionDep, token: Annotated[str | None, Depends(oauth2)]
-) -> User:
-    """The active user whose unexpired, unrevoked token came with the request."""
-    return _user_of(session, token)
+SESSION_COOKIE = "pcail_session"
+"""HttpOnly cookie holding the dashboard's session token."""
+CSRF_COOKIE = "pcail_csrf"
+"""Readable cookie holding the session's CSRF token (sent back as a header)."""
+CSRF_HEADER = "x-csrf-token"
+SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 
 
-def _user_of(session: Session, token: str | None) -> User:
-    unauthorized = HTTPException(
-        status.HTTP_401_UNAUTHORIZED,
-        "missing, invalid or expired token",
-        headers={"WWW-Authenticate": "Bearer"},
-    )
-    if not token:
-        raise unauthorized
+def csrf_of(token: str) -> str:
+    """The CSRF token bound to a session token (derived, never stored)."""
+    return token_hash("csrf:" + token)[:32]
+
+
+def _cookies(raw: str) -> dict[str, str]:
+    jar = SimpleCookie()
+    try:
+        jar.load(raw)
+    except CookieError:
+        return {}
+    return {k: m.value for k, m in jar.items()}
+
+
+def token_of_headers(headers: Mapping[bytes, bytes]) -> str | None:
+    """The bearer token of raw ASGI headers, else the session cookie's."""
+    auth = headers.get(b"authorization", b"").decode("latin-1")
+    scheme, _, value = auth.partition(" ")
+    if scheme.lower() == "bearer" and value.strip():
+        return value.strip()
+    return _cookies(headers.get(b"cookie", b"").decode("latin-1")).get(SESSION_COOKIE)
+
+
+def lookup_user(session: Session, token: str | None) -> User | None:
+    """The active user of an unexpired, unrevoked token, or None."""
+    if not token or len(token) > 200:
+        return None
     row = session.scalar(
         select(ApiToken).where(ApiToken.token_hash == token_hash(token))
     )
@@ -60,26 +82,85 @@ def _user_of(session: Session, token: str | None) -> User:
         or row.expires_at <= datetime.now(UTC)
         or not row.user.is_active
     ):
-        raise unauthorized
+        return None
     return row.user
 
+
+def _unauthorized() -> HTTPException:
+    return HTTPException(
+        status.HTTP_401_UNAUTHORIZED,
+        "missing, invalid or expired token",
+        headers={"WWW-Authenticate": "Bearer"},
+    )
+
+
+def _user_of(session: Session, token: str | None) -> User:
+    user = lookup_user(session, token)
+    if user is None:
+        raise _unauthorized()
+    return user
+
+
+def request_token(request: Request, bearer: str | None) -> str | None:
+    """The request's token: the bearer header, else the session cookie.
+
+    A write authenticated by the cookie must echo the session's CSRF token
+    in ``X-CSRF-Token`` (a page of another site cannot read it).
+    """
+    if bearer:
+        return bearer
+    token = request.cookies.get(SESSION_COOKIE)
+    if token and request.method not in SAFE_METHODS:
+        sent = request.headers.get(CSRF_HEADER, "")
+        if not hmac.compare_digest(sent, csrf_of(token)):
+            raise HTTPException(
+                status.HTTP_403_FORBIDDEN,
+                "missing or wrong X-CSRF-Token header for a cookie-signed request",
+            )
+    return token
+
+
+def get_current_user(
+    request: Request,
+    session: SessionDep,
+    token: Annotated[str | None, Depends(oauth2)],
+) -> User:
+    """The active user whose unexpired, unrevoked token came with the request.
+
+    A user who still has a one-time password may only read who they are and
+    change it.
+    """
+    user = _user_of(session, request_token(request, token))
+    if user.must_change_password and request.url.path not in PASSWORD_ROUTES:
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            "change your one-time password first (POST /api/v1/auth/password)",
+        )
+    return user
+
+
+PASSWORD_ROUTES = frozenset(
+    {"/api/v1/auth/me", "/api/v1/auth/password", "/api/v1/auth/session"}
+)
+"""Routes open to a user who must still replace a one-time password."""
 
 CurrentUser = Annotated[User, Depends(get_current_user)]
 
 
 def get_stream_user(
+    request: Request,
     session: SessionDep,
     token: Annotated[str | None, Depends(oauth2)],
     access_token: Annotated[
         str | None,
         Query(
-            description="The bearer token, for clients that cannot send headers "
-            "(a browser's EventSource)."
+            description="The bearer token, for scripts that cannot send headers "
+            "(browsers use the session cookie). Never written to the access log."
         ),
     ] = None,
 ) -> User:
     """Like :func:`get_current_user`, also taking the token from the query."""
-    return _user_of(session, token or access_token)
+    return _user_of(session, request_token(request, token) or access_token)
 
 
 StreamUser = Annotated[User, Depends(get_stream_user)]
@@ -112,3 +193,25 @@ Admin = Annotated[User, Depends(require(Role.admin))]
 
 Offset = Annotated[int, Query(ge=0, le=2**31 - 1, description="Rows to skip.")]
 Limit = Annotated[int, Query(ge=1, le=500, description="Rows to return.")]
+
+MAX_ID = 2**31 - 1
+"""Largest row id (PostgreSQL's integer); larger path ids are a 422, not a 500."""
+Id = Annotated[int, Path(ge=-MAX_ID, le=MAX_ID, description="A row id.")]
+"""A row id in a path."""
+
+
+def check_owner(user: User, owner_id: int | None, what: str) -> None:
+    """Refuse a change to ``what`` unless ``user`` made it or is an admin.
+
+    Raises:
+        HTTPException: 403 naming the rule.
+    """
+    if user.role != Role.admin and owner_id != user.id:
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            f"{what} belongs to another user; only its owner or an admin may change it",
+        )
+
+
+QueryId = Annotated[int | None, Query(ge=-MAX_ID, le=MAX_ID)]
+"""An optional row id in a query string."""

@@ -124,6 +124,8 @@ class User(Base):
     password_hash: Mapped[str] = mapped_column(String(255))
     role: Mapped[str] = mapped_column(String(16))
     is_active: Mapped[bool] = mapped_column(Boolean, default=True)
+    must_change_password: Mapped[bool] = mapped_column(Boolean, default=False)
+    """Set for a one-time password: every route but changing it answers 403."""
     created_at: Mapped[datetime] = mapped_column(default=utcnow)
 
 

@@ -3,18 +3,40 @@
 from __future__ import annotations
 
 from datetime import datetime
+from typing import Annotated
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
+from backend import passwords
 from backend.models import Role
 
+API_TOKEN_DAYS_MAX = 365
+"""Longest API token lifetime the schema allows (``PCAIL_API_TOKEN_DAYS_MAX``
+may lower it further)."""
+
+
+def _strong(password: str) -> str:
+    passwords.check(password)
+    return password
+
+
 Email = Field(pattern=r"^[^@\s]+@[^@\s]+$", max_length=255)
+NewPassword = Annotated[
+    str,
+    Field(
+        min_length=passwords.MIN_LENGTH,
+        max_length=passwords.MAX_LENGTH,
+        description=f"At least {passwords.MIN_LENGTH} characters, not a common "
+        "password.",
+    ),
+    AfterValidator(_strong),
+]
 
 
 class UserBase(BaseModel):
     """What identifies a user and what they may do."""
 
-    email: str = Email
+    email: Annotated[str, AfterValidator(str.lower)] = Email
     full_name: str = Field(default="", max_length=255)
     role: Role = Role.researcher
 
@@ -22,7 +44,7 @@ class UserBase(BaseModel):
 class UserCreate(UserBase):
     """A new user with their initial password."""
 
-    password: str = Field(min_length=8, max_length=256)
+    password: NewPassword
 
 
 class UserUpdate(BaseModel):
@@ -31,7 +53,7 @@ class UserUpdate(BaseModel):
     full_name: str | None = Field(default=None, max_length=255)
     role: Role | None = None
     is_active: bool | None = None
-    password: str | None = Field(default=None, min_length=8, max_length=256)
+    password: NewPassword | None = None
 
 
 class UserPublic(UserBase):
@@ -41,6 +63,7 @@ class UserPublic(UserBase):
 
     id: int
     is_active: bool
+    must_change_password: bool = False
     created_at: datetime
 
 
@@ -50,6 +73,25 @@ class LoginToken(BaseModel):
     access_token: str
     token_type: str = "bearer"
     expires_at: datetime
+    must_change_password: bool = False
+
+
+class SessionPublic(BaseModel):
+    """A browser session just opened (its token is in an HttpOnly cookie)."""
+
+    user: UserPublic
+    expires_at: datetime
+    csrf_token: str = Field(
+        description="Send as X-CSRF-Token with every write (also in the pcail_csrf "
+        "cookie)."
+    )
+
+
+class PasswordChange(BaseModel):
+    """The caller's current password and the new one."""
+
+    current_password: str = Field(max_length=passwords.MAX_LENGTH)
+    new_password: NewPassword
 
 
 class ApiTokenBase(BaseModel):
@@ -61,7 +103,7 @@ class ApiTokenBase(BaseModel):
 class ApiTokenCreate(ApiTokenBase):
     """A token to make, valid this many days."""
 
-    expires_in_days: int = Field(default=90, ge=1, le=3650)
+    expires_in_days: int = Field(default=90, ge=1, le=API_TOKEN_DAYS_MAX)
 
 
 class ApiTokenPublic(ApiTokenBase):

@@ -138,8 +138,19 @@ class Client:
 
     # -- service ---------------------------------------------------------------
     def health(self) -> dict[str, Any]:
-        """Database, broker and worker status."""
-        return self._request("GET", "/health")
+        """Database, broker and worker status (also when degraded, a 503)."""
+        response = self.http.get("/health")
+        if response.status_code not in (200, 503):
+            return self._request("GET", "/health")
+        return response.json()
+
+    def change_password(self, current: str, new: str) -> None:
+        """Replace this user's password (other tokens of theirs are revoked)."""
+        self._request(
+            "POST",
+            "/auth/password",
+            json={"current_password": current, "new_password": new},
+        )
 
     def create_token(self, name: str, expires_in_days: int = 90) -> str:
         """A new API token for scripts (its secret is returned once)."""

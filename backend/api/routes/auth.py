@@ -1,29 +1,46 @@
-"""Login, the caller's identity, and API tokens for scripts."""
+"""Login (bearer token or browser session cookie), password changes, API tokens."""
 
 from __future__ import annotations
 
 from datetime import UTC, datetime, timedelta
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, HTTPException, status
+from fastapi import APIRouter, Depends, HTTPException, Request, Response, status
+from fastapi.concurrency import run_in_threadpool
 from fastapi.security import OAuth2PasswordRequestForm
-from sqlalchemy import select
+from sqlalchemy import func, select, update
+from sqlalchemy.orm import Session
 
-from backend.deps import CurrentUser, SessionDep, SettingsDep
+from backend import passwords
+from backend.deps import (
+    CSRF_COOKIE,
+    SESSION_COOKIE,
+    CurrentUser,
+    Id,
+    SessionDep,
+    SettingsDep,
+    csrf_of,
+)
 from backend.models import ApiToken, User
+from backend.ratelimit import LoginLimiter
 from backend.schemas.auth import (
     ApiTokenCreate,
     ApiTokenPublic,
     ApiTokenSecret,
     LoginToken,
+    PasswordChange,
+    SessionPublic,
     UserPublic,
 )
-from backend.security import new_token, token_hash, verify_password
+from backend.security import new_token, token_hash
+from backend.settings import Settings
 
 router = APIRouter(prefix="/auth", tags=["auth"])
+LoginForm = Annotated[OAuth2PasswordRequestForm, Depends()]
+WRONG = "wrong email or password"
 
 
-def _issue(session: SessionDep, user: User, name: str, expires: datetime) -> tuple:
+def _issue(session: Session, user: User, name: str, expires: datetime) -> tuple:
     secret = new_token()
     row = ApiToken(
         user_id=user.id,
@@ -37,27 +54,212 @@ def _issue(session: SessionDep, user: User, name: str, expires: datetime) -> tup
     return row, secret
 
 
-@router.post("/login", response_model=LoginToken)
-def login(
+def revoke_all(session: Session, user_id: int, keep: int | None = None) -> None:
+    """Revoke every live token of a user but ``keep`` (not committed)."""
+    where = [ApiToken.user_id == user_id, ApiToken.revoked_at.is_(None)]
+    if keep is not None:
+        where.append(ApiToken.id != keep)
+    session.execute(update(ApiToken).where(*where).values(revoked_at=datetime.now(UTC)))
+
+
+def _limiter(request: Request) -> LoginLimiter:
+    return request.app.state.login_limiter
+
+
+def _too_many(wait: int) -> HTTPException:
+    return HTTPException(
+        status.HTTP_429_TOO_MANY_REQUESTS,
+        f"too many login attempts; try again in {wait} s",
+        headers={"Retry-After": str(max(1, wait))},
+    )
+
+
+async def _authenticate(request: Request, session: Session, form: LoginForm) -> User:
+    """The user of a correct email and password, throttled (429) and timed alike.
+
+    A wrong password, an unknown email and a deactivated account all answer
+    the same 401 after the same argon2 work.
+    """
+    limiter = _limiter(request)
+    email = form.username.strip().lower()[:255]
+    client = request.client.host if request.client else "?"
+    wait = limiter.retry_after(email, client)
+    if wait:
+        raise _too_many(wait)
+    if not limiter.enter(client):
+        raise _too_many(1)
+    try:
+        user = None
+        if "\x00" not in email:  # PostgreSQL refuses NUL; no email has one
+            user = await run_in_threadpool(
+                lambda: session.scalar(
+                    select(User).where(func.lower(User.email) == email)
+                )
+            )
+        ok = await passwords.verify(
+            form.password[: passwords.MAX_LENGTH], user.password_hash if user else None
+        )
+    finally:
+        limiter.leave(client)
+    if user is None or not ok or not user.is_active:
+        limiter.failed(email, client)
+        raise HTTPException(
+            status.HTTP_401_UNAUTHORIZED, WRONG, headers={"WWW-Authenticate": "Bearer"}
+        )
+    limiter.succeeded(email)
+    return user
+
+
+def _session_expiry(settings: Settings) -> datetime:
+    return datetime.now(UTC) + timedelta(hours=settings.session_token_hours)
+
+
+@router.post(
+    "/login",
+    response_model=LoginToken,
+    responses={429: {"description": "Too many attempts; see Retry-After."}},
+)
+async def login(
+    request: Request, session: SessionDep, settings: SettingsDep, form: LoginForm
+) -> LoginToken:
+    """Exchange email (``username``) and password for a bearer token.
+
+    Emails are compared case-insensitively. Repeated failures of an account
+    or an address are answered 429 with ``Retry-After``.
+    """
+    user = await _authenticate(request, session, form)
+    expires = _session_expiry(settings)
+    _, secret = await run_in_threadpool(_issue, session, user, "login", expires)
+    return LoginToken(
+        access_token=secret,
+        expires_at=expires,
+        must_change_password=user.must_change_password,
+    )
+
+
+def set_session_cookies(
+    response: Response, request: Request, secret: str, expires: datetime
+) -> str:
+    """Put a session token in an HttpOnly cookie and its CSRF token beside it."""
+    secure = request.url.scheme == "https"
+    max_age = int((expires - datetime.now(UTC)).total_seconds())
+    csrf = csrf_of(secret)
+    response.set_cookie(
+        SESSION_COOKIE,
+        secret,
+        max_age=max_age,
+        path="/",
+        httponly=True,
+        samesite="strict",
+        secure=secure,
+    )
+    response.set_cookie(
+        CSRF_COOKIE, csrf, max_age=max_age, path="/", samesite="strict", secure=secure
+    )
+    return csrf
+
+
+@router.post(
+    "/session",
+    response_model=SessionPublic,
+    responses={429: {"description": "Too many attempts; see Retry-After."}},
+)
+async def open_session(
+    request: Request,
+    response: Response,
     session: SessionDep,
     settings: SettingsDep,
-    form: Annotated[OAuth2PasswordRequestForm, Depends()],
-) -> LoginToken:
-    """Exchange email (``username``) and password for a bearer token."""
-    user = session.scalar(select(User).where(User.email == form.username))
-    if user is None or not verify_password(form.password, user.password_hash):
-        raise HTTPException(status.HTTP_401_UNAUTHORIZED, "wrong email or password")
-    if not user.is_active:
-        raise HTTPException(status.HTTP_403_FORBIDDEN, "this user is deactivated")
-    expires = datetime.now(UTC) + timedelta(hours=settings.session_token_hours)
-    _, secret = _issue(session, user, "login", expires)
-    return LoginToken(access_token=secret, expires_at=expires)
+    form: LoginForm,
+) -> SessionPublic:
+    """Sign a browser in: the token goes to an HttpOnly, SameSite cookie.
+
+    The session lasts ``PCAIL_SESSION_TOKEN_HOURS`` in every tab. Writes
+    signed by the cookie must send the ``pcail_csrf`` cookie's value as the
+    ``X-CSRF-Token`` header.
+    """
+    user = await _authenticate(request, session, form)
+    expires = _session_expiry(settings)
+    _, secret = await run_in_threadpool(_issue, session, user, "browser", expires)
+    csrf = set_session_cookies(response, request, secret, expires)
+    return SessionPublic(
+        user=UserPublic.model_validate(user), expires_at=expires, csrf_token=csrf
+    )
+
+
+@router.delete("/session", status_code=status.HTTP_204_NO_CONTENT)
+def close_session(request: Request, session: SessionDep) -> Response:
+    """Sign the browser out: its session token is revoked, its cookies cleared."""
+    token = request.cookies.get(SESSION_COOKIE)
+    if token:
+        session.execute(
+            update(ApiToken)
+            .where(
+                ApiToken.token_hash == token_hash(token), ApiToken.revoked_at.is_(None)
+            )
+            .values(revoked_at=datetime.now(UTC))
+        )
+        session.commit()
+    response = Response(status_code=status.HTTP_204_NO_CONTENT)
+    response.delete_cookie(SESSION_COOKIE, path="/")
+    response.delete_cookie(CSRF_COOKIE, path="/")
+    return response
 
 
 @router.get("/me", response_model=UserPublic)
 def me(user: CurrentUser) -> User:
     """The user the token belongs to."""
     return user
+
+
+@router.post("/password", status_code=status.HTTP_204_NO_CONTENT)
+async def change_password(
+    body: PasswordChange,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    user: CurrentUser,
+) -> Response:
+    """Replace the caller's password; every other token of theirs is revoked.
+
+    A browser session is renewed (new cookies); a bearer caller keeps using
+    the token it sent.
+    """
+    if not await passwords.verify(body.current_password, user.password_hash):
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN, "current_password: that is not your password"
+        )
+    if body.new_password == body.current_password:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            "new_password: must differ from the current one",
+        )
+    try:
+        passwords.check(body.new_password, user.email)
+    except passwords.WeakPassword as exc:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT, f"new_password: {exc}"
+        ) from exc
+    new_hash = await passwords.hash_(body.new_password)
+    response = Response(status_code=status.HTTP_204_NO_CONTENT)
+
+    def store() -> None:
+        user.password_hash = new_hash
+        user.must_change_password = False
+        bearer = request.headers.get("authorization", "").partition(" ")[2].strip()
+        keep = None
+        if bearer:
+            keep = session.scalar(
+                select(ApiToken.id).where(ApiToken.token_hash == token_hash(bearer))
+            )
+        revoke_all(session, user.id, keep)
+        session.commit()
+        if not bearer and request.cookies.get(SESSION_COOKIE):
+            expires = _session_expiry(settings)
+            _, secret = _issue(session, user, "browser", expires)
+            set_session_cookies(response, request, secret, expires)
+
+    await run_in_threadpool(store)
+    return response
 
 
 @router.post(
@@ -72,6 +274,21 @@ def create_token(
             status.HTTP_422_UNPROCESSABLE_CONTENT,
             f"expires_in_days: at most {settings.api_token_days_max}",
         )
+    live = session.scalar(
+        select(func.count())
+        .select_from(ApiToken)
+        .where(
+            ApiToken.user_id == user.id,
+            ApiToken.revoked_at.is_(None),
+            ApiToken.expires_at > datetime.now(UTC),
+            ApiToken.name.not_in(("login", "browser")),
+        )
+    )
+    if (live or 0) >= settings.api_tokens_max:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"you have {live} live API tokens, the most allowed; revoke one first",
+        )
     expires = datetime.now(UTC) + timedelta(days=body.expires_in_days)
     row, secret = _issue(session, user, body.name, expires)
     return ApiTokenSecret(
@@ -81,7 +298,7 @@ def create_token(
 
 @router.get("/tokens", response_model=list[ApiTokenPublic])
 def list_tokens(session: SessionDep, user: CurrentUser) -> list[ApiToken]:
-    """The caller's tokens, newest first."""
+    """The caller's tokens (sessions included), newest first."""
     stmt = (
         select(ApiToken).where(ApiToken.user_id == user.id).order_by(ApiToken.id.desc())
     )
@@ -89,7 +306,7 @@ def list_tokens(session: SessionDep, user: CurrentUser) -> list[ApiToken]:
 
 
 @router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)
-def revoke_token(token_id: int, session: SessionDep, user: CurrentUser) -> None:
+def revoke_token(token_id: Id, session: SessionDep, user: CurrentUser) -> None:
     """Revoke one of the caller's tokens."""
     row = session.get(ApiToken, token_id)
     if row is None or row.user_id != user.id:

@@ -5,7 +5,8 @@ from __future__ import annotations
 from fastapi import APIRouter, HTTPException, status
 from sqlalchemy import func, select
 
-from backend.deps import Admin, Limit, Offset, SessionDep
+from backend.api.routes.auth import revoke_all
+from backend.deps import Admin, Id, Limit, Offset, SessionDep
 from backend.models import Role, User
 from backend.schemas.auth import UserCreate, UserPublic, UserUpdate
 from backend.schemas.common import Page
@@ -27,7 +28,7 @@ def list_users(
 @router.post("", response_model=UserPublic, status_code=status.HTTP_201_CREATED)
 def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
     """Add a user with a role and an initial password."""
-    if session.scalar(select(User).where(User.email == body.email)):
+    if session.scalar(select(User).where(func.lower(User.email) == body.email)):
         raise HTTPException(status.HTTP_409_CONFLICT, f"{body.email} already exists")
     user = User(
         email=body.email,
@@ -42,9 +43,12 @@ def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
 
 @router.patch("/{user_id}", response_model=UserPublic)
 def update_user(
-    user_id: int, body: UserUpdate, session: SessionDep, admin: Admin
+    user_id: Id, body: UserUpdate, session: SessionDep, admin: Admin
 ) -> User:
-    """Change a user's name, role, password or whether they may log in."""
+    """Change a user's name, role, password or whether they may log in.
+
+    A new password or a deactivation revokes every token of the user.
+    """
     user = session.get(User, user_id)
     if user is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no user {user_id}")
@@ -61,5 +65,7 @@ def update_user(
         user.is_active = body.is_active
     if body.password is not None:
         user.password_hash = hash_password(body.password)
+    if body.password is not None or body.is_active is False:
+        revoke_all(session, user.id)
     session.commit()
     return user
