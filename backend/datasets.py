@@ -10,10 +10,12 @@ from typing import Any
 import numpy as np
 from sqlalchemy.orm import Session
 
-from backend import models
+from backend import filecheck, models
 from backend.artifacts import ArtifactStore
 from pcail.data import Dataset, DatasetError, load_dataset
 
+DEFAULT_MAX_BYTES = 2**30
+"""Largest expanded size of a dataset's arrays unless the caller says."""
 MAX_STAT_DIMS = 128
 """Per-dimension statistics are kept for at most this many dimensions."""
 
@@ -72,18 +74,26 @@ def trajectory_rows(data: Dataset) -> list[dict[str, Any]]:
     return rows
 
 
-def check_root(path: Path, roots: Sequence[Path]) -> None:
-    """Refuse a server path outside the allowed dataset folders (if any are set).
+def check_path(path: Path, roots: Sequence[Path]) -> Path:
+    """A server path that is a file inside one of ``roots`` (symlinks resolved).
+
+    A path outside the roots and one that is not there get the same answer,
+    so nothing about the rest of the server's disk can be learnt.
+
+    Returns:
+        The resolved path.
 
     Raises:
-        pcail.data.DatasetError: When ``path`` lies outside every root.
+        pcail.data.DatasetError: When ``path`` is not a file inside a root.
     """
     resolved = path.resolve()
-    if roots and not any(resolved.is_relative_to(r.resolve()) for r in roots):
+    inside = any(resolved.is_relative_to(r.resolve()) for r in roots)
+    if not inside or not resolved.is_file():
         raise DatasetError(
-            f"{path}: outside the dataset folders this server allows "
-            f"({', '.join(map(str, roots))})"
+            f"{path}: no such file in the folders this server registers datasets "
+            "from (PCAIL_DATASET_ROOTS); upload it instead"
         )
+    return resolved
 
 
 def register(
@@ -95,13 +105,22 @@ def register(
     source: str,
     artifact_key: str | None = None,
     user_id: int | None = None,
+    max_bytes: int = DEFAULT_MAX_BYTES,
+    label: str | None = None,
 ) -> models.Dataset:
-    """Load a file, add its ``datasets`` row and trajectory index (not committed).
+    """Check and load a file, add its ``datasets`` row and trajectory index.
+
+    The file's headers are checked first (:mod:`backend.filecheck`); nothing
+    is added to the session on a refusal (not committed either way).
+
+    Args:
+        label: How error messages name the file (an upload's own name, never
+            the server's temporary path); default the path.
 
     Raises:
         pcail.data.DatasetError: When the file cannot be read as demonstrations.
     """
-    data = load_dataset(path, env_id)
+    data = checked_load(path, env_id, max_bytes, label or str(path))
     row = models.Dataset(
         name=name,
         env_id=data.env_id,
@@ -125,6 +144,21 @@ def register(
         [{"dataset_id": row.id, **r} for r in trajectory_rows(data)],
     )
     return row
+
+
+def checked_load(path: Path, env_id: str | None, max_bytes: int, label: str) -> Dataset:
+    """The dataset in ``path`` after its headers passed the checks.
+
+    Raises:
+        pcail.data.DatasetError: Naming ``label``, never the server's path.
+    """
+    try:
+        filecheck.check_file(path, max_bytes, label)
+        return load_dataset(path, env_id)
+    except DatasetError as exc:
+        raise DatasetError(str(exc).replace(str(path), label)) from exc
+    except (KeyError, TypeError, ValueError, OSError) as exc:
+        raise DatasetError(f"{label}: not a readable demonstration file") from exc
 
 
 def _jsonable(value: Any) -> Any:

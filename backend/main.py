@@ -5,20 +5,25 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
-from collections.abc import AsyncIterator, Awaitable, Callable
+from collections.abc import AsyncIterator
 from pathlib import Path
 
-from fastapi import FastAPI, Request, Response, status
+from fastapi import FastAPI, Request, status
 from fastapi.concurrency import run_in_threadpool
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import JSONResponse
+from sqlalchemy.exc import DataError
 
 from backend import reaper
 from backend.api.main import api_router
 from backend.artifacts import make_store
 from backend.db import session_factory
 from backend.frontend import mount_frontend
+from backend.logs import redact_access_log
+from backend.middleware import RequestGuard, SecurityHeaders, token_check
 from backend.queue import RunQueue
+from backend.ratelimit import LoginLimiter
+from backend.runs import TooManyActive
 from backend.settings import Settings, get_settings
 from pcail.config import ConfigError
 from pcail.data import DatasetError
@@ -68,6 +73,14 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.queue = RunQueue(settings)
     app.state.artifacts = make_store(settings)
+    app.state.login_limiter = LoginLimiter(
+        account_failures=settings.login_failures_per_account,
+        client_failures=settings.login_failures_per_client,
+        lockout_s=settings.login_lockout_s,
+    )
+    app.add_middleware(
+        RequestGuard, settings=settings, authorized=token_check(settings)
+    )
     if settings.cors_origins:
         app.add_middleware(
             CORSMiddleware,
@@ -75,8 +88,9 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_methods=["*"],
             allow_headers=["*"],
         )
+    app.add_middleware(SecurityHeaders)
     _add_error_handlers(app)
-    _limit_uploads(app, settings)
+    redact_access_log()
     app.include_router(api_router, prefix=API_PREFIX)
     mount_frontend(app, settings.frontend_dir or FRONTEND_DIST)
     return app
@@ -85,8 +99,23 @@ def create_app(settings: Settings | None = None) -> FastAPI:
 def _add_error_handlers(app: FastAPI) -> None:
     @app.exception_handler(ConfigError)
     async def config_error(_: Request, exc: ConfigError) -> JSONResponse:
+        code = status.HTTP_422_UNPROCESSABLE_CONTENT
+        if isinstance(exc, TooManyActive):
+            code = status.HTTP_429_TOO_MANY_REQUESTS
+        return JSONResponse({"detail": str(exc), "field": exc.field}, status_code=code)
+
+    @app.exception_handler(DataError)
+    async def data_error(_: Request, exc: DataError) -> JSONResponse:
+        log.warning("database refused a value: %s", exc.orig)
         return JSONResponse(
-            {"detail": str(exc), "field": exc.field},
+            {"detail": "a value is out of range or not allowed by the database"},
+            status_code=status.HTTP_422_UNPROCESSABLE_CONTENT,
+        )
+
+    @app.exception_handler(OverflowError)
+    async def overflow(_: Request, exc: OverflowError) -> JSONResponse:
+        return JSONResponse(
+            {"detail": "a number is too large"},
             status_code=status.HTTP_422_UNPROCESSABLE_CONTENT,
         )
 
@@ -96,19 +125,3 @@ def _add_error_handlers(app: FastAPI) -> None:
             {"detail": str(exc), "field": "dataset"},
             status_code=status.HTTP_422_UNPROCESSABLE_CONTENT,
         )
-
-
-def _limit_uploads(app: FastAPI, settings: Settings) -> None:
-    limit = int(settings.max_upload_mb * 2**20)
-
-    @app.middleware("http")
-    async def refuse_large_bodies(
-        request: Request, call_next: Callable[[Request], Awaitable[Response]]
-    ) -> Response:
-        length = request.headers.get("content-length")
-        if length and length.isdigit() and int(length) > limit:
-            return JSONResponse(
-                {"detail": f"request body is {length} bytes; the limit is {limit}"},
-                status_code=status.HTTP_413_CONTENT_TOO_LARGE,
-            )
-        return await call_next(request)

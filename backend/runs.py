@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from sqlalchemy import delete, select
+from sqlalchemy import delete, func, select
 from sqlalchemy.orm import Session
 
 from backend import datasets, models
@@ -78,14 +78,10 @@ def resolve_dataset(
 def _register_path(
     session: Session, path: str, env_id: Any, roots: Sequence[Path]
 ) -> models.Dataset:
-    if not Path(path).is_file():
-        raise ConfigError(
-            "dataset", f"{path}: no such file on the server; register or upload it"
-        )
     from pcail.data import DatasetError
 
     try:
-        datasets.check_root(Path(path), roots)
+        datasets.check_path(Path(path), roots)
         return datasets.register(
             session,
             name=path,
@@ -146,6 +142,12 @@ def new_run(
         ConfigError: Naming the field at fault; nothing is added then.
     """
     data = dict(config_data)
+    if data.get("label_file") is not None:
+        raise ConfigError(
+            "label_file",
+            "label files are not accepted through the API; pass label_set_id "
+            "(a label set of the dataset) instead",
+        )
     TrainConfig.from_dict({**data, "dataset": data.get("dataset") or "?"})
     dataset = resolve_dataset(session, data, dataset_id, roots)
     config = TrainConfig.from_dict(data)
@@ -169,6 +171,38 @@ def new_run(
     session.flush()
     run.out_prefix = f"runs/{run.id}"
     return run
+
+
+class TooManyActive(ConfigError):
+    """The user has as many pending and running runs as the cap allows."""
+
+
+def check_active_cap(
+    session: Session, user_id: int, settings: Any, adding: int
+) -> None:
+    """Refuse ``adding`` more runs when the user would pass ``max_active_runs``.
+
+    Raises:
+        TooManyActive: Saying how many are active (answered 429).
+    """
+    cap = settings.max_active_runs
+    if cap <= 0:
+        return
+    active = session.scalar(
+        select(func.count())
+        .select_from(models.Run)
+        .where(
+            models.Run.created_by_id == user_id,
+            models.Run.status.in_([RunStatus.pending.value, RunStatus.running.value]),
+        )
+    )
+    if (active or 0) + adding > cap:
+        raise TooManyActive(
+            "runs",
+            f"you have {active} pending or running runs and the limit is {cap} "
+            f"(PCAIL_MAX_ACTIVE_RUNS); {adding} more would pass it. Wait for some "
+            "to finish or cancel them",
+        )
 
 
 def submit(session: Session, queue: RunQueue, runs: list[models.Run]) -> None:

@@ -12,7 +12,7 @@ from __future__ import annotations
 from functools import lru_cache
 from pathlib import Path
 
-from pydantic import Field, SecretStr
+from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 
@@ -53,8 +53,16 @@ class Settings(BaseSettings):
     """Password of that admin; empty prints a one-time password instead."""
     session_token_hours: float = 12.0
     """Lifetime of a login token."""
-    api_token_days_max: int = 365
-    """Longest lifetime an API token may be given."""
+    api_token_days_max: int = Field(default=365, ge=1, le=365)
+    """Longest lifetime an API token may be given (at most 365 days)."""
+    api_tokens_max: int = 50
+    """Live API tokens a user may hold at once."""
+    login_failures_per_account: int = 5
+    """Wrong logins of one email within 15 minutes before it is locked."""
+    login_failures_per_client: int = 20
+    """Wrong logins from one address within 15 minutes before it is locked."""
+    login_lockout_s: float = 30.0
+    """First lockout; doubled per further failure, up to 15 minutes."""
 
     heartbeat_s: float = 5.0
     """How often a running worker writes its heartbeat."""
@@ -70,9 +78,17 @@ class Settings(BaseSettings):
 
     dataset_roots: list[Path] = Field(default_factory=list)
     """Folders that datasets registered by server path must lie in (JSON list);
-    empty allows any path the server can read."""
+    empty means the data dir. The bundled datasets' folder is always allowed."""
     max_upload_mb: float = 200.0
-    """Largest dataset upload accepted."""
+    """Largest dataset upload accepted (bytes received, chunked or not)."""
+    max_json_kb: float = 1024.0
+    """Largest body of every other route."""
+    max_dataset_mb: float = 1024.0
+    """Largest expanded size of a dataset file's arrays (read from its headers)."""
+    max_active_runs: int = 200
+    """Pending plus running runs one user may have at once (0: no cap)."""
+    shutdown_grace_s: float = 30.0
+    """On SIGTERM, how long workers get to finish a checkpoint before a kill."""
     bundled_datasets_dir: Path | None = None
     """Datasets registered at embedded start-up; empty means pcail's bundled ones."""
     frontend_dir: Path | None = None
@@ -91,6 +107,26 @@ class Settings(BaseSettings):
         if url.startswith(("postgresql://", "postgres://")):
             url = "postgresql+psycopg://" + url.split("://", 1)[1]
         return url
+
+    @field_validator("admin_password")
+    @classmethod
+    def _strong_admin_password(cls, value: SecretStr) -> SecretStr:
+        if value.get_secret_value():
+            from backend import passwords
+
+            try:
+                passwords.check(value.get_secret_value())
+            except passwords.WeakPassword as exc:
+                raise ValueError(f"PCAIL_ADMIN_PASSWORD: {exc}") from exc
+        return value
+
+    @property
+    def allowed_dataset_roots(self) -> list[Path]:
+        """Where datasets registered by path may lie: the configured folders
+        (the data dir by default) and the bundled datasets' folders."""
+        package = Path(__file__).resolve().parents[1] / "pcail" / "data" / "bundled"
+        roots = list(self.dataset_roots) or [self.data_dir]
+        return [*roots, package, *filter(None, [self.bundled_datasets_dir])]
 
     @property
     def artifacts_root(self) -> Path:

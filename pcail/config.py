@@ -311,6 +311,65 @@ _MAY_BE_ZERO = {
 _AT_LEAST_ONE = ("total_timesteps", "eval_every", "eval_episodes")
 
 
+UPPER_BOUNDS: dict[str, float] = {
+    # TrainConfig
+    "total_timesteps": 100_000_000,
+    "eval_every": 1_000_000,
+    "eval_episodes": 1000,
+    "checkpoint_every": 1_000_000,
+    "seed": 2**32 - 1,
+    # PPOParams
+    "n_envs": 256,
+    "n_steps": 65_536,
+    "batch_size": 65_536,
+    "n_epochs": 100,
+    "learning_rate": 1.0,
+    "clip_range": 10.0,
+    "ent_coef": 10.0,
+    "vf_coef": 100.0,
+    "max_grad_norm": 1000.0,
+    "sde_sample_freq": 1_000_000,
+    "target_kl": 10.0,
+    # AlgoParams
+    "disc_lr": 1.0,
+    "disc_updates": 1000,
+    "disc_batch_size": 65_536,
+    "lambda_cons": 1000.0,
+    "assess_pretrain_steps": 1_000_000,
+    "assess_updates": 1000,
+    "promise_neighbours": 1024,
+    "promise_horizon": 1000,
+    "promise_anchors": 65_536,
+    "window": 1_000_000,
+    "eps": 1.0,
+    "step_up": 1.0,
+    "step_down": 1.0,
+    "classifier_steps": 1_000_000,
+    "wgail_beta": 1000.0,
+    "wgail_every": 1_000_000,
+    "wgail_until": 10_000_000,
+    "icgail_z_min": 1.0,
+    "bc_steps": 10_000_000,
+    "bc_batch_size": 65_536,
+    "bc_lr": 1.0,
+    "bc_eval_every": 10_000_000,
+}
+"""Largest value of each number field, by name (any group).
+
+Sized so that a 2-core machine and a cluster can both live with them: 10^8
+environment steps is about a day of one PPO run on 2 cores and well past
+the paper's budgets; 256 environments x 65,536 steps bounds one rollout
+buffer. A field not listed here (a new one) gets :data:`DEFAULT_UPPER`.
+"""
+DEFAULT_UPPER = 1e9
+"""Upper bound of a number field missing from :data:`UPPER_BOUNDS`."""
+
+
+def upper_bound(name: str) -> float:
+    """The largest value a number field may take (its last dotted part decides)."""
+    return UPPER_BOUNDS.get(name.rsplit(".", 1)[-1], DEFAULT_UPPER)
+
+
 def numeric_bounds(group: str, name: str) -> tuple[float | None, float | None, bool]:
     """The range the checks above enforce on a number field (for generated forms).
 
@@ -319,28 +378,45 @@ def numeric_bounds(group: str, name: str) -> tuple[float | None, float | None, b
         name: The field's name within its group.
 
     Returns:
-        ``(lower, upper, lower_exclusive)``; None where unbounded.
+        ``(lower, upper, lower_exclusive)``; None where unbounded below.
     """
+    upper = upper_bound(name)
     if group == "config":
         if name == "label_fraction":
             return 0.0, 1.0, False
         if name in _AT_LEAST_ONE:
-            return 1.0, None, False
+            return 1.0, upper, False
         if name == "checkpoint_every":
-            return 0.0, None, False
-        return None, None, False
+            return 0.0, upper, False
+        return None, upper, False
     if name in _SIGNED:
-        return None, None, False
+        return None, upper, False
     if name in _PROBABILITIES:
         return 0.0, 1.0, False
-    return 0.0, None, name not in _MAY_BE_ZERO
+    return 0.0, upper, name not in _MAY_BE_ZERO
+
+
+def _check_upper(value: Any, name: str) -> None:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ConfigError(name, f"must be a finite number, got {value}")
+    high = upper_bound(name)
+    if value > high:
+        shown = f"{value:g}" if value < 1e300 else "a larger number"
+        raise ConfigError(name, f"must be <= {high:g}, got {shown}")
 
 
 def _check_positive(obj: Any, prefix: str) -> None:
     for field in dataclasses.fields(obj):
         value = getattr(obj, field.name)
         name = f"{prefix}.{field.name}"
-        if isinstance(value, bool | str) or field.name in _SIGNED:
+        if value is None or isinstance(value, bool | str):
+            continue
+        if not isinstance(value, int | float):
+            continue
+        _check_upper(value, name)
+        if field.name in _SIGNED:
             continue
         if field.name in _PROBABILITIES:
             if not 0.0 <= value <= 1.0:
@@ -400,11 +476,21 @@ def _coerce(hint: Any, value: Any, name: str) -> Any:
     if hint is int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise ConfigError(name, f"must be an integer, got {value!r}")
+        _check_upper(value, name)
+        if value < -(2**63):
+            raise ConfigError(name, f"must be >= {-(2**63)}, got {value}")
         return value
     if hint is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ConfigError(name, f"must be a number, got {value!r}")
-        return float(value)
+        _check_upper(value, name)
+        try:
+            number = float(value)
+        except OverflowError:
+            raise ConfigError(name, f"must be <= {upper_bound(name):g}") from None
+        if number < -DEFAULT_UPPER:
+            raise ConfigError(name, f"must be >= {-DEFAULT_UPPER:g}, got {number:g}")
+        return number
     if hint is str:
         if not isinstance(value, str):
             raise ConfigError(name, f"must be a string, got {value!r}")

@@ -6,6 +6,9 @@ from datetime import datetime
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+MAX_ID = 2**31 - 1
+"""Largest id or step index (PostgreSQL's integer)."""
+
 
 class LabelSetBase(BaseModel):
     """A label set's name and the labeled fraction it aims at."""
@@ -37,9 +40,9 @@ class LabelSetPublic(LabelSetBase):
 class SegmentBase(BaseModel):
     """Steps ``[t0, t1)`` of trajectory ``trajectory`` carry ``label``."""
 
-    trajectory: int = Field(ge=0)
-    t0: int = Field(ge=0)
-    t1: int = Field(gt=0)
+    trajectory: int = Field(ge=0, le=MAX_ID)
+    t0: int = Field(ge=0, le=MAX_ID)
+    t1: int = Field(gt=0, le=MAX_ID)
     label: float = Field(ge=0.0, le=1.0, description="1 optimal, 0 sub-optimal")
 
     @model_validator(mode="after")
@@ -56,8 +59,8 @@ class SegmentCreate(SegmentBase):
 class SegmentUpdate(BaseModel):
     """An edit of a segment; absent fields keep their value."""
 
-    t0: int | None = Field(default=None, ge=0)
-    t1: int | None = Field(default=None, gt=0)
+    t0: int | None = Field(default=None, ge=0, le=MAX_ID)
+    t1: int | None = Field(default=None, gt=0, le=MAX_ID)
     label: float | None = Field(default=None, ge=0.0, le=1.0)
 
 

@@ -24,8 +24,8 @@ class RunCreate(RunBase):
     """
 
     config: dict[str, Any]
-    dataset_id: int | None = None
-    label_set_id: int | None = None
+    dataset_id: int | None = Field(default=None, ge=1, le=2**31 - 1)
+    label_set_id: int | None = Field(default=None, ge=1, le=2**31 - 1)
 
 
 class RunClone(RunBase):

@@ -8,6 +8,8 @@ from collections.abc import Iterator
 
 import pytest
 
+from tests.conftest import PEER_DEMOS
+
 PG_ADMIN_URL = os.environ.get(
     "PCAIL_TEST_PG_URL", "postgresql://postgres@127.0.0.1:5432/test"
 )
@@ -69,6 +71,7 @@ def make_settings(tmp_path, url: str, **changes):
         "admin_password": "admin-password",
         "reaper_interval_s": 0,
         "bundled_datasets_dir": tmp_path / "no-bundled",
+        "dataset_roots": [tmp_path, PEER_DEMOS],
         **changes,
     }
     return Settings(**values)
