@@ -180,14 +180,15 @@ def test_algorithms_envs_health(api) -> None:
     ].items()
     assert api.call("GET", "/envs/pcail/USVRecon-v0").status_code == 200
     health = api.client.get("/api/v1/health")
-    assert health.status_code == 200
+    assert health.status_code == 503  # no worker is alive
     assert health.json()["database"] == "ok" and health.json()["broker"] == "ok"
+    assert health.json()["status"] == "degraded" and health.json()["workers"] == []
 
 
 def test_dataset_roots_confine_server_paths(api, pendulum_file, tmp_path) -> None:
     api.settings.dataset_roots = [tmp_path]
     r = api.call("POST", "/datasets", json={"name": "p", "path": pendulum_file})
-    assert r.status_code == 422 and "outside" in r.json()["detail"]
+    assert r.status_code == 422 and "no such file in the folders" in r.json()["detail"]
     config = {"algo": "bc", "env_id": "Pendulum-v1", "dataset": pendulum_file}
     r = api.call("POST", "/runs", json={"config": config})
     assert r.status_code == 422 and r.json()["field"] == "dataset"

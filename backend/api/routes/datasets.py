@@ -11,10 +11,19 @@ import numpy as np
 from fastapi import APIRouter, Form, HTTPException, Query, Request, UploadFile, status
 from sqlalchemy import func, select
 
+from backend import blind
 from backend import datasets as service
 from backend.artifacts import ArtifactStore
-from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep, SettingsDep
-from backend.models import Dataset, Role, Trajectory
+from backend.deps import (
+    Id,
+    Labeler,
+    Limit,
+    Offset,
+    Researcher,
+    SessionDep,
+    SettingsDep,
+)
+from backend.models import Dataset, Trajectory, User
 from backend.schemas.common import Page
 from backend.schemas.datasets import (
     DatasetCreate,
@@ -49,11 +58,15 @@ router = APIRouter(prefix="/datasets", tags=["datasets"])
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
 
-def _get(session: SessionDep, dataset_id: int) -> Dataset:
+def _get(session: SessionDep, dataset_id: Id) -> Dataset:
     row = session.get(Dataset, dataset_id)
     if row is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no dataset {dataset_id}")
     return row
+
+
+def _cap(settings: Settings) -> int:
+    return int(settings.max_dataset_mb * 2**20)
 
 
 def _name_free(session: SessionDep, name: str) -> None:
@@ -65,17 +78,23 @@ def _name_free(session: SessionDep, name: str) -> None:
 def register_dataset(
     body: DatasetCreate, session: SessionDep, settings: SettingsDep, user: Researcher
 ) -> Dataset:
-    """Register a demonstration file that the server (and its workers) can read."""
+    """Register a demonstration file that the server (and its workers) can read.
+
+    The file must lie in one of the server's dataset folders
+    (``PCAIL_DATASET_ROOTS``; by default its data dir and the bundled data).
+    """
     _name_free(session, body.name)
     try:
-        service.check_root(Path(body.path), settings.dataset_roots)
+        path = service.check_path(Path(body.path), settings.allowed_dataset_roots)
         row = service.register(
             session,
             name=body.name,
-            path=Path(body.path),
+            path=path,
             env_id=body.env_id,
             source="file",
             user_id=user.id,
+            max_bytes=_cap(settings),
+            label=body.path,
         )
     except DatasetError as exc:
         session.rollback()
@@ -108,7 +127,9 @@ async def upload_dataset(
     store: ArtifactStore = request.app.state.artifacts
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / filename
-        path.write_bytes(await file.read())
+        with path.open("wb") as out:
+            while chunk := await file.read(2**20):
+                out.write(chunk)
         try:
             row = service.register(
                 session,
@@ -117,6 +138,8 @@ async def upload_dataset(
                 env_id=env_id,
                 source="upload",
                 user_id=user.id,
+                max_bytes=_cap(settings),
+                label=filename,
             )
         except DatasetError as exc:
             session.rollback()
@@ -135,7 +158,7 @@ async def upload_dataset(
 @router.get("", response_model=Page[DatasetPublic])
 def list_datasets(
     session: SessionDep,
-    _: Labeler,
+    user: Labeler,
     env_id: str | None = None,
     offset: Offset = 0,
     limit: Limit = 100,
@@ -150,26 +173,35 @@ def list_datasets(
         .limit(limit)
     )
     count = session.scalar(select(func.count()).select_from(Dataset).where(*where))
-    return Page(data=[DatasetPublic.model_validate(r) for r in rows], count=count or 0)
+    return Page(data=[_public(r, user) for r in rows], count=count or 0)
+
+
+def _public(row: Dataset, user: User) -> DatasetPublic:
+    out = DatasetPublic.model_validate(row)
+    if blind.is_blind(user):
+        out.stats = blind.stats(out.stats)
+        out.provenance = blind.provenance(out.provenance)
+    return out
 
 
 @router.get("/{dataset_id}", response_model=DatasetPublic)
-def get_dataset(dataset_id: int, session: SessionDep, _: Labeler) -> Dataset:
-    """One dataset with its statistics."""
-    return _get(session, dataset_id)
+def get_dataset(dataset_id: Id, session: SessionDep, user: Labeler) -> DatasetPublic:
+    """One dataset with its statistics (labelers: without ground-truth quality)."""
+    return _public(_get(session, dataset_id), user)
 
 
 @router.get("/{dataset_id}/summary", response_model=DatasetSummary)
 def dataset_summary(
-    dataset_id: int,
+    dataset_id: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
 ) -> DatasetSummary:
-    """Lengths and returns, overall and per source; labelers get no confidence."""
+    """Lengths and returns, overall and per source; labelers get neither the
+    sources (they name the demonstrators) nor confidence."""
     summary = summarize(read_dataset_file(_get(session, dataset_id), request, settings))
-    hide = user.role == Role.labeler
+    hide = blind.is_blind(user)
     rets = np.asarray(summary.returns) if summary.returns else None
     return DatasetSummary(
         trajectories=summary.trajectories,
@@ -190,6 +222,7 @@ def dataset_summary(
                 mean_confidence=None if hide else g.mean_confidence,
             )
             for g in summary.groups
+            if not hide
         ],
         confidence_mean=None if hide else summary.confidence_mean,
     )
@@ -197,9 +230,9 @@ def dataset_summary(
 
 @router.get("/{dataset_id}/trajectories", response_model=Page[TrajectoryPublic])
 def list_trajectories(
-    dataset_id: int,
+    dataset_id: Id,
     session: SessionDep,
-    _: Labeler,
+    user: Labeler,
     offset: Offset = 0,
     limit: Limit = 100,
 ) -> Page[TrajectoryPublic]:
@@ -212,23 +245,28 @@ def list_trajectories(
         .offset(offset)
         .limit(limit)
     )
-    return Page(
-        data=[TrajectoryPublic.model_validate(r) for r in rows],
-        count=row.n_trajectories,
-    )
+    data = [TrajectoryPublic.model_validate(r) for r in rows]
+    if blind.is_blind(user):
+        for traj in data:
+            traj.confidence_mean = None
+            traj.meta = blind.meta(traj.meta)
+    return Page(data=data, count=row.n_trajectories)
 
 
 @router.get("/{dataset_id}/trajectories/{index}", response_model=TrajectoryArrays)
 def trajectory_arrays(
-    dataset_id: int,
-    index: int,
+    dataset_id: Id,
+    index: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    _: Labeler,
+    user: Labeler,
     max_points: Annotated[int, Query(ge=2, le=100_000)] = 2000,
 ) -> TrajectoryArrays:
-    """Per-step arrays of one trajectory, every k-th step when it is longer."""
+    """Per-step arrays of one trajectory, every k-th step when it is longer.
+
+    Labelers get no ground-truth confidence.
+    """
     row = _get(session, dataset_id)
     traj = session.scalar(
         select(Trajectory).where(
@@ -257,5 +295,5 @@ def trajectory_arrays(
         obs=data.obs[rows].astype(np.float64).tolist(),
         acts=data.acts[rows].astype(np.float64).tolist(),
         rews=column(data.rews),
-        confidence=column(data.confidence),
+        confidence=None if blind.is_blind(user) else column(data.confidence),
     )

@@ -19,7 +19,14 @@ from sqlalchemy import select
 
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
-from backend.deps import CurrentUser, Labeler, Researcher, SessionDep, _user_of
+from backend.deps import (
+    CurrentUser,
+    Id,
+    Labeler,
+    Researcher,
+    SessionDep,
+    _user_of,
+)
 from backend.drive import recording
 from backend.drive import sessions as service
 from backend.drive.connection import DriveConnection, Ended, SessionSpec
@@ -176,7 +183,7 @@ def practice_summary(
 
 @router.websocket("/sessions/{session_id}/ws")
 async def drive_socket(
-    websocket: WebSocket, session_id: int, access_token: str | None = None
+    websocket: WebSocket, session_id: Id, access_token: str | None = None
 ) -> None:
     """Drive the session's episodes (protocol: :mod:`backend.drive.connection`)."""
     settings: Settings = websocket.app.state.settings

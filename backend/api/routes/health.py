@@ -18,7 +18,11 @@ router = APIRouter(prefix="/health", tags=["health"])
 def health(
     request: Request, response: Response, session: SessionDep, settings: SettingsDep
 ) -> Health:
-    """``ok`` when database and broker answer; 503 otherwise. Lists workers."""
+    """``ok`` when database and broker answer and a worker is alive; else 503.
+
+    A worker is alive when its heartbeat is younger than
+    ``PCAIL_HEARTBEAT_TIMEOUT_S``; with none, runs would wait forever.
+    """
     try:
         session.execute(text("SELECT 1"))
         database = "ok"
@@ -37,7 +41,7 @@ def health(
         )
         for w in rows
     ]
-    ok = database == "ok" and broker == "ok"
+    ok = database == "ok" and broker == "ok" and any(w.alive for w in workers)
     if not ok:
         response.status_code = status.HTTP_503_SERVICE_UNAVAILABLE
     return Health(

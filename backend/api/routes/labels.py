@@ -10,12 +10,13 @@ from __future__ import annotations
 from typing import Annotated
 
 from fastapi import APIRouter, HTTPException, Query, Request, status
+from pydantic import ValidationError
 from sqlalchemy import select
 
 from backend import labels as service
 from backend import suggest
 from backend.api.routes.datasets import read_dataset_file
-from backend.deps import Labeler, SessionDep, SettingsDep
+from backend.deps import Id, Labeler, QueryId, SessionDep, SettingsDep
 from backend.models import Dataset, LabelSegment, LabelSet, Role, Trajectory, User
 from backend.schemas.labels import (
     Coverage,
@@ -31,7 +32,7 @@ from backend.schemas.labels import (
 router = APIRouter(prefix="/labels", tags=["labels"])
 
 
-def _set(session: SessionDep, label_set_id: int, *, editable: bool = False) -> LabelSet:
+def _set(session: SessionDep, label_set_id: Id, *, editable: bool = False) -> LabelSet:
     row = session.get(LabelSet, label_set_id)
     if row is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no label set {label_set_id}")
@@ -103,7 +104,7 @@ def create_set(body: LabelSetCreate, session: SessionDep, user: Labeler) -> Labe
 
 @router.get("/sets", response_model=list[LabelSetPublic])
 def list_sets(
-    session: SessionDep, _: Labeler, dataset_id: int | None = None
+    session: SessionDep, _: Labeler, dataset_id: QueryId = None
 ) -> list[LabelSet]:
     """Label-set versions, optionally of one dataset."""
     where = [LabelSet.dataset_id == dataset_id] if dataset_id is not None else []
@@ -112,7 +113,7 @@ def list_sets(
 
 
 @router.get("/sets/{label_set_id}", response_model=LabelSetPublic)
-def get_set(label_set_id: int, session: SessionDep, _: Labeler) -> LabelSet:
+def get_set(label_set_id: Id, session: SessionDep, _: Labeler) -> LabelSet:
     """One label-set version."""
     return _set(session, label_set_id)
 
@@ -122,7 +123,7 @@ def get_set(label_set_id: int, session: SessionDep, _: Labeler) -> LabelSet:
     response_model=LabelSetPublic,
     status_code=status.HTTP_201_CREATED,
 )
-def new_version(label_set_id: int, session: SessionDep, user: Labeler) -> LabelSet:
+def new_version(label_set_id: Id, session: SessionDep, user: Labeler) -> LabelSet:
     """A new editable version holding a copy of this version's segments."""
     row = service.new_version(session, _set(session, label_set_id), user.id)
     session.commit()
@@ -131,7 +132,7 @@ def new_version(label_set_id: int, session: SessionDep, user: Labeler) -> LabelS
 
 @router.get("/sets/{label_set_id}/segments", response_model=list[SegmentPublic])
 def list_segments(
-    label_set_id: int, session: SessionDep, _: Labeler, history: bool = False
+    label_set_id: Id, session: SessionDep, _: Labeler, history: bool = False
 ) -> list[LabelSegment]:
     """Live segments; with ``history`` also the superseded ones."""
     _set(session, label_set_id)
@@ -151,7 +152,7 @@ def list_segments(
     status_code=status.HTTP_201_CREATED,
 )
 def add_segment(
-    label_set_id: int, body: SegmentCreate, session: SessionDep, user: Labeler
+    label_set_id: Id, body: SegmentCreate, session: SessionDep, user: Labeler
 ) -> LabelSegment:
     """Label steps ``[t0, t1)`` of a trajectory."""
     label_set = _set(session, label_set_id, editable=True)
@@ -164,7 +165,7 @@ def add_segment(
     return row
 
 
-def _live_segment(session: SessionDep, segment_id: int, user: User) -> LabelSegment:
+def _live_segment(session: SessionDep, segment_id: Id, user: User) -> LabelSegment:
     row = session.get(LabelSegment, segment_id)
     if row is None or row.superseded_at is not None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no live segment {segment_id}")
@@ -180,16 +181,22 @@ def _live_segment(session: SessionDep, segment_id: int, user: User) -> LabelSegm
 
 @router.patch("/segments/{segment_id}", response_model=SegmentPublic)
 def edit_segment(
-    segment_id: int, body: SegmentUpdate, session: SessionDep, user: Labeler
+    segment_id: Id, body: SegmentUpdate, session: SessionDep, user: Labeler
 ) -> LabelSegment:
     """Change a segment: the old row becomes history, the answer is the new one."""
     old = _live_segment(session, segment_id, user)
-    changed = SegmentCreate(
-        trajectory=old.trajectory,
-        t0=old.t0 if body.t0 is None else body.t0,
-        t1=old.t1 if body.t1 is None else body.t1,
-        label=old.label if body.label is None else body.label,
-    )
+    try:
+        changed = SegmentCreate(
+            trajectory=old.trajectory,
+            t0=old.t0 if body.t0 is None else body.t0,
+            t1=old.t1 if body.t1 is None else body.t1,
+            label=old.label if body.label is None else body.label,
+        )
+    except ValidationError as exc:
+        reason = "; ".join(e["msg"] for e in exc.errors())
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT, f"the edited segment: {reason}"
+        ) from exc
     _check_span(session, _set(session, old.label_set_id), changed, old.id)
     service.supersede(old, user.id)
     row = LabelSegment(
@@ -204,14 +211,14 @@ def edit_segment(
 
 
 @router.delete("/segments/{segment_id}", status_code=status.HTTP_204_NO_CONTENT)
-def delete_segment(segment_id: int, session: SessionDep, user: Labeler) -> None:
+def delete_segment(segment_id: Id, session: SessionDep, user: Labeler) -> None:
     """Remove a segment from the live set (it stays as history)."""
     service.supersede(_live_segment(session, segment_id, user), user.id)
     session.commit()
 
 
 @router.get("/sets/{label_set_id}/coverage", response_model=Coverage)
-def get_coverage(label_set_id: int, session: SessionDep, _: Labeler) -> Coverage:
+def get_coverage(label_set_id: Id, session: SessionDep, _: Labeler) -> Coverage:
     """Labeled transitions against the dataset's size and the target fraction."""
     label_set = _set(session, label_set_id)
     dataset = session.get(Dataset, label_set.dataset_id)
@@ -220,7 +227,7 @@ def get_coverage(label_set_id: int, session: SessionDep, _: Labeler) -> Coverage
 
 @router.get("/sets/{label_set_id}/suggestion", response_model=Suggestion)
 def get_suggestion(
-    label_set_id: int,
+    label_set_id: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,

@@ -11,6 +11,7 @@ the API. ``docs/replay.md`` describes the viewer.
 
 from __future__ import annotations
 
+import dataclasses
 import gzip
 import json
 from importlib.metadata import version
@@ -20,10 +21,11 @@ from fastapi import APIRouter, HTTPException, Query, Request, Response, status
 from fastapi.responses import FileResponse
 from sqlalchemy import select
 
+from backend import blind
 from backend.api.routes.datasets import read_dataset_file
 from backend.artifacts import ArtifactStore
-from backend.deps import Labeler, SessionDep, SettingsDep
-from backend.models import Dataset, Rollout, Run
+from backend.deps import Id, Labeler, SessionDep, SettingsDep
+from backend.models import Dataset, Rollout, Run, User
 from backend.schemas.runs import RolloutPublic
 from pcail.replay.assets import VIEWER_DIR, VIEWER_FILES, viser_client_index
 
@@ -63,7 +65,7 @@ def _unprocessable(exc: Exception) -> HTTPException:
     return HTTPException(status.HTTP_422_UNPROCESSABLE_CONTENT, str(exc))
 
 
-def _rollout(session: SessionDep, run_id: int, rollout_id: int) -> Rollout:
+def _rollout(session: SessionDep, run_id: Id, rollout_id: Id) -> Rollout:
     rollout = session.get(Rollout, rollout_id)
     if rollout is None or rollout.run_id != run_id:
         raise HTTPException(
@@ -92,10 +94,11 @@ def _trajectory(
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    dataset_id: int,
-    index: int,
+    dataset_id: Id,
+    index: Id,
+    user: User,
 ) -> tuple[Episode, Dataset]:
-    """A dataset trajectory as an episode, with its dataset."""
+    """A dataset trajectory as an episode, with its dataset (blind for labelers)."""
     from pcail.replay.episode import from_trajectory
     from pcail.replay.tasks import ReplayError
 
@@ -111,6 +114,8 @@ def _trajectory(
         episode = from_trajectory(data, index)
     except ReplayError as exc:
         raise _unprocessable(exc) from exc
+    if blind.is_blind(user):
+        episode = dataclasses.replace(episode, info=blind.meta(episode.info))
     return episode, row
 
 
@@ -150,7 +155,7 @@ def _with_ghost(
     session: SessionDep,
     settings: SettingsDep,
     dataset_id: int | None,
-    index: int,
+    index: Id,
 ) -> tuple[Episode | None, str]:
     if dataset_id is None:
         return None, ""
@@ -159,7 +164,7 @@ def _with_ghost(
 
 
 @router.get("/runs/{run_id}/rollouts/latest", response_model=RolloutPublic)
-def latest_rollout(run_id: int, session: SessionDep, _: Labeler) -> Rollout:
+def latest_rollout(run_id: Id, session: SessionDep, _: Labeler) -> Rollout:
     """The run's newest recorded evaluation episode (404 until there is one)."""
     if session.get(Run, run_id) is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
@@ -182,19 +187,19 @@ def latest_rollout(run_id: int, session: SessionDep, _: Labeler) -> Rollout:
     responses=VISER_FILE,
 )
 def rollout_replay(
-    run_id: int,
-    rollout_id: int,
+    run_id: Id,
+    rollout_id: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    _: Labeler,
+    user: Labeler,
     ghost_dataset: GhostDataset = None,
     ghost_trajectory: GhostTrajectory = 0,
 ) -> Response:
     """The episode as a viser scene recording (``.viser``), optionally with a ghost."""
     rollout = _rollout(session, run_id, rollout_id)
     ghost, tag = _with_ghost(
-        request, session, settings, ghost_dataset, ghost_trajectory
+        request, session, settings, ghost_dataset, ghost_trajectory, user
     )
     store: ArtifactStore = request.app.state.artifacts
     episode = _recording(store, rollout)
@@ -203,19 +208,19 @@ def rollout_replay(
 
 @router.get("/runs/{run_id}/rollouts/{rollout_id}/timeline")
 def rollout_timeline(
-    run_id: int,
-    rollout_id: int,
+    run_id: Id,
+    rollout_id: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    _: Labeler,
+    user: Labeler,
     ghost_dataset: GhostDataset = None,
     ghost_trajectory: GhostTrajectory = 0,
 ) -> dict[str, Any]:
     """Per-frame values of the replay (return so far, rewards...) and its timing."""
     rollout = _rollout(session, run_id, rollout_id)
     ghost, _tag = _with_ghost(
-        request, session, settings, ghost_dataset, ghost_trajectory
+        request, session, settings, ghost_dataset, ghost_trajectory, user
     )
     episode = _recording(request.app.state.artifacts, rollout)
     return _timeline(episode, ghost)
@@ -227,30 +232,31 @@ def rollout_timeline(
     responses=VISER_FILE,
 )
 def trajectory_replay(
-    dataset_id: int,
-    index: int,
+    dataset_id: Id,
+    index: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    _: Labeler,
+    user: Labeler,
 ) -> Response:
     """A demonstration trajectory as a viser scene recording (``.viser``)."""
-    episode, row = _trajectory(request, session, settings, dataset_id, index)
-    key = replay_key(f"replays/datasets/{row.content_hash}/{index}")
+    episode, row = _trajectory(request, session, settings, dataset_id, index, user)
+    tag = "-blind" if blind.is_blind(user) else ""
+    key = replay_key(f"replays/datasets/{row.content_hash}/{index}{tag}")
     return _replay(request.app.state.artifacts, key, episode, None)
 
 
 @router.get("/datasets/{dataset_id}/trajectories/{index}/timeline")
 def trajectory_timeline(
-    dataset_id: int,
-    index: int,
+    dataset_id: Id,
+    index: Id,
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
-    _: Labeler,
+    user: Labeler,
 ) -> dict[str, Any]:
     """Per-frame values of a demonstration's replay (no ground-truth confidence)."""
-    episode, _row = _trajectory(request, session, settings, dataset_id, index)
+    episode, _row = _trajectory(request, session, settings, dataset_id, index, user)
     return _timeline(episode, None)
 
 

@@ -27,15 +27,18 @@ from backend import runs as service
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
 from backend.deps import (
+    Id,
     Labeler,
     Limit,
     Offset,
+    QueryId,
     Researcher,
     SessionDep,
     SettingsDep,
     StreamUser,
+    check_owner,
 )
-from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag
+from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag, User
 from backend.schemas.common import Page
 from backend.schemas.runs import (
     RolloutPublic,
@@ -54,10 +57,16 @@ Since = Annotated[
 ]
 
 
-def _get(session: SessionDep, run_id: int) -> Run:
+def _get(session: SessionDep, run_id: Id) -> Run:
     run = session.get(Run, run_id)
     if run is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
+    return run
+
+
+def _owned(session: SessionDep, run_id: int, user: User) -> Run:
+    run = _get(session, run_id)
+    check_owner(user, run.created_by_id, f"run {run_id}")
     return run
 
 
@@ -69,7 +78,11 @@ def _conflict(exc: service.Conflict) -> HTTPException:
 def create_run(
     body: RunCreate, request: Request, session: SessionDep, user: Researcher
 ) -> Run:
-    """Validate a TrainConfig, commit a pending run, then queue it."""
+    """Validate a TrainConfig, commit a pending run, then queue it.
+
+    A user may have at most ``PCAIL_MAX_ACTIVE_RUNS`` pending or running runs.
+    """
+    service.check_active_cap(session, user.id, request.app.state.settings, 1)
     run = service.new_run(
         session,
         body.config,
@@ -77,7 +90,7 @@ def create_run(
         name=body.name,
         dataset_id=body.dataset_id,
         label_set_id=body.label_set_id,
-        roots=request.app.state.settings.dataset_roots,
+        roots=request.app.state.settings.allowed_dataset_roots,
     )
     service.submit(session, request.app.state.queue, [run])
     return run
@@ -125,7 +138,7 @@ def list_runs(
     algo: str | None = None,
     env_id: str | None = None,
     tag: str | None = None,
-    sweep_id: int | None = None,
+    sweep_id: QueryId = None,
     q: Annotated[
         str | None, Query(max_length=200, description="Part of the run's name.")
     ] = None,
@@ -170,15 +183,18 @@ def list_runs(
 
 
 @router.get("/{run_id}", response_model=RunPublic)
-def get_run(run_id: int, session: SessionDep, _: Labeler) -> Run:
+def get_run(run_id: Id, session: SessionDep, _: Labeler) -> Run:
     """One run."""
     return _get(session, run_id)
 
 
 @router.post("/{run_id}/cancel", response_model=RunPublic)
-def cancel_run(run_id: int, session: SessionDep, _: Researcher) -> Run:
-    """Cancel a pending run now, or ask a running one to stop (metrics are kept)."""
-    run = _get(session, run_id)
+def cancel_run(run_id: Id, session: SessionDep, user: Researcher) -> Run:
+    """Cancel a pending run now, or ask a running one to stop (metrics are kept).
+
+    Only the run's owner or an admin may cancel, retry or delete it.
+    """
+    run = _owned(session, run_id, user)
     try:
         service.cancel(session, run)
     except service.Conflict as exc:
@@ -189,9 +205,12 @@ def cancel_run(run_id: int, session: SessionDep, _: Researcher) -> Run:
 @router.post(
     "/{run_id}/retry", response_model=RunPublic, status_code=status.HTTP_202_ACCEPTED
 )
-def retry_run(run_id: int, request: Request, session: SessionDep, _: Researcher) -> Run:
+def retry_run(
+    run_id: Id, request: Request, session: SessionDep, user: Researcher
+) -> Run:
     """Start a new attempt; a lost run resumes from its last checkpoint."""
-    run = _get(session, run_id)
+    run = _owned(session, run_id, user)
+    service.check_active_cap(session, user.id, request.app.state.settings, 1)
     try:
         service.retry(session, run)
     except service.Conflict as exc:
@@ -204,10 +223,14 @@ def retry_run(run_id: int, request: Request, session: SessionDep, _: Researcher)
     "/{run_id}/clone", response_model=RunPublic, status_code=status.HTTP_202_ACCEPTED
 )
 def clone_run(
-    run_id: int, body: RunClone, request: Request, session: SessionDep, user: Researcher
+    run_id: Id, body: RunClone, request: Request, session: SessionDep, user: Researcher
 ) -> Run:
-    """Launch a copy of a run with changes merged into its config."""
+    """Launch a copy of a run with changes merged into its config.
+
+    Anyone who may launch runs may clone anyone's run; the copy is theirs.
+    """
     source = _get(session, run_id)
+    service.check_active_cap(session, user.id, request.app.state.settings, 1)
     run = service.new_run(
         session,
         service.clone_config(source, body.changes),
@@ -215,7 +238,7 @@ def clone_run(
         name=body.name or source.name,
         label_set_id=source.label_set_id,
         parent_id=source.id,
-        roots=request.app.state.settings.dataset_roots,
+        roots=request.app.state.settings.allowed_dataset_roots,
     )
     service.submit(session, request.app.state.queue, [run])
     return run
@@ -223,10 +246,10 @@ def clone_run(
 
 @router.delete("/{run_id}", status_code=status.HTTP_204_NO_CONTENT)
 def delete_run(
-    run_id: int, request: Request, session: SessionDep, _: Researcher
+    run_id: Id, request: Request, session: SessionDep, user: Researcher
 ) -> Response:
     """Delete a finished run with its metrics, rollouts and artifacts."""
-    run = _get(session, run_id)
+    run = _owned(session, run_id, user)
     if run.status not in TERMINAL:
         raise HTTPException(
             status.HTTP_409_CONFLICT, f"run {run_id} is {run.status}; cancel it first"
@@ -241,14 +264,14 @@ def delete_run(
 
 
 @router.get("/{run_id}/metrics/keys", response_model=list[str])
-def metric_keys(run_id: int, session: SessionDep, _: Labeler) -> list[str]:
+def metric_keys(run_id: Id, session: SessionDep, _: Labeler) -> list[str]:
     """Every metric key the run has points for."""
     return metrics.run_keys(session, _get(session, run_id).id)
 
 
 @router.get("/{run_id}/metrics", response_model=RunMetrics)
 def get_metrics(
-    run_id: int,
+    run_id: Id,
     session: SessionDep,
     _: Labeler,
     keys: Annotated[list[str] | None, Query(max_length=100)] = None,
@@ -262,7 +285,7 @@ def get_metrics(
 
 @router.get("/{run_id}/alpha", response_model=RunMetrics)
 def alpha_trace(
-    run_id: int,
+    run_id: Id,
     session: SessionDep,
     _: Labeler,
     since: Since = None,
@@ -283,7 +306,7 @@ def _series(
 
 
 @router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
-def list_rollouts(run_id: int, session: SessionDep, _: Labeler) -> list[Rollout]:
+def list_rollouts(run_id: Id, session: SessionDep, _: Labeler) -> list[Rollout]:
     """Recorded evaluation episodes, oldest first."""
     run = _get(session, run_id)
     stmt = select(Rollout).where(Rollout.run_id == run.id).order_by(Rollout.id)
@@ -292,7 +315,7 @@ def list_rollouts(run_id: int, session: SessionDep, _: Labeler) -> list[Rollout]
 
 @router.get("/{run_id}/log", response_model=RunLog)
 def run_log(
-    run_id: int,
+    run_id: Id,
     request: Request,
     session: SessionDep,
     _: Labeler,
@@ -318,7 +341,7 @@ def run_log(
 
 @router.get("/{run_id}/rollouts/{rollout_id}/recording")
 def rollout_recording(
-    run_id: int, rollout_id: int, request: Request, session: SessionDep, _: Labeler
+    run_id: Id, rollout_id: Id, request: Request, session: SessionDep, _: Labeler
 ) -> dict[str, Any]:
     """The recorded episode itself (per-step simulator state and more)."""
     rollout = session.get(Rollout, rollout_id)
@@ -336,7 +359,7 @@ def rollout_recording(
     return json.loads(gzip.decompress(raw))
 
 
-def _existing_run_id(run_id: int, session: SessionDep, _: StreamUser) -> int:
+def _existing_run_id(run_id: Id, session: SessionDep, _: StreamUser) -> int:
     """A run id the caller may stream (checked before the stream starts)."""
     return _get(session, run_id).id
 

@@ -8,7 +8,14 @@ from fastapi import APIRouter, HTTPException, Request, status
 from sqlalchemy import func, select
 
 from backend import runs as run_service
-from backend.deps import Labeler, Limit, Offset, Researcher, SessionDep
+from backend.deps import (
+    Id,
+    Labeler,
+    Limit,
+    Offset,
+    Researcher,
+    SessionDep,
+)
 from backend.models import Run, Sweep
 from backend.schemas.common import Page
 from backend.schemas.sweeps import SweepCreate, SweepPublic
@@ -44,6 +51,8 @@ def create_sweep(
     One bad combination rejects the whole sweep; nothing is stored then.
     """
     grid = {"algos": body.algos, "envs": body.envs, "seeds": body.seeds}
+    size = len(body.algos) * len(body.envs) * len(body.seeds)
+    run_service.check_active_cap(session, user.id, request.app.state.settings, size)
     sweep = Sweep(
         name=body.name,
         base_config=body.base,
@@ -65,7 +74,7 @@ def create_sweep(
                     user_id=user.id,
                     name=f"{body.name} {algo} {env_id} s{seed}",
                     sweep_id=sweep.id,
-                    roots=request.app.state.settings.dataset_roots,
+                    roots=request.app.state.settings.allowed_dataset_roots,
                 )
             )
     except ConfigError as exc:
@@ -91,7 +100,7 @@ def list_sweeps(
 
 
 @router.get("/{sweep_id}", response_model=SweepPublic)
-def get_sweep(sweep_id: int, session: SessionDep, _: Labeler) -> SweepPublic:
+def get_sweep(sweep_id: Id, session: SessionDep, _: Labeler) -> SweepPublic:
     """One sweep with its runs' statuses."""
     sweep = session.get(Sweep, sweep_id)
     if sweep is None:
