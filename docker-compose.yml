@@ -118,6 +118,9 @@ services:
     command: ["python", "-m", "backend", "worker"]
     environment:
       <<: *service-env
+    # a worker that dies (kill -9, OOM) is started again; its run is marked
+    # lost by the API's reaper and resumes from its checkpoint on retry
+    restart: unless-stopped
     stop_grace_period: 60s
     depends_on:
       setup:

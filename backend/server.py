@@ -2,34 +2,56 @@
 
 ``python -m backend serve`` (what ``make run`` starts) applies the
 migrations, creates the first admin, registers the bundled datasets, starts
-one Celery worker subprocess and the API, and prints the URL. Ctrl-C stops
-both.
+one Celery worker subprocess (restarted when it dies) and the API, and
+prints the URL. Ctrl-C or SIGTERM stops both.
 """
 
 from __future__ import annotations
 
 import os
 import signal
-import subprocess
 import sys
+from pathlib import Path
 
 from backend import bootstrap, migrate
 from backend.db import session_factory
 from backend.settings import Settings
+from backend.supervisor import Supervisor
 
 
 def prepare(settings: Settings) -> str | None:
     """Migrate, create the first admin and register bundled datasets.
 
+    The data dir and the SQLite file are made readable by this user only.
+
     Returns:
         A one-time admin password when one was generated.
     """
-    settings.data_dir.mkdir(parents=True, exist_ok=True)
+    private_data_dir(settings)
     migrate.upgrade(settings.sqlalchemy_url)
+    private_database(settings)
     with session_factory(settings.sqlalchemy_url)() as session:
         password = bootstrap.ensure_admin(session, settings)
         bootstrap.register_bundled(session, settings)
     return password
+
+
+def private_data_dir(settings: Settings) -> None:
+    """Create the data dir as ``0700`` and keep new files private (umask 077)."""
+    os.umask(0o077)
+    settings.data_dir.mkdir(mode=0o700, parents=True, exist_ok=True)
+    settings.data_dir.chmod(0o700)
+
+
+def private_database(settings: Settings) -> None:
+    """``chmod 600`` the SQLite database and its WAL files (if SQLite)."""
+    url = settings.sqlalchemy_url
+    if not url.startswith("sqlite:///"):
+        return
+    path = Path(url.removeprefix("sqlite:///"))
+    for name in (path, Path(f"{path}-wal"), Path(f"{path}-shm")):
+        if name.exists():
+            name.chmod(0o600)
 
 
 def worker_command(settings: Settings, name: str = "worker") -> list[str]:
@@ -74,18 +96,25 @@ def serve_api(settings: Settings) -> None:
     )
 
 
+def _exit_on_sigterm(signum: int, _frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
 def serve_embedded(settings: Settings) -> None:
-    """API plus one worker subprocess; Ctrl-C (or SIGTERM) stops both."""
-    password = prepare(settings)
-    worker = subprocess.Popen(worker_command(settings), start_new_session=True)
-    print_banner(settings, password)
+    """API plus one supervised worker subprocess; Ctrl-C or SIGTERM stops both.
+
+    uvicorn handles SIGTERM itself and, after its graceful shutdown, restores
+    the previous handler and raises the signal again: the handler installed
+    here turns that into ``SystemExit``, so the ``finally`` stops the worker
+    (within ``PCAIL_SHUTDOWN_GRACE_S``) instead of the process dying with the
+    worker left behind.
+    """
+    signal.signal(signal.SIGTERM, _exit_on_sigterm)
+    supervisor = Supervisor(worker_command(settings), grace_s=settings.shutdown_grace_s)
     try:
+        password = prepare(settings)
+        supervisor.start()
+        print_banner(settings, password)
         serve_api(settings)
     finally:
-        if worker.poll() is None:
-            os.killpg(worker.pid, signal.SIGTERM)
-            try:
-                worker.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                os.killpg(worker.pid, signal.SIGKILL)
-                worker.wait()
+        supervisor.stop()

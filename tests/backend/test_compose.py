@@ -39,6 +39,7 @@ def test_compose_file_is_valid_and_complete() -> None:
     assert worker_env["PCAIL_DATABASE_URL"].startswith("postgresql")
     assert worker_env["PCAIL_S3_BUCKET"]
     assert "ports" not in services["worker"]
+    assert services["worker"]["restart"] == "unless-stopped"
     assert services["setup"]["environment"]["PCAIL_ADMIN_PASSWORD"] == "not-a-default"
     assert (ROOT / services["api"]["build"]["dockerfile"]).is_file()
 

@@ -4,6 +4,7 @@ one (PostgreSQL + Redis)."""
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -39,6 +40,8 @@ def _env(settings) -> dict[str, str]:
     for name, value in settings.model_dump().items():
         if value is None or value == [] or name == "admin_password":
             continue
+        if isinstance(value, list):
+            value = json.dumps([str(v) for v in value])
         env[f"PCAIL_{name.upper()}"] = str(value)
     env["OMP_NUM_THREADS"] = "1"
     return env

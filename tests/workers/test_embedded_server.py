@@ -20,6 +20,7 @@ import pytest
 
 from pcail.remote import Client
 from pcail.remote.cli import register
+from pcail.remote.client import RemoteError
 
 
 def _free_port() -> int:
@@ -85,7 +86,11 @@ def test_embedded_server_end_to_end(tmp_path, capsys) -> None:
         client = None
         while time.monotonic() < deadline:
             try:
-                client = Client.login(url, "admin@localhost", password)
+                if client is None:
+                    client = Client.login(url, "admin@localhost", password)
+                    with pytest.raises(RemoteError, match="one-time password"):
+                        client.datasets()
+                    client.change_password(password, "embedded-admin-pass-1")
                 if any(w["alive"] for w in client.health()["workers"]):
                     break
             except httpx.TransportError:
@@ -141,3 +146,85 @@ def test_embedded_server_end_to_end(tmp_path, capsys) -> None:
     while _processes_with(data_dir) and time.monotonic() < deadline:
         time.sleep(0.2)
     assert _processes_with(data_dir) == []
+
+
+def _children_running(parent: int, word: bytes) -> list[int]:
+    found = []
+    for proc in Path("/proc").glob("[0-9]*"):
+        try:
+            stat = (proc / "stat").read_text().rsplit(")", 1)[1].split()
+            if int(stat[1]) == parent and word in (proc / "cmdline").read_bytes():
+                found.append(int(proc.name))
+        except (OSError, IndexError, ValueError):
+            continue
+    return found
+
+
+def test_dead_worker_is_restarted_and_sigterm_stops_everything(tmp_path) -> None:
+    port = _free_port()
+    data_dir = str(tmp_path / "var")
+    env = {
+        **os.environ,
+        "PCAIL_DATA_DIR": data_dir,
+        "PCAIL_PORT": str(port),
+        "PCAIL_HEARTBEAT_S": "0.5",
+        "PCAIL_HEARTBEAT_TIMEOUT_S": "3",
+        "PCAIL_BROKER_POLL_S": "0.1",
+        "PCAIL_ADMIN_PASSWORD": "embedded-admin-pass-1",
+        "PCAIL_SHUTDOWN_GRACE_S": "10",
+        "OMP_NUM_THREADS": "1",
+    }
+    server = subprocess.Popen(
+        [sys.executable, "-m", "backend", "serve"],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.DEVNULL,
+        text=True,
+    )
+    try:
+        url = _read_until(server.stdout, r"(http://127\.0\.0\.1:\d+)", 90).group(1)
+
+        def wait_health(code: int, timeout: float) -> dict:
+            deadline = time.monotonic() + timeout
+            while time.monotonic() < deadline:
+                try:
+                    r = httpx.get(f"{url}/api/v1/health", timeout=5)
+                    if r.status_code == code:
+                        return r.json()
+                except httpx.TransportError:
+                    pass
+                time.sleep(0.3)
+            pytest.fail(f"/health never answered {code}")
+
+        wait_health(200, 120)
+        workers = _children_running(server.pid, b"celery")
+        assert len(workers) == 1, workers
+        os.kill(workers[0], signal.SIGKILL)
+        degraded = wait_health(503, 30)
+        assert not any(w["alive"] for w in degraded["workers"])
+        wait_health(200, 120)
+        restarted = _children_running(server.pid, b"celery")
+        assert len(restarted) == 1 and restarted != workers
+        client = Client.login(url, "admin@localhost", "embedded-admin-pass-1")
+        config = {
+            "algo": "bc",
+            "env_id": "Pendulum-v1",
+            "dataset": "bundled/pendulum_mixture",
+            "eval_episodes": 1,
+            "params": {"bc_steps": 50, "bc_eval_every": 25},
+        }
+        run = client.submit(config, name="after-restart")
+        assert client.wait(run.id, timeout=120, poll_s=0.5).status == "succeeded"
+        client.close()
+        assert len(_processes_with(data_dir)) >= 2
+        started = time.monotonic()
+        server.send_signal(signal.SIGTERM)
+        server.wait(timeout=40)
+    finally:
+        if server.poll() is None:
+            server.kill()
+    deadline = time.monotonic() + 20
+    while _processes_with(data_dir) and time.monotonic() < deadline:
+        time.sleep(0.2)
+    assert _processes_with(data_dir) == []
+    print(f"SIGTERM to everything gone: {time.monotonic() - started:.1f} s")

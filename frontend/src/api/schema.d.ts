@@ -13,7 +13,10 @@ export interface paths {
         };
         /**
          * Health
-         * @description ``ok`` when database and broker answer; 503 otherwise. Lists workers.
+         * @description ``ok`` when database and broker answer and a worker is alive; else 503.
+         *
+         *     A worker is alive when its heartbeat is younger than
+         *     ``PCAIL_HEARTBEAT_TIMEOUT_S``; with none, runs would wait forever.
          */
         get: operations["health_api_v1_health_get"];
         put?: never;
@@ -36,9 +39,40 @@ export interface paths {
         /**
          * Login
          * @description Exchange email (``username``) and password for a bearer token.
+         *
+         *     Emails are compared case-insensitively. Repeated failures of an account
+         *     or an address are answered 429 with ``Retry-After``.
          */
         post: operations["login_api_v1_auth_login_post"];
         delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/auth/session": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Open Session
+         * @description Sign a browser in: the token goes to an HttpOnly, SameSite cookie.
+         *
+         *     The session lasts ``PCAIL_SESSION_TOKEN_HOURS`` in every tab. Writes
+         *     signed by the cookie must send the ``pcail_csrf`` cookie's value as the
+         *     ``X-CSRF-Token`` header.
+         */
+        post: operations["open_session_api_v1_auth_session_post"];
+        /**
+         * Close Session
+         * @description Sign the browser out: its session token is revoked, its cookies cleared.
+         */
+        delete: operations["close_session_api_v1_auth_session_delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -64,6 +98,29 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/auth/password": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Change Password
+         * @description Replace the caller's password; every other token of theirs is revoked.
+         *
+         *     A browser session is renewed (new cookies); a bearer caller keeps using
+         *     the token it sent.
+         */
+        post: operations["change_password_api_v1_auth_password_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/auth/tokens": {
         parameters: {
             query?: never;
@@ -73,7 +130,7 @@ export interface paths {
         };
         /**
          * List Tokens
-         * @description The caller's tokens, newest first.
+         * @description The caller's tokens (sessions included), newest first.
          */
         get: operations["list_tokens_api_v1_auth_tokens_get"];
         put?: never;
@@ -148,6 +205,8 @@ export interface paths {
         /**
          * Update User
          * @description Change a user's name, role, password or whether they may log in.
+         *
+         *     A new password or a deactivation revokes every token of the user.
          */
         patch: operations["update_user_api_v1_users__user_id__patch"];
         trace?: never;
@@ -168,6 +227,9 @@ export interface paths {
         /**
          * Register Dataset
          * @description Register a demonstration file that the server (and its workers) can read.
+         *
+         *     The file must lie in one of the server's dataset folders
+         *     (``PCAIL_DATASET_ROOTS``; by default its data dir and the bundled data).
          */
         post: operations["register_dataset_api_v1_datasets_post"];
         delete?: never;
@@ -205,7 +267,7 @@ export interface paths {
         };
         /**
          * Get Dataset
-         * @description One dataset with its statistics.
+         * @description One dataset with its statistics (labelers: without ground-truth quality).
          */
         get: operations["get_dataset_api_v1_datasets__dataset_id__get"];
         put?: never;
@@ -225,7 +287,8 @@ export interface paths {
         };
         /**
          * Dataset Summary
-         * @description Lengths and returns, overall and per source; labelers get no confidence.
+         * @description Lengths and returns, overall and per source; labelers get neither the
+         *     sources (they name the demonstrators) nor confidence.
          */
         get: operations["dataset_summary_api_v1_datasets__dataset_id__summary_get"];
         put?: never;
@@ -266,6 +329,8 @@ export interface paths {
         /**
          * Trajectory Arrays
          * @description Per-step arrays of one trajectory, every k-th step when it is longer.
+         *
+         *     Labelers get no ground-truth confidence.
          */
         get: operations["trajectory_arrays_api_v1_datasets__dataset_id__trajectories__index__get"];
         put?: never;
@@ -451,6 +516,8 @@ export interface paths {
         /**
          * Create Run
          * @description Validate a TrainConfig, commit a pending run, then queue it.
+         *
+         *     A user may have at most ``PCAIL_MAX_ACTIVE_RUNS`` pending or running runs.
          */
         post: operations["create_run_api_v1_runs_post"];
         delete?: never;
@@ -495,6 +562,8 @@ export interface paths {
         /**
          * Cancel Run
          * @description Cancel a pending run now, or ask a running one to stop (metrics are kept).
+         *
+         *     Only the run's owner or an admin may cancel, retry or delete it.
          */
         post: operations["cancel_run_api_v1_runs__run_id__cancel_post"];
         delete?: never;
@@ -535,6 +604,8 @@ export interface paths {
         /**
          * Clone Run
          * @description Launch a copy of a run with changes merged into its config.
+         *
+         *     Anyone who may launch runs may clone anyone's run; the copy is theirs.
          */
         post: operations["clone_run_api_v1_runs__run_id__clone_post"];
         delete?: never;
@@ -1093,6 +1164,30 @@ export interface components {
              */
             client_secret?: string | null;
         };
+        /** Body_open_session_api_v1_auth_session_post */
+        Body_open_session_api_v1_auth_session_post: {
+            /** Grant Type */
+            grant_type?: string | null;
+            /** Username */
+            username: string;
+            /**
+             * Password
+             * Format: password
+             */
+            password: string;
+            /**
+             * Scope
+             * @default
+             */
+            scope: string;
+            /** Client Id */
+            client_id?: string | null;
+            /**
+             * Client Secret
+             * Format: password
+             */
+            client_secret?: string | null;
+        };
         /** Body_upload_dataset_api_v1_datasets_upload_post */
         Body_upload_dataset_api_v1_datasets_upload_post: {
             /**
@@ -1440,6 +1535,11 @@ export interface components {
              * Format: date-time
              */
             expires_at: string;
+            /**
+             * Must Change Password
+             * @default false
+             */
+            must_change_password: boolean;
         };
         /**
          * MetricSeries
@@ -1496,6 +1596,19 @@ export interface components {
             data: components["schemas"]["UserPublic"][];
             /** Count */
             count: number;
+        };
+        /**
+         * PasswordChange
+         * @description The caller's current password and the new one.
+         */
+        PasswordChange: {
+            /** Current Password */
+            current_password: string;
+            /**
+             * New Password
+             * @description At least 10 characters, not a common password.
+             */
+            new_password: string;
         };
         /**
          * PracticeEpisode
@@ -1806,6 +1919,23 @@ export interface components {
             label?: number | null;
         };
         /**
+         * SessionPublic
+         * @description A browser session just opened (its token is in an HttpOnly cookie).
+         */
+        SessionPublic: {
+            user: components["schemas"]["UserPublic"];
+            /**
+             * Expires At
+             * Format: date-time
+             */
+            expires_at: string;
+            /**
+             * Csrf Token
+             * @description Send as X-CSRF-Token with every write (also in the pcail_csrf cookie).
+             */
+            csrf_token: string;
+        };
+        /**
          * SourceSummary
          * @description The trajectories of one demonstrator (``traj_meta`` names it).
          */
@@ -1976,7 +2106,10 @@ export interface components {
             full_name: string;
             /** @default researcher */
             role: components["schemas"]["Role"];
-            /** Password */
+            /**
+             * Password
+             * @description At least 10 characters, not a common password.
+             */
             password: string;
         };
         /**
@@ -1997,6 +2130,11 @@ export interface components {
             id: number;
             /** Is Active */
             is_active: boolean;
+            /**
+             * Must Change Password
+             * @default false
+             */
+            must_change_password: boolean;
             /**
              * Created At
              * Format: date-time
@@ -2111,6 +2249,71 @@ export interface operations {
                     "application/json": components["schemas"]["HTTPValidationError"];
                 };
             };
+            /** @description Too many attempts; see Retry-After. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+        };
+    };
+    open_session_api_v1_auth_session_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/x-www-form-urlencoded": components["schemas"]["Body_open_session_api_v1_auth_session_post"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SessionPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+            /** @description Too many attempts; see Retry-After. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+        };
+    };
+    close_session_api_v1_auth_session_delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
         };
     };
     me_api_v1_auth_me_get: {
@@ -2129,6 +2332,37 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["UserPublic"];
+                };
+            };
+        };
+    };
+    change_password_api_v1_auth_password_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["PasswordChange"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
                 };
             };
         };
@@ -2191,6 +2425,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 token_id: number;
             };
             cookie?: never;
@@ -2287,6 +2522,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 user_id: number;
             };
             cookie?: never;
@@ -2423,6 +2659,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2454,6 +2691,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2490,6 +2728,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2523,7 +2762,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;
@@ -2619,6 +2860,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2650,6 +2892,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2683,6 +2926,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2714,6 +2958,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2749,6 +2994,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 segment_id: number;
             };
             cookie?: never;
@@ -2778,6 +3024,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 segment_id: number;
             };
             cookie?: never;
@@ -2813,6 +3060,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2847,6 +3095,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2957,6 +3206,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -2988,6 +3238,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3017,6 +3268,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3048,6 +3300,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3079,6 +3332,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3114,6 +3368,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3151,6 +3406,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3187,6 +3443,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3218,6 +3475,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3252,6 +3510,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3283,7 +3542,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -3317,11 +3578,12 @@ export interface operations {
             query?: {
                 /** @description Only points after this step. */
                 since?: number | null;
-                /** @description The bearer token, for clients that cannot send headers (a browser's EventSource). */
+                /** @description The bearer token, for scripts that cannot send headers (browsers use the session cookie). Never written to the access log. */
                 access_token?: string | null;
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3420,6 +3682,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 sweep_id: number;
             };
             cookie?: never;
@@ -3672,6 +3935,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3708,7 +3972,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -3745,7 +4011,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -3779,7 +4047,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;
@@ -3811,7 +4081,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;
