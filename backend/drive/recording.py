@@ -18,13 +18,18 @@ content hash, counts, statistics), adding the trajectory's index row and the
   the one the new version was built on, and otherwise the append is redone on
   the newer version.
 
-Old versions stay in the artifact store (runs may refer to them). Each
-append reads and writes the whole file: fine for human-sized sets (hundreds
-of episodes, a few MB).
+A version that no run refers to (no run's config names its path) is
+deleted from the artifact store as soon as a newer one replaces it, so the
+store holds the newest version plus those that runs trained on, not one
+copy per episode. Each append reads and writes the whole file (compressed):
+fine for human-sized sets (hundreds of episodes, a few MB). The size of the
+newest version is in the dataset's ``stats["file_bytes"]``.
 """
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import re
 import tempfile
 import threading
@@ -32,7 +37,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from sqlalchemy import update
+from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
 from backend import datasets as registry
@@ -41,6 +46,7 @@ from backend.artifacts import ArtifactStore
 from backend.drive.episode import DrivenEpisode, RecordedEpisode
 from pcail.data import Dataset, load_dataset
 
+log = logging.getLogger(__name__)
 SOURCE = "drive"
 """``datasets.source`` of recording datasets."""
 ARRAYS = ("obs", "next_obs", "acts", "rews", "terminals", "qpos")
@@ -137,6 +143,7 @@ def append_episode(
             row = session.get(models.Dataset, dataset_id, populate_existing=True)
             if row is None:
                 raise LookupError(f"no dataset {dataset_id}")
+            old_key, old_path = row.artifact_key, row.path
             current = load_dataset(registry.local_file(row, store, cache_dir))
             index = current.n_trajectories
             grown = _appended(current, episode, meta)
@@ -166,8 +173,45 @@ def append_episode(
             episode_row.trajectory = index
             session.add(episode_row)
             session.commit()
+            prune_version(session, store, cache_dir, dataset_id, old_key, old_path)
             return index
     raise StaleVersion(f"dataset {dataset_id} kept changing; episode not appended")
+
+
+def prune_version(
+    session: Session,
+    store: ArtifactStore,
+    cache_dir: Path,
+    dataset_id: int,
+    key: str | None,
+    path: str,
+) -> bool:
+    """Delete a replaced version when no run and no dataset refers to it.
+
+    Returns:
+        Whether it was deleted.
+    """
+    if key is None:
+        return False
+    runs = session.scalars(
+        select(models.Run.config).where(models.Run.dataset_id == dataset_id)
+    ).all()
+    if any(isinstance(c, dict) and c.get("dataset") == path for c in runs):
+        return False
+    if session.scalar(
+        select(models.Dataset.id).where(models.Dataset.artifact_key == key)
+    ):
+        return False
+    local = store.local_dir(key)
+    if local is not None:
+        local.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):
+            local.parent.rmdir()  # its folder, once empty
+    else:
+        store.delete_prefix(key)
+    (cache_dir / key).unlink(missing_ok=True)
+    log.info("recording version %s pruned (no run uses it)", key)
+    return True
 
 
 def _appended(
@@ -195,8 +239,11 @@ def _store_version(store: ArtifactStore, name: str, data: Dataset) -> dict[str, 
     key = f"datasets/{content_hash[:16]}/{_SAFE.sub('_', name)}.npz"
     with tempfile.TemporaryDirectory() as tmp:
         path = data.save(Path(tmp) / "version.npz")
+        size = path.stat().st_size
         store.put_file(key, path)
     local = store.local_dir(key)
+    stats = registry.summarise(data) if len(data) else {"length_mean": 0.0}
+    stats["file_bytes"] = size
     return {
         "env_id": data.env_id,
         "path": str(local) if local is not None else f"artifact:{key}",
@@ -206,6 +253,6 @@ def _store_version(store: ArtifactStore, name: str, data: Dataset) -> dict[str, 
         "n_trajectories": data.n_trajectories,
         "obs_dim": data.obs_dim,
         "act_dim": data.act_dim,
-        "stats": registry.summarise(data) if len(data) else {"length_mean": 0.0},
+        "stats": stats,
         "provenance": data.provenance,
     }

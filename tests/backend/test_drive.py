@@ -430,3 +430,38 @@ def test_an_episode_that_cannot_be_stored_is_reported_and_the_session_goes_on(
     episodes = api.call("GET", "/drive/practice", "labeler").json()["episodes"]
     assert [e["episode"] for e in episodes] in ([], [1])
     assert all(e["trajectory"] is None for e in episodes)
+
+
+def test_old_recording_versions_are_pruned_unless_a_run_uses_them(
+    api, recording
+) -> None:
+    def versions() -> list:
+        return sorted((api.settings.artifacts_root / "datasets").rglob("*.npz"))
+
+    ds_id = recording["id"]
+    session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
+    with connect(api, session) as ws:
+        for _ in range(3):
+            drive(ws, aim_at_target)
+    assert len(versions()) == 1, versions()
+    dataset = api.call("GET", f"/datasets/{ds_id}").json()
+    assert dataset["stats"]["file_bytes"] == versions()[0].stat().st_size
+    run = api.call(
+        "POST",
+        "/runs",
+        json={
+            "config": {"algo": "bc", "env_id": "pcail/USVRecon-v0"},
+            "dataset_id": ds_id,
+        },
+    )
+    assert run.status_code == 202, run.text
+    session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
+    with connect(api, session) as ws:
+        drive(ws, aim_at_target)
+        drive(ws, aim_at_target)
+    kept = versions()
+    assert len(kept) == 2, kept  # the run's version and the newest
+    assert (
+        str(kept[0]) == run.json()["config"]["dataset"]
+        or str(kept[1]) == (run.json()["config"]["dataset"])
+    )
