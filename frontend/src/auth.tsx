@@ -1,18 +1,21 @@
 /**
  * The signed-in session: who it is, their role, and signing in and out.
- * The token lives in sessionStorage (`pcail.token`), so a reload keeps the
- * session and the embedded replay viewer can use it.
+ *
+ * The session token is in an HttpOnly, SameSite cookie that the service sets
+ * at sign-in (`POST /api/v1/auth/session`): every tab and reload of this
+ * browser shares it for its lifetime, and no script can read it. Signing out
+ * (`DELETE /api/v1/auth/session`) revokes it on the server and tells the
+ * other tabs (a BroadcastChannel), which sign out too.
  */
 import { useQueryClient } from "@tanstack/react-query";
 import { createContext, useCallback, useContext, useEffect, useMemo, useState } from "react";
 import type { ReactNode } from "react";
 import {
   api,
-  getToken,
-  setToken,
   setUnauthorizedHandler,
   toApiError,
   unwrap,
+  writeHeaders,
   type Role,
   type UserPublic,
 } from "./api/client";
@@ -20,14 +23,16 @@ import {
 export type AuthState = {
   user: UserPublic | null;
   role: Role | null;
-  token: string | null;
-  /** True while a stored token is being checked at start-up. */
+  /** True while the session cookie is being checked at start-up. */
   loading: boolean;
   signIn: (email: string, password: string) => Promise<void>;
-  signOut: () => void;
+  signOut: () => Promise<void>;
+  /** Re-read the user (after a password change clears `must_change_password`). */
+  refresh: () => Promise<void>;
 };
 
 const AuthContext = createContext<AuthState | null>(null);
+const CHANNEL = "pcail.auth";
 
 /** Whether `role` may do what `needed` may (admin > researcher > labeler). */
 export function allows(role: Role | null, needed: Role): boolean {
@@ -35,55 +40,79 @@ export function allows(role: Role | null, needed: Role): boolean {
   return role !== null && rank[role] >= rank[needed];
 }
 
+function channel(): BroadcastChannel | null {
+  return typeof BroadcastChannel === "undefined" ? null : new BroadcastChannel(CHANNEL);
+}
+
 export function AuthProvider({ children }: { children: ReactNode }) {
   const queryClient = useQueryClient();
-  const [token, setTokenState] = useState<string | null>(() => getToken());
   const [user, setUser] = useState<UserPublic | null>(null);
-  const [loading, setLoading] = useState<boolean>(() => getToken() !== null);
+  const [loading, setLoading] = useState(true);
 
-  const signOut = useCallback(() => {
-    setToken(null);
-    setTokenState(null);
+  const forget = useCallback(() => {
     setUser(null);
     queryClient.clear();
   }, [queryClient]);
 
-  useEffect(() => setUnauthorizedHandler(signOut), [signOut]);
+  const refresh = useCallback(async () => {
+    try {
+      setUser(await unwrap(api.GET("/api/v1/auth/me")));
+    } catch {
+      forget();
+    }
+  }, [forget]);
+
+  useEffect(() => setUnauthorizedHandler(forget), [forget]);
 
   useEffect(() => {
-    if (!token || user) return;
     let live = true;
     unwrap(api.GET("/api/v1/auth/me"))
       .then((me) => live && setUser(me))
-      .catch(() => live && signOut())
+      .catch(() => live && setUser(null))
       .finally(() => live && setLoading(false));
     return () => {
       live = false;
     };
-  }, [token, user, signOut]);
+  }, []);
+
+  useEffect(() => {
+    const tabs = channel();
+    if (!tabs) return;
+    tabs.onmessage = (event) => {
+      if (event.data === "signed-out") forget();
+      if (event.data === "signed-in") void refresh();
+    };
+    return () => tabs.close();
+  }, [forget, refresh]);
 
   const signIn = useCallback(async (email: string, password: string) => {
     const body = new URLSearchParams({ username: email, password });
-    const response = await fetch("/api/v1/auth/login", { method: "POST", body });
+    const response = await fetch("/api/v1/auth/session", { method: "POST", body });
     const payload: unknown = await response.json().catch(() => null);
     if (!response.ok) throw toApiError(response.status, payload);
-    setToken((payload as { access_token: string }).access_token);
-    const me = await unwrap(api.GET("/api/v1/auth/me"));
-    setUser(me);
-    setTokenState(getToken());
+    setUser((payload as { user: UserPublic }).user);
     setLoading(false);
+    channel()?.postMessage("signed-in");
   }, []);
+
+  const signOut = useCallback(async () => {
+    await fetch("/api/v1/auth/session", { method: "DELETE", headers: writeHeaders() }).catch(
+      () => null,
+    );
+    forget();
+    channel()?.postMessage("signed-out");
+  }, [forget]);
 
   const value = useMemo<AuthState>(
     () => ({
       user,
       role: (user?.role as Role | undefined) ?? null,
-      token,
       loading,
       signIn,
       signOut,
+      refresh,
     }),
-    [user, token, loading, signIn, signOut],
+    [user, loading, signIn, signOut, refresh],
   );
   return <AuthContext.Provider value={value}>{children}</AuthContext.Provider>;
 }

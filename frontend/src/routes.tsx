@@ -22,6 +22,7 @@ const LabelingPage = later(() => import("./pages/labeling/LabelingPage"), "Label
 const ComparePage = later(() => import("./pages/compare/ComparePage"), "ComparePage");
 const LaunchPage = later(() => import("./pages/launch/LaunchPage"), "LaunchPage");
 const RunPage = later(() => import("./pages/run/RunPage"), "RunPage");
+const AccountPage = later(() => import("./pages/account/AccountPage"), "AccountPage");
 
 export type PageEntry = {
   /** A react-router path (`/runs`, `/runs/:id`). */
@@ -44,4 +45,5 @@ export const routes: PageEntry[] = [
   { path: "/datasets", label: "Datasets", roles: everyone, element: <DatasetsPage /> },
   { path: "/labeling", label: "Labeling", roles: everyone, element: <LabelingPage /> },
   { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },
+  { path: "/account", label: "Account", roles: everyone, element: <AccountPage /> },
 ];

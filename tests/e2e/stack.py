@@ -17,6 +17,7 @@ any uncaught page error fails the test. Use::
 from __future__ import annotations
 
 import fcntl
+import json
 import os
 import shutil
 import signal
@@ -62,6 +63,8 @@ def _worker_env(settings: Any) -> dict[str, str]:
     for name, value in settings.model_dump().items():
         if value is None or value == [] or name == "admin_password":
             continue
+        if isinstance(value, list):
+            value = json.dumps([str(v) for v in value])
         env[f"PCAIL_{name.upper()}"] = str(value)
     env["OMP_NUM_THREADS"] = "1"
     return env
@@ -92,6 +95,7 @@ class Stack:
             broker_poll_s=0.1,
             sse_poll_s=0.3,
             frontend_dir=frontend,
+            dataset_roots=[tmp.parent],
         )
         prepare(self.settings)
         self.factory = session_factory(self.settings.sqlalchemy_url)
@@ -141,10 +145,26 @@ class Stack:
         )
 
     def open_as(self, page: Any, role: str, path: str = "/") -> None:
-        """Open ``path`` already signed in as ``role`` (the token put in the tab)."""
-        page.goto("/signin")
-        page.evaluate(
-            "t => sessionStorage.setItem('pcail.token', t)", self.tokens[role]
+        """Open ``path`` already signed in as ``role`` (its session cookies set)."""
+        from backend.deps import CSRF_COOKIE, SESSION_COOKIE, csrf_of
+
+        token = self.tokens[role]
+        page.context.add_cookies(
+            [
+                {
+                    "name": SESSION_COOKIE,
+                    "value": token,
+                    "url": self.url,
+                    "httpOnly": True,
+                    "sameSite": "Strict",
+                },
+                {
+                    "name": CSRF_COOKIE,
+                    "value": csrf_of(token),
+                    "url": self.url,
+                    "sameSite": "Strict",
+                },
+            ]
         )
         page.goto(path)
 

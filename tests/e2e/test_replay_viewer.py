@@ -54,6 +54,7 @@ class Service:
             admin_password=PASSWORD,
             reaper_interval_s=0,
             bundled_datasets_dir=tmp / "no-bundled",
+            dataset_roots=[tmp.parent],  # the test's demos folder beside it
         )
         prepare(self.settings)
         self.factory = session_factory(self.settings.sqlalchemy_url)

@@ -20,6 +20,7 @@ from sqlalchemy import select
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
 from backend.deps import (
+    SESSION_COOKIE,
     CurrentUser,
     Id,
     Labeler,
@@ -185,14 +186,25 @@ def practice_summary(
 async def drive_socket(
     websocket: WebSocket, session_id: Id, access_token: str | None = None
 ) -> None:
-    """Drive the session's episodes (protocol: :mod:`backend.drive.connection`)."""
+    """Drive the session's episodes (protocol: :mod:`backend.drive.connection`).
+
+    Browsers are signed in by the session cookie (from the page's own origin
+    only); scripts may pass ``?access_token=`` (never written to the log).
+    """
     settings: Settings = websocket.app.state.settings
     factory = session_factory(settings.sqlalchemy_url)
+    token = access_token
+    if token is None:
+        token = websocket.cookies.get(SESSION_COOKIE)
+        origin = websocket.headers.get("origin")
+        host = websocket.headers.get("host", "")
+        if origin is not None and origin.split("://", 1)[-1] != host:
+            token = None  # a page of another site cannot use this browser's cookie
 
     def claim() -> SessionSpec:
         with factory() as session:
             try:
-                user = _user_of(session, access_token)
+                user = _user_of(session, token)
             except HTTPException as exc:
                 raise service.SessionRefused(exc.status_code, str(exc.detail)) from exc
             return service.claim(session, session_id, user)

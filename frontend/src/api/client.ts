@@ -3,7 +3,10 @@
  * schema (`npm run gen:api` writes `schema.d.ts` from `openapi.json`).
  *
  * Paths are written as the schema has them: `api.GET("/api/v1/runs", ...)`.
- * Every request carries the signed-in session's bearer token.
+ * The browser is signed in by an HttpOnly session cookie (set by
+ * `POST /api/v1/auth/session`), so no script ever holds the token: every
+ * tab of the browser shares the session, and writes carry the session's
+ * CSRF token (the `pcail_csrf` cookie) as `X-CSRF-Token`.
  */
 import createClient, { type Middleware } from "openapi-fetch";
 import type { components, paths } from "./schema";
@@ -13,32 +16,51 @@ export type RunPublic = Schemas["RunPublic"];
 export type UserPublic = Schemas["UserPublic"];
 export type Role = Schemas["Role"];
 
-export const TOKEN_KEY = "pcail.token";
+export const CSRF_COOKIE = "pcail_csrf";
+export const CSRF_HEADER = "X-CSRF-Token";
 
-/** The session's token (the replay viewer reads the same storage key). */
+/** The session's CSRF token, from its readable cookie ("" when signed out). */
+export function csrfToken(): string {
+  if (typeof document === "undefined") return "";
+  for (const part of document.cookie.split(";")) {
+    const [name, ...value] = part.trim().split("=");
+    if (name === CSRF_COOKIE) return decodeURIComponent(value.join("="));
+  }
+  return "";
+}
+
+/** Headers a hand-written `fetch` write needs (the client adds them itself). */
+export function writeHeaders(): Record<string, string> {
+  const token = csrfToken();
+  return token ? { [CSRF_HEADER]: token } : {};
+}
+
+/**
+ * Always null: the session token lives in an HttpOnly cookie that scripts
+ * cannot read (kept so that old callers build URLs without a token).
+ */
 export function getToken(): string | null {
-  return sessionStorage.getItem(TOKEN_KEY);
+  return null;
 }
 
-export function setToken(token: string | null): void {
-  if (token === null) sessionStorage.removeItem(TOKEN_KEY);
-  else sessionStorage.setItem(TOKEN_KEY, token);
-}
-
-/** Called when the service answers 401 (the token expired or was revoked). */
+/** Called when the service answers 401 (the session expired or was ended). */
 let onUnauthorized: () => void = () => {};
 export function setUnauthorizedHandler(handler: () => void): void {
   onUnauthorized = handler;
 }
 
+const SAFE = new Set(["GET", "HEAD", "OPTIONS"]);
+
 const auth: Middleware = {
   onRequest({ request }) {
-    const token = getToken();
-    if (token) request.headers.set("Authorization", `Bearer ${token}`);
+    if (!SAFE.has(request.method)) {
+      const token = csrfToken();
+      if (token) request.headers.set(CSRF_HEADER, token);
+    }
     return request;
   },
-  onResponse({ response }) {
-    if (response.status === 401 && getToken()) onUnauthorized();
+  onResponse({ request, response }) {
+    if (response.status === 401 && !request.url.endsWith("/auth/me")) onUnauthorized();
     return response;
   },
 };

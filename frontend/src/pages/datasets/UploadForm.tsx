@@ -1,7 +1,7 @@
 /** Upload a demonstration file (any format the service reads) under a name. */
 import { useMutation, useQueryClient } from "@tanstack/react-query";
 import { useRef, useState, type FormEvent } from "react";
-import { getToken, toApiError } from "../../api/client";
+import { toApiError, writeHeaders } from "../../api/client";
 
 type Props = { onUploaded: (datasetId: number) => void };
 
@@ -10,11 +10,10 @@ async function upload(file: File, name: string, envId: string): Promise<{ id: nu
   body.set("file", file);
   body.set("name", name);
   if (envId) body.set("env_id", envId);
-  const token = getToken();
   const response = await fetch("/api/v1/datasets/upload", {
     method: "POST",
     body,
-    headers: token ? { Authorization: `Bearer ${token}` } : {},
+    headers: writeHeaders(),
   });
   const payload: unknown = await response.json().catch(() => null);
   if (!response.ok) throw toApiError(response.status, payload);

@@ -120,7 +120,7 @@ function NewRecordingDataset({ envId, onMade }: { envId: string; onMade: (id: nu
 }
 
 export function DrivePage() {
-  const { role, token } = useAuth();
+  const { role } = useAuth();
   const queryClient = useQueryClient();
   const drive = useDriveSocket();
   const [envId, setEnvId] = useState(USV);
@@ -157,7 +157,7 @@ export function DrivePage() {
           },
         }),
       ),
-    onSuccess: (session) => drive.connect(socketUrl(session.websocket, token ?? "", window.location)),
+    onSuccess: (session) => drive.connect(socketUrl(session.websocket, window.location)),
   });
 
   const running = drive.running;

@@ -76,10 +76,10 @@ export type ClientMessage =
       device: "keyboard" | "gamepad";
     };
 
-/** `ws(s)://<this host><path>?access_token=<token>` for a session's socket path. */
-export function socketUrl(path: string, token: string, location: Location): string {
+/** `ws(s)://<this host><path>` for a session's socket path (the cookie signs it). */
+export function socketUrl(path: string, location: Location): string {
   const scheme = location.protocol === "https:" ? "wss:" : "ws:";
-  return `${scheme}//${location.host}${path}?access_token=${encodeURIComponent(token)}`;
+  return `${scheme}//${location.host}${path}`;
 }
 
 export const OUTCOME_TEXT: Record<Outcome, string> = {

@@ -2,7 +2,7 @@
  * A dataset trajectory's 3D replay (the viewer page in an iframe) with a handle
  * on the viewer's JS API (`window.viewer` of the same-origin frame, docs/replay.md),
  * so the page can keep its chart and controls in step with it. The viewer reads
- * the session's token from the tab's sessionStorage, where the dashboard keeps it.
+ * the session cookie of this browser (same origin), so it needs no token.
  */
 import { useEffect, useRef } from "react";
 

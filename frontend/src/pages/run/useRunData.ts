@@ -5,7 +5,7 @@
  */
 import { useQuery, useQueryClient } from "@tanstack/react-query";
 import { useEffect, useRef, useState } from "react";
-import { api, getToken, unwrap, type RunPublic } from "../../api/client";
+import { api, unwrap, type RunPublic } from "../../api/client";
 import { mergeSeries, type Series } from "../../lib/series";
 
 export const ACTIVE = new Set(["pending", "running"]);
@@ -51,7 +51,7 @@ export function useRunMetrics(runId: number, run: RunPublic | undefined) {
   const ready = series !== null;
   useEffect(() => {
     if (!ready || !active) return;
-    const query = new URLSearchParams({ access_token: getToken() ?? "" });
+    const query = new URLSearchParams(); // the session cookie signs the stream
     if (lastStep !== null) query.set("since", String(lastStep));
     const stream = new EventSource(`/api/v1/runs/${runId}/events?${query}`);
     stream.addEventListener("metrics", (event) => {
