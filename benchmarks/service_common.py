@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import socket
 import subprocess
@@ -63,6 +64,7 @@ def service_env(
         "PCAIL_DATABASE_URL": db_url,
         "PCAIL_BROKER_URL": broker,
         "PCAIL_ADMIN_PASSWORD": "bench-password",
+        "PCAIL_DATASET_ROOTS": json.dumps([str(data_dir), str(PENDULUM.parents[1])]),
         "PCAIL_TASK_QUEUE": f"bench-{uuid.uuid4().hex[:8]}",
         "OMP_NUM_THREADS": "1",
         **extra,

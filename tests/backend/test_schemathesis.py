@@ -36,7 +36,21 @@ def service(tmp_path_factory, pendulum_file_module):
             },
         )
         api.call("POST", "/labels/sets", json={"dataset_id": ds["id"], "name": "s"})
+        _a_live_worker(api)
         yield api
+
+
+def _a_live_worker(api) -> None:
+    """A worker row with a fresh heartbeat, so /health answers 200 (not 503)."""
+    from datetime import UTC, datetime, timedelta
+
+    from backend.db import session_factory
+    from backend.models import Worker
+
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        later = datetime.now(UTC) + timedelta(hours=1)
+        session.add(Worker(hostname="schemathesis", heartbeat_at=later))
+        session.commit()
 
 
 @pytest.fixture(scope="module")
@@ -67,3 +81,32 @@ def test_no_server_error(service) -> None:
         check()
         tested += 1
     assert tested > 30
+
+
+def test_stateful_sequences_make_no_server_error(service) -> None:
+    """Linked calls (create, then read, change, delete what was made): no 5xx."""
+    from schemathesis.specs.openapi.stateful import OpenAPIStateMachine
+
+    schema = schemathesis.openapi.from_asgi("/api/v1/openapi.json", service.client.app)
+    schema = schema.exclude(path_regex=r"/events$|/auth/(password|session)$")
+    headers = service.as_("admin")
+    machine = schema.as_state_machine()
+    assert issubclass(machine, OpenAPIStateMachine)
+
+    class Checked(machine):  # type: ignore[misc, valid-type]
+        def get_call_kwargs(self, case):
+            return {"headers": headers}
+
+        def validate_response(self, response, case, **kwargs):
+            case.validate_response(response, checks=[not_a_server_error])
+
+    Checked.run(
+        settings=settings(
+            max_examples=15,
+            stateful_step_count=6,
+            deadline=None,
+            suppress_health_check=list(HealthCheck),
+            derandomize=True,
+            database=None,
+        )
+    )
