@@ -155,12 +155,14 @@ def _with_ghost(
     session: SessionDep,
     settings: SettingsDep,
     dataset_id: int | None,
-    index: Id,
+    index: int,
+    user: User,
 ) -> tuple[Episode | None, str]:
     if dataset_id is None:
         return None, ""
-    ghost, row = _trajectory(request, session, settings, dataset_id, index)
-    return ghost, f"-ghost-{row.content_hash[:16]}-{index}"
+    ghost, row = _trajectory(request, session, settings, dataset_id, index, user)
+    tag = "-blind" if blind.is_blind(user) else ""
+    return ghost, f"-ghost-{row.content_hash[:16]}-{index}{tag}"
 
 
 @router.get("/runs/{run_id}/rollouts/latest", response_model=RolloutPublic)
