@@ -185,16 +185,20 @@ class Stack:
         *,
         name: str = "",
         steps_per_iteration: int = 1000,
+        owner: str = "researcher",
     ) -> int:
         """Store a succeeded run with an evaluation curve, as a worker leaves one.
 
         ``returns`` are its evaluation returns, one per iteration; its score is
-        the mean of the last five. Returns the run id.
+        the mean of the last five; it belongs to ``owner`` (a role). Returns
+        the run id.
         """
         from datetime import UTC, datetime, timedelta
 
+        from sqlalchemy import select
+
         from backend import metrics
-        from backend.models import Run
+        from backend.models import Run, User
 
         done = steps_per_iteration * len(returns)
         now = datetime.now(UTC)
@@ -210,6 +214,9 @@ class Stack:
                 progress_total=done,
                 started_at=now - timedelta(seconds=len(returns)),
                 finished_at=now,
+                created_by_id=session.scalar(
+                    select(User.id).where(User.email == self.emails[owner])
+                ),
             )
             session.add(run)
             session.flush()

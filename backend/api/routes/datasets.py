@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import re
 import tempfile
 from pathlib import Path
@@ -49,11 +50,15 @@ def read_dataset_file(
         )
         return service.load_cached(path, row.env_id)
     except (OSError, DatasetError) as exc:
+        log.warning("dataset %s: file unreadable: %s", row.id, exc)
         raise HTTPException(
-            status.HTTP_409_CONFLICT, f"dataset file unreadable: {exc}"
+            status.HTTP_409_CONFLICT,
+            f"the file of dataset {row.name!r} cannot be read on the server; "
+            "ask an admin to check it",
         ) from exc
 
 
+log = logging.getLogger(__name__)
 router = APIRouter(prefix="/datasets", tags=["datasets"])
 _SAFE = re.compile(r"[^A-Za-z0-9._-]+")
 
