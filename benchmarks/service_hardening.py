@@ -235,9 +235,8 @@ def attacks(tree: Path) -> list[str]:
                 f"| chunked 300 MiB `POST /runs`, no token | {code}; memory {rss0:.0f}"
                 f" -> {rss1:.0f} MiB (peak {peak:.0f}) |"
             )
-            token = login(url)
             rss0, _ = _rss_mib(api.pid)
-            code, size = _bomb(url, token)
+            code, size = _bomb(url, token)  # the token from before the flood
             rss1, peak = _rss_mib(api.pid)
             lines.append(
                 f"| {size} `.npz` with a 10^8-zero `junk` array | {code}; memory "
@@ -272,6 +271,9 @@ def main() -> None:
     parser.add_argument("--label", default="", help="results file suffix")
     parser.add_argument("--clients", type=int, default=50)
     parser.add_argument("--rounds", type=int, default=10)
+    parser.add_argument(
+        "--load-only", action="store_true", help="only the GET /runs read load"
+    )
     args = parser.parse_args()
     tree = args.tree.resolve()
     os.chdir(tree)  # ``python -m backend`` imports the tree it starts in
@@ -285,7 +287,8 @@ def main() -> None:
         "| measurement | result |",
         "|---|---|",
     ]
-    lines += attacks(tree)
+    if not args.load_only:
+        lines += attacks(tree)
     print("\n".join(lines), flush=True)
     for kind in ("sqlite", "postgresql"):
         lines.append(read_load(tree, kind, args.clients, args.rounds))
