@@ -1,9 +1,9 @@
 """The embedded service's worker subprocess, kept alive and stopped with it.
 
 :class:`Supervisor` starts the worker in its own process group, restarts it
-(with back-off) whenever it dies, and on :meth:`Supervisor.stop` sends the
-group SIGTERM (Celery's warm shutdown), waits up to ``grace_s`` and then
-kills what is left, so no worker outlives the service.
+(with back-off) whenever it dies, and on :meth:`Supervisor.stop` sends it
+SIGTERM (Celery's warm shutdown), waits up to ``grace_s`` and then kills
+what is left of its process group, so no worker outlives the service.
 """
 
 from __future__ import annotations
@@ -83,13 +83,14 @@ class Supervisor:
             os.killpg(process.pid, sig)
 
     def stop(self) -> None:
-        """SIGTERM the worker's group, wait ``grace_s``, then SIGKILL what is left."""
+        """SIGTERM the worker, wait ``grace_s``, then SIGKILL its whole group."""
         self._stopping.set()
         with self._lock:
             process = self.process
         if process is None:
             return
-        self._kill_group(process, signal.SIGTERM)
+        with contextlib.suppress(ProcessLookupError):
+            process.send_signal(signal.SIGTERM)  # Celery's warm shutdown
         try:
             process.wait(timeout=self.grace_s)
         except subprocess.TimeoutExpired:
