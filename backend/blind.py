@@ -7,6 +7,7 @@ passes it through these functions; researchers and admins see everything.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from typing import Any
 
 from backend.models import Role, User
@@ -24,7 +25,7 @@ def is_blind(user: User) -> bool:
     return user.role == Role.labeler
 
 
-def meta(values: dict[str, Any]) -> dict[str, Any]:
+def meta(values: Mapping[str, Any]) -> dict[str, Any]:
     """Trajectory metadata without the keys that reveal quality."""
     return {
         k: v
