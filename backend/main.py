@@ -5,6 +5,7 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+import math
 from collections.abc import AsyncIterator
 from pathlib import Path
 
@@ -78,8 +79,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         client_failures=settings.login_failures_per_client,
         lockout_s=settings.login_lockout_s,
     )
+    limiter: LoginLimiter = app.state.login_limiter
     app.add_middleware(
-        RequestGuard, settings=settings, authorized=token_check(settings)
+        RequestGuard,
+        settings=settings,
+        authorized=token_check(settings),
+        locked=lambda client: math.ceil(limiter.clients.retry_after(client)),
     )
     if settings.cors_origins:
         app.add_middleware(

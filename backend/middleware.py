@@ -7,6 +7,8 @@ replay viewer) to every response.
 :class:`RequestGuard` bounds what a request may make the service read:
 
 - a query string with a NUL byte is a 400 (PostgreSQL refuses NUL in text);
+- a sign-in from an address that is locked out is a 429 before its body
+  (the credentials) is read;
 - a request with a body to any route but login must carry a valid token
   (bearer header or session cookie), checked before one byte is read;
 - the body is limited by the bytes actually received, chunked or not: a
@@ -18,7 +20,6 @@ replay viewer) to every response.
 from __future__ import annotations
 
 from collections.abc import Awaitable, Callable
-from typing import Any
 
 from fastapi import HTTPException
 from starlette.concurrency import run_in_threadpool
@@ -78,8 +79,15 @@ TokenCheck = Callable[[Scope], Awaitable[bool]]
 class RequestGuard:
     """Refuses NUL query strings, anonymous bodies and bodies over their limit."""
 
-    def __init__(self, app: ASGIApp, settings: Settings, authorized: TokenCheck):
+    def __init__(
+        self,
+        app: ASGIApp,
+        settings: Settings,
+        authorized: TokenCheck,
+        locked: Callable[[str], int] | None = None,
+    ):
         self.app = app
+        self.locked = locked
         self.upload_limit = int(settings.max_upload_mb * 2**20)
         self.json_limit = int(settings.max_json_kb * 2**10)
         self.authorized = authorized
@@ -99,6 +107,19 @@ class RequestGuard:
             headers.get(b"content-length", b"0") not in (b"0", b"")
             or b"transfer-encoding" in headers
         )
+        if path in ANONYMOUS_WRITES and self.locked is not None:
+            client = scope.get("client") or ("?", 0)
+            wait = self.locked(client[0])
+            if wait:
+                await _answer(
+                    scope,
+                    receive,
+                    send,
+                    429,
+                    f"too many login attempts; try again in {wait} s",
+                    {"Retry-After": str(wait)},
+                )
+                return
         needs_token = (
             has_body and path.startswith("/api/") and path not in ANONYMOUS_WRITES
         )
@@ -135,14 +156,19 @@ def _counting(receive: Receive, limit: int) -> Receive:
 
 
 async def _answer(
-    scope: Scope, receive: Receive, send: Send, code: int, detail: str
+    scope: Scope,
+    receive: Receive,
+    send: Send,
+    code: int,
+    detail: str,
+    headers: dict[str, str] | None = None,
 ) -> None:
-    extra: dict[str, Any] = {}
+    headers = dict(headers or {})
     if code == 401:
-        extra["headers"] = {"WWW-Authenticate": "Bearer"}
+        headers["WWW-Authenticate"] = "Bearer"
     # The body is never read: the connection is closed after the answer.
-    extra.setdefault("headers", {})["Connection"] = "close"
-    await JSONResponse({"detail": detail}, status_code=code, **extra)(
+    headers["Connection"] = "close"
+    await JSONResponse({"detail": detail}, status_code=code, headers=headers)(
         scope, receive, send
     )
 
