@@ -13,7 +13,10 @@ export interface paths {
         };
         /**
          * Health
-         * @description ``ok`` when database and broker answer; 503 otherwise. Lists workers.
+         * @description ``ok`` when database and broker answer and a worker is alive; else 503.
+         *
+         *     A worker is alive when its heartbeat is younger than
+         *     ``PCAIL_HEARTBEAT_TIMEOUT_S``; with none, runs would wait forever.
          */
         get: operations["health_api_v1_health_get"];
         put?: never;
@@ -36,9 +39,40 @@ export interface paths {
         /**
          * Login
          * @description Exchange email (``username``) and password for a bearer token.
+         *
+         *     Emails are compared case-insensitively. Repeated failures of an account
+         *     or an address are answered 429 with ``Retry-After``.
          */
         post: operations["login_api_v1_auth_login_post"];
         delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/auth/session": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Open Session
+         * @description Sign a browser in: the token goes to an HttpOnly, SameSite cookie.
+         *
+         *     The session lasts ``PCAIL_SESSION_TOKEN_HOURS`` in every tab. Writes
+         *     signed by the cookie must send the ``pcail_csrf`` cookie's value as the
+         *     ``X-CSRF-Token`` header.
+         */
+        post: operations["open_session_api_v1_auth_session_post"];
+        /**
+         * Close Session
+         * @description Sign the browser out: its session token is revoked, its cookies cleared.
+         */
+        delete: operations["close_session_api_v1_auth_session_delete"];
         options?: never;
         head?: never;
         patch?: never;
@@ -64,6 +98,29 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/auth/password": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Change Password
+         * @description Replace the caller's password; every other token of theirs is revoked.
+         *
+         *     A browser session is renewed (new cookies); a bearer caller keeps using
+         *     the token it sent.
+         */
+        post: operations["change_password_api_v1_auth_password_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/auth/tokens": {
         parameters: {
             query?: never;
@@ -73,7 +130,7 @@ export interface paths {
         };
         /**
          * List Tokens
-         * @description The caller's tokens, newest first.
+         * @description The caller's tokens (sessions included), newest first.
          */
         get: operations["list_tokens_api_v1_auth_tokens_get"];
         put?: never;
@@ -148,6 +205,8 @@ export interface paths {
         /**
          * Update User
          * @description Change a user's name, role, password or whether they may log in.
+         *
+         *     A new password or a deactivation revokes every token of the user.
          */
         patch: operations["update_user_api_v1_users__user_id__patch"];
         trace?: never;
@@ -168,6 +227,9 @@ export interface paths {
         /**
          * Register Dataset
          * @description Register a demonstration file that the server (and its workers) can read.
+         *
+         *     The file must lie in one of the server's dataset folders
+         *     (``PCAIL_DATASET_ROOTS``; by default its data dir and the bundled data).
          */
         post: operations["register_dataset_api_v1_datasets_post"];
         delete?: never;
@@ -205,7 +267,7 @@ export interface paths {
         };
         /**
          * Get Dataset
-         * @description One dataset with its statistics.
+         * @description One dataset with its statistics (labelers: without ground-truth quality).
          */
         get: operations["get_dataset_api_v1_datasets__dataset_id__get"];
         put?: never;
@@ -229,7 +291,8 @@ export interface paths {
         };
         /**
          * Dataset Summary
-         * @description Lengths and returns, overall and per source; labelers get no confidence.
+         * @description Lengths and returns, overall and per source; labelers get neither the
+         *     sources (they name the demonstrators) nor confidence.
          */
         get: operations["dataset_summary_api_v1_datasets__dataset_id__summary_get"];
         put?: never;
@@ -270,6 +333,8 @@ export interface paths {
         /**
          * Trajectory Arrays
          * @description Per-step arrays of one trajectory, every k-th step when it is longer.
+         *
+         *     Labelers get no ground-truth confidence.
          */
         get: operations["trajectory_arrays_api_v1_datasets__dataset_id__trajectories__index__get"];
         put?: never;
@@ -461,6 +526,8 @@ export interface paths {
         /**
          * Create Run
          * @description Validate a TrainConfig, commit a pending run, then queue it.
+         *
+         *     A user may have at most ``PCAIL_MAX_ACTIVE_RUNS`` pending or running runs.
          */
         post: operations["create_run_api_v1_runs_post"];
         delete?: never;
@@ -505,6 +572,8 @@ export interface paths {
         /**
          * Cancel Run
          * @description Cancel a pending run now, or ask a running one to stop (metrics are kept).
+         *
+         *     Only the run's owner or an admin may cancel, retry or delete it.
          */
         post: operations["cancel_run_api_v1_runs__run_id__cancel_post"];
         delete?: never;
@@ -545,6 +614,8 @@ export interface paths {
         /**
          * Clone Run
          * @description Launch a copy of a run with changes merged into its config.
+         *
+         *     Anyone who may launch runs may clone anyone's run; the copy is theirs.
          */
         post: operations["clone_run_api_v1_runs__run_id__clone_post"];
         delete?: never;
@@ -1171,6 +1242,30 @@ export interface components {
              */
             client_secret?: string | null;
         };
+        /** Body_open_session_api_v1_auth_session_post */
+        Body_open_session_api_v1_auth_session_post: {
+            /** Grant Type */
+            grant_type?: string | null;
+            /** Username */
+            username: string;
+            /**
+             * Password
+             * Format: password
+             */
+            password: string;
+            /**
+             * Scope
+             * @default
+             */
+            scope: string;
+            /** Client Id */
+            client_id?: string | null;
+            /**
+             * Client Secret
+             * Format: password
+             */
+            client_secret?: string | null;
+        };
         /** Body_upload_dataset_api_v1_datasets_upload_post */
         Body_upload_dataset_api_v1_datasets_upload_post: {
             /**
@@ -1518,6 +1613,11 @@ export interface components {
              * Format: date-time
              */
             expires_at: string;
+            /**
+             * Must Change Password
+             * @default false
+             */
+            must_change_password: boolean;
         };
         /**
          * MetricSeries
@@ -1574,6 +1674,19 @@ export interface components {
             data: components["schemas"]["UserPublic"][];
             /** Count */
             count: number;
+        };
+        /**
+         * PasswordChange
+         * @description The caller's current password and the new one.
+         */
+        PasswordChange: {
+            /** Current Password */
+            current_password: string;
+            /**
+             * New Password
+             * @description At least 10 characters, not a common password.
+             */
+            new_password: string;
         };
         /**
          * PracticeEpisode
@@ -1917,6 +2030,23 @@ export interface components {
             label?: number | null;
         };
         /**
+         * SessionPublic
+         * @description A browser session just opened (its token is in an HttpOnly cookie).
+         */
+        SessionPublic: {
+            user: components["schemas"]["UserPublic"];
+            /**
+             * Expires At
+             * Format: date-time
+             */
+            expires_at: string;
+            /**
+             * Csrf Token
+             * @description Send as X-CSRF-Token with every write (also in the pcail_csrf cookie).
+             */
+            csrf_token: string;
+        };
+        /**
          * SourceSummary
          * @description The trajectories of one demonstrator (``traj_meta`` names it).
          */
@@ -2105,7 +2235,10 @@ export interface components {
             full_name: string;
             /** @default researcher */
             role: components["schemas"]["Role"];
-            /** Password */
+            /**
+             * Password
+             * @description At least 10 characters, not a common password.
+             */
             password: string;
         };
         /**
@@ -2126,6 +2259,11 @@ export interface components {
             id: number;
             /** Is Active */
             is_active: boolean;
+            /**
+             * Must Change Password
+             * @default false
+             */
+            must_change_password: boolean;
             /**
              * Created At
              * Format: date-time
@@ -2240,6 +2378,71 @@ export interface operations {
                     "application/json": components["schemas"]["HTTPValidationError"];
                 };
             };
+            /** @description Too many attempts; see Retry-After. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+        };
+    };
+    open_session_api_v1_auth_session_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/x-www-form-urlencoded": components["schemas"]["Body_open_session_api_v1_auth_session_post"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["SessionPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+            /** @description Too many attempts; see Retry-After. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+        };
+    };
+    close_session_api_v1_auth_session_delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
         };
     };
     me_api_v1_auth_me_get: {
@@ -2258,6 +2461,37 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["UserPublic"];
+                };
+            };
+        };
+    };
+    change_password_api_v1_auth_password_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["PasswordChange"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
                 };
             };
         };
@@ -2320,6 +2554,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 token_id: number;
             };
             cookie?: never;
@@ -2416,6 +2651,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 user_id: number;
             };
             cookie?: never;
@@ -2552,6 +2788,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2612,6 +2849,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2648,6 +2886,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
             };
             cookie?: never;
@@ -2681,7 +2920,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;
@@ -2807,6 +3048,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2838,6 +3080,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2871,6 +3114,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2902,6 +3146,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -2937,6 +3182,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 segment_id: number;
             };
             cookie?: never;
@@ -2966,6 +3212,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 segment_id: number;
             };
             cookie?: never;
@@ -3001,6 +3248,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -3035,6 +3283,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 label_set_id: number;
             };
             cookie?: never;
@@ -3146,6 +3395,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3177,6 +3427,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3206,6 +3457,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3237,6 +3489,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3268,6 +3521,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3303,6 +3557,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3340,6 +3595,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3376,6 +3632,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3407,6 +3664,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3441,6 +3699,7 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3472,7 +3731,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -3506,11 +3767,12 @@ export interface operations {
             query?: {
                 /** @description Only points after this step. */
                 since?: number | null;
-                /** @description The bearer token, for clients that cannot send headers (a browser's EventSource). */
+                /** @description The bearer token, for scripts that cannot send headers (browsers use the session cookie). Never written to the access log. */
                 access_token?: string | null;
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3678,6 +3940,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 sweep_id: number;
             };
             cookie?: never;
@@ -3950,6 +4213,7 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
             };
             cookie?: never;
@@ -3986,7 +4250,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -4023,7 +4289,9 @@ export interface operations {
             };
             header?: never;
             path: {
+                /** @description A row id. */
                 run_id: number;
+                /** @description A row id. */
                 rollout_id: number;
             };
             cookie?: never;
@@ -4057,7 +4325,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;
@@ -4089,7 +4359,9 @@ export interface operations {
             query?: never;
             header?: never;
             path: {
+                /** @description A row id. */
                 dataset_id: number;
+                /** @description A row id. */
                 index: number;
             };
             cookie?: never;

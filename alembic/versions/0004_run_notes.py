@@ -1,7 +1,7 @@
 """run notes: a free-text note per run (the dashboard's run page)
 
-Revision ID: 0003_run_notes
-Revises: 0002
+Revision ID: 0004
+Revises: 0003
 Create Date: 2026-12-17
 """
 
@@ -11,8 +11,8 @@ import sqlalchemy as sa
 
 from alembic import op
 
-revision: str = "0003_run_notes"
-down_revision: str | None = "0002"
+revision: str = "0004"
+down_revision: str | None = "0003"
 branch_labels: str | Sequence[str] | None = None
 depends_on: str | Sequence[str] | None = None
 
