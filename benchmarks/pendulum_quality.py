@@ -51,7 +51,10 @@ def _done(run_dir: Path, algo: str, seed: int, timesteps: int) -> bool:
     config, result = run_dir / "config.json", run_dir / "result.json"
     if not (config.exists() and result.exists()):
         return False
-    return json.loads(config.read_text()) == _config(algo, seed, timesteps).to_dict()
+    from pcail.config import TrainConfig
+
+    stored = TrainConfig.from_json(config.read_text())  # later fields: defaults
+    return stored == _config(algo, seed, timesteps)
 
 
 def diagnostics(run_dir: Path) -> dict[str, float]:

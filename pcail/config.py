@@ -250,6 +250,9 @@ class TrainConfig:
     """Iterations between evaluations."""
     eval_episodes: int = 5
     """Deterministic episodes per evaluation."""
+    record_all_episodes: bool = True
+    """Record every evaluation episode for replay (off: only the first, as the
+    benchmark suites do to keep their stores small)."""
     eval_stochastic: bool = False
     """Also run eval_episodes episodes with sampled actions at each evaluation
     (eval/return_stochastic_mean); the score stays the deterministic return."""

@@ -76,8 +76,11 @@ class RunDirReporter(JsonlReporter):
     def on_rollout(self, recording: Mapping[str, Any]) -> None:
         from pcail.recordings import save_recording
 
+        episode = int(recording.get("episode", 0))
+        name = f"iter_{recording['iteration']:06d}"
         save_recording(
-            self.rollout_dir / f"iter_{recording['iteration']:06d}.npz", recording
+            self.rollout_dir / f"{name}{f'_ep{episode}' if episode else ''}.npz",
+            recording,
         )
 
 

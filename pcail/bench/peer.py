@@ -160,6 +160,7 @@ def train_config(cell: Cell, data: Path) -> TrainConfig:
         seed=cell.seed,
         total_timesteps=cell.task.total_timesteps,
         eval_stochastic=True,
+        record_all_episodes=False,
         device="cpu",
         tags=("bench", "peer", cell.cell_id),
     )

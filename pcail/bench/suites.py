@@ -161,6 +161,7 @@ class Suite:
             total_timesteps=task.total_timesteps,
             eval_every=self.eval_every,
             eval_episodes=self.eval_episodes,
+            record_all_episodes=False,
             checkpoint_every=self.checkpoint_every,
             device="cpu",
             params=self.params,

@@ -152,7 +152,10 @@ class AdversarialTrainer:
     def train(self) -> bool:
         """Run the remaining iterations; returns True if stopped early."""
         self.evaluator = Evaluator(
-            self.config.env_id, self.config.eval_episodes, self.config.seed
+            self.config.env_id,
+            self.config.eval_episodes,
+            self.config.seed,
+            self.config.record_all_episodes,
         )
         try:
             return self._train()
@@ -230,19 +233,24 @@ class AdversarialTrainer:
                 stochastic.metrics(self.config.env_id, "eval/return_stochastic")
             )
         self.eval_returns.append(float(np.mean(result.returns)))
-        result.recording.update(self._recorded_scores(result.recording))
-        self.reporter.on_rollout(
-            {
-                **result.recording,
-                "iteration": iteration,
-                "timesteps": int(self.model.num_timesteps),
-            }
-        )
+        for episode, recording in enumerate(result.recordings):
+            recording.update(self._recorded_scores(recording, demos=episode == 0))
+            self.reporter.on_rollout(
+                {
+                    **recording,
+                    "iteration": iteration,
+                    "episode": episode,
+                    "timesteps": int(self.model.num_timesteps),
+                }
+            )
         return metrics
 
-    def _recorded_scores(self, recording: dict[str, Any]) -> dict[str, np.ndarray]:
+    def _recorded_scores(
+        self, recording: dict[str, Any], demos: bool
+    ) -> dict[str, np.ndarray]:
         """Learned reward (and PCAIL's c, p) of every step of a recorded episode,
-        and PCAIL's c, p of the demonstrations at this iteration (``demo_*``)."""
+        and with ``demos`` PCAIL's c, p of the demonstrations at this iteration
+        (``demo_*``; once per evaluation, with its first episode)."""
         obs = torch.as_tensor(recording["obs"], device=self.device)
         acts = torch.as_tensor(recording["acts"], device=self.device)
         _, act_space = spaces_of(self.config.env_id)
@@ -253,9 +261,11 @@ class AdversarialTrainer:
         dones[-1] = float(recording["terminated"])
         out = {"learned_rews": self.method.reward(obs[:-1], acts, obs[1:], dones)}
         out.update(self.method.step_scores(obs[:-1], acts))
-        demos = self.method.demos
-        rows = torch.as_tensor(demo_rows(len(demos)), device=self.device)
-        scores = self.method.step_scores(demos.obs[rows], demos.acts[rows])
+        if not demos:
+            return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}
+        demos_t = self.method.demos
+        rows = torch.as_tensor(demo_rows(len(demos_t)), device=self.device)
+        scores = self.method.step_scores(demos_t.obs[rows], demos_t.acts[rows])
         out.update({f"demo_{k}": v for k, v in scores.items()})
         return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}
 

@@ -93,6 +93,7 @@ class BCTrainer:
                 self._normalize,
                 self.config.eval_episodes,
                 self.config.seed,
+                self.config.record_all_episodes,
             )
             self.eval_returns.append(float(np.mean(result.returns)))
             metrics = {
@@ -102,9 +103,10 @@ class BCTrainer:
                 "bc/nll": float(np.mean(losses)),
                 **result.metrics(self.config.env_id),
             }
-            self.reporter.on_rollout(
-                {**result.recording, "iteration": k, "timesteps": 0}
-            )
+            for episode, recording in enumerate(result.recordings):
+                self.reporter.on_rollout(
+                    {**recording, "iteration": k, "episode": episode, "timesteps": 0}
+                )
             self.reporter.on_metrics(k, metrics)
             self.reporter.on_progress(
                 self.iteration * p.bc_eval_every, n_iter * p.bc_eval_every

@@ -5,9 +5,10 @@
 training), observations normalised with the training statistics (frozen).
 The episodes run side by side: one batched policy call per step for every
 episode still running, so an evaluation costs about one episode's worth of
-policy calls. The first episode is recorded for replay: per-step simulator
-state, observations (one more than actions: the last is the final state),
-actions, true rewards, and the reset info (the USV layout).
+policy calls. Every episode (or only the first, ``record_all=False``) is
+recorded for replay: per-step simulator state, observations (one more than
+actions: the last is the final state), actions, true rewards, and the reset
+info (the USV layout).
 """
 
 from __future__ import annotations
@@ -32,7 +33,13 @@ class EvalResult:
     returns: list[float]
     lengths: list[int]
     final_infos: list[dict[str, Any]]
-    recording: dict[str, Any]
+    recordings: list[dict[str, Any]]
+    """The recorded episodes, the first one first."""
+
+    @property
+    def recording(self) -> dict[str, Any]:
+        """The first episode's recording."""
+        return self.recordings[0]
 
     def metrics(self, env_id: str, prefix: str = "eval/return") -> dict[str, float]:
         """``eval/return_mean|std``, ``eval/length_mean`` and the USV task metrics;
@@ -69,9 +76,12 @@ def _stack_states(states: list[dict[str, np.ndarray]]) -> dict[str, np.ndarray]:
 class Evaluator:
     """``episodes`` env instances of one task, kept open between evaluations."""
 
-    def __init__(self, env_id: str, episodes: int, seed: int) -> None:
+    def __init__(
+        self, env_id: str, episodes: int, seed: int, record_all: bool = False
+    ) -> None:
         self.env_id, self.seed = env_id, seed
         self.envs = [make_env(env_id, record=True) for _ in range(episodes)]
+        self.recorded = len(self.envs) if record_all else 1
 
     def close(self) -> None:
         for env in self.envs:
@@ -80,7 +90,7 @@ class Evaluator:
     def __call__(
         self, policy: Policy, normalize_obs: Callable[[np.ndarray], np.ndarray]
     ) -> EvalResult:
-        """Run every episode to its end; record the first one."""
+        """Run every episode to its end, recording the first ``recorded`` ones."""
         n = len(self.envs)
         obs, reset_infos = [], []
         for i, env in enumerate(self.envs):
@@ -89,9 +99,7 @@ class Evaluator:
             reset_infos.append(info)
         returns, lengths = [0.0] * n, [0] * n
         finals: list[dict[str, Any]] = [{}] * n
-        states, acts, rews = [reset_infos[0]["state"]], [], []
-        observed = [obs[0]]
-        terminated0 = False
+        tapes = [_Tape(reset_infos[i]["state"], obs[i]) for i in range(self.recorded)]
         active = list(range(n))
         while active:
             actions = policy(normalize_obs(np.stack([obs[i] for i in active])))
@@ -101,30 +109,53 @@ class Evaluator:
                 obs[i] = np.asarray(o, dtype=np.float32)
                 returns[i] += float(rew)
                 lengths[i] += 1
-                if i == 0:
-                    states.append(info["state"])
-                    acts.append(np.asarray(act, dtype=np.float32))
-                    rews.append(float(rew))
-                    observed.append(obs[0])
-                    terminated0 = bool(terminated)
+                if i < self.recorded:
+                    tapes[i].add(info["state"], act, float(rew), obs[i], terminated)
                 if terminated or truncated:
                     finals[i] = info
                 else:
                     still.append(i)
             active = still
-        recording = {
-            "env_id": self.env_id,
-            "seed": self.seed + EVAL_SEED_OFFSET,
-            "return": returns[0],
-            "length": lengths[0],
-            "states": _stack_states(states),
-            "obs": np.stack(observed),
-            "acts": np.asarray(acts),
-            "rews": np.asarray(rews, dtype=np.float32),
-            "terminated": terminated0,
-            "reset_info": {k: v for k, v in reset_infos[0].items() if k != "state"},
-        }
-        return EvalResult(returns, lengths, finals, recording)
+        recordings = [
+            {
+                "env_id": self.env_id,
+                "seed": self.seed + EVAL_SEED_OFFSET + i,
+                "return": returns[i],
+                "length": lengths[i],
+                "states": _stack_states(tape.states),
+                "obs": np.stack(tape.observed),
+                "acts": np.asarray(tape.acts),
+                "rews": np.asarray(tape.rews, dtype=np.float32),
+                "terminated": tape.terminated,
+                "reset_info": {k: v for k, v in reset_infos[i].items() if k != "state"},
+            }
+            for i, tape in enumerate(tapes)
+        ]
+        return EvalResult(returns, lengths, finals, recordings)
+
+
+class _Tape:
+    """One recorded episode as it happens."""
+
+    def __init__(self, state: dict[str, np.ndarray], obs: np.ndarray) -> None:
+        self.states, self.observed = [state], [obs]
+        self.acts: list[np.ndarray] = []
+        self.rews: list[float] = []
+        self.terminated = False
+
+    def add(
+        self,
+        state: dict[str, np.ndarray],
+        act: np.ndarray,
+        rew: float,
+        obs: np.ndarray,
+        terminated: bool,
+    ) -> None:
+        self.states.append(state)
+        self.acts.append(np.asarray(act, dtype=np.float32))
+        self.rews.append(rew)
+        self.observed.append(obs)
+        self.terminated = bool(terminated)
 
 
 def evaluate(
@@ -133,9 +164,10 @@ def evaluate(
     normalize_obs: Callable[[np.ndarray], np.ndarray],
     episodes: int,
     seed: int,
+    record_all: bool = False,
 ) -> EvalResult:
     """One evaluation of ``episodes`` episodes (see :class:`Evaluator`)."""
-    evaluator = Evaluator(env_id, episodes, seed)
+    evaluator = Evaluator(env_id, episodes, seed, record_all)
     try:
         return evaluator(policy, normalize_obs)
     finally:

@@ -56,3 +56,16 @@ def test_an_evaluator_repeats_the_same_episodes():
     assert first.returns[0] != first.returns[1]
     m = first.metrics("Pendulum-v1", "eval/return_stochastic")
     assert set(m) == {"eval/return_stochastic_mean", "eval/return_stochastic_std"}
+
+
+def test_every_episode_can_be_recorded_each_with_its_seed():
+    result = evaluate("Hopper-v5", policy, lambda o: o, 3, seed=3, record_all=True)
+    assert [r["seed"] for r in result.recordings] == [
+        3 + EVAL_SEED_OFFSET + i for i in range(3)
+    ]
+    for rec, ret, length in zip(
+        result.recordings, result.returns, result.lengths, strict=True
+    ):
+        assert rec["length"] == length and len(rec["obs"]) == length + 1
+        assert np.isclose(rec["rews"].sum(), ret, rtol=1e-5)
+    assert len(evaluate("Hopper-v5", policy, lambda o: o, 3, seed=3).recordings) == 1

@@ -319,3 +319,14 @@ def test_recorded_episodes_carry_learned_reward_and_pcail_scores(peer_demos, tmp
     for key in ("demo_confidence", "demo_promise"):
         assert rec[key].shape == (1000,)
         assert ((rec[key] > 0) & (rec[key] < 1)).all()
+
+
+def test_every_evaluation_episode_is_recorded_unless_told_not(peer_demos, tmp_path):
+    config = dataclasses.replace(pendulum(peer_demos, "gail"), eval_episodes=2)
+    run(config, out_dir=tmp_path / "all")
+    names = sorted(p.name for p in (tmp_path / "all" / "rollouts").iterdir())
+    assert names == ["iter_000001.npz", "iter_000001_ep1.npz"]
+    first = dataclasses.replace(config, record_all_episodes=False)
+    run(first, out_dir=tmp_path / "first")
+    names = sorted(p.name for p in (tmp_path / "first" / "rollouts").iterdir())
+    assert names == ["iter_000001.npz"]
