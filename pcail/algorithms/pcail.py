@@ -41,6 +41,8 @@ HELD_OUT = 0.2
 R2_WINDOW = 20
 """Iterations over which a promise head under R^2 = 0.05 is said to predict nothing."""
 R2_FLOOR = 0.05
+METRIC_ROWS = 8192
+"""Demonstrations scored each iteration for the ``assess/*`` means."""
 
 
 class PhaseAwareScheduler:
@@ -143,7 +145,6 @@ class PCAIL(AdversarialMethod):
     with_scheduler: ClassVar[bool] = True
 
     anchors: torch.Tensor
-    _targets: torch.Tensor
 
     def prepare(self) -> dict[str, float]:
         p, d = self.params, self.demos
@@ -284,15 +285,16 @@ class PCAIL(AdversarialMethod):
             metrics.update(self._schedule(progress))
         elif self.with_promise:
             metrics["schedule/alpha"] = self._alpha
-        conf, promise = self.trainer.scores(
-            torch.arange(len(self.demos), device=self.demos.obs.device)
-        )
+        # Metrics on at most METRIC_ROWS evenly spaced demonstrations (all of a
+        # small set); the discriminator reads the targets of its own samples.
+        rows = self.metric_rows()
+        conf, promise = self.trainer.scores(rows)
         y = self.targets(conf, promise)
         metrics["assess/conf_mean"] = float(conf.mean())
         if promise is not None:
             metrics["assess/promise_mean"] = float(promise.mean())
         metrics["assess/target_mean"] = float(y.mean())
-        labels = self.demos.labels
+        labels = self.demos.labels[rows]
         groups = {
             "optimal": labels >= 0.5,
             "suboptimal": labels < 0.5,
@@ -302,8 +304,19 @@ class PCAIL(AdversarialMethod):
             if bool(mask.any()):
                 metrics[f"assess/target_mean_{group}"] = float(y[mask].mean())
                 metrics[f"assess/conf_mean_{group}"] = float(conf[mask].mean())
-        self._targets = y
         return metrics
+
+    def metric_rows(self) -> torch.Tensor:
+        """Evenly spaced demonstration rows, at most METRIC_ROWS of them."""
+        n = len(self.demos)
+        step = max(1, -(-n // METRIC_ROWS))
+        return torch.arange(0, n, step, device=self.demos.obs.device)
+
+    def sample_targets(self, idx: torch.Tensor) -> torch.Tensor:
+        """Eq. 12's targets of the demonstrations ``idx`` (the assessor is fixed
+        during the discriminator's steps, so they equal the iteration's)."""
+        conf, promise = self.trainer.scores(idx)
+        return self.targets(conf, promise)
 
     def _schedule(self, progress: float | None) -> dict[str, float]:
         """Advance the scheduler on a real return; alpha stays alpha0 before one."""
@@ -337,7 +350,9 @@ class PCAIL(AdversarialMethod):
         self, pol_logits: torch.Tensor, exp_logits: torch.Tensor, exp_idx: torch.Tensor
     ) -> torch.Tensor:
         return least_squares_loss(
-            torch.sigmoid(pol_logits), torch.sigmoid(exp_logits), self._targets[exp_idx]
+            torch.sigmoid(pol_logits),
+            torch.sigmoid(exp_logits),
+            self.sample_targets(exp_idx),
         )
 
     def optimizers(self) -> dict[str, torch.optim.Optimizer]:
