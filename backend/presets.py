@@ -3,7 +3,8 @@
 ``STEPS_PER_S`` is the one place the dashboard's time estimates come from:
 PCAIL's training speed per task on this project's 2-core machine, measured
 by ``pcail bench speed`` (``benchmarks/results/bench/speed/speed.json``,
-2026-12-16, the task's PPO defaults, evaluations included). Tasks without a
+2026-12-17, the task's PPO defaults: 2048 transitions per iteration from
+several envs, minibatch 256; the training loop, evaluations apart). Tasks without a
 measurement take the figure of the measured task most like them and say so.
 When training gets faster (new PPO defaults, a faster machine), update this
 table and every estimate follows.
@@ -16,13 +17,13 @@ from dataclasses import dataclass
 
 from pcail.config import ENV_IDS, PPO_DEFAULTS, AlgoParams
 
-MEASURED_AT = "2026-12-16"
+MEASURED_AT = "2026-12-17"
 STEPS_PER_S: dict[str, float] = {
-    "Hopper-v5": 808.0,
-    "pcail/USVRecon-v0": 1617.0,
+    "Hopper-v5": 2438.0,
+    "pcail/USVRecon-v0": 3099.0,
 }
 """Measured PCAIL timesteps per second (``speed.json``: ``methods.<env>.pcail``)."""
-SETUP_S: dict[str, float] = {"Hopper-v5": 3.0, "pcail/USVRecon-v0": 6.0}
+SETUP_S: dict[str, float] = {"Hopper-v5": 3.2, "pcail/USVRecon-v0": 6.6}
 """Measured set-up time before the first iteration (assessor pre-training...)."""
 LIKE = {
     "Pendulum-v1": "Hopper-v5",
