@@ -83,7 +83,10 @@ def check_npz(path: Path, cap: int, label: str) -> None:
     except DatasetError:
         raise
     except (zipfile.BadZipFile, ValueError, OSError, EOFError) as exc:
-        raise DatasetError(f"{label}: not a pcail dataset file") from exc
+        raise DatasetError(
+            f"{label}: it is not a readable file of that format (damaged, or not "
+            "what its name says)"
+        ) from exc
     if not isinstance(meta, dict) or any(k not in meta for k in META_KEYS):
         raise DatasetError(
             f"{label}: its meta must name {', '.join(META_KEYS)}; not a pcail dataset"

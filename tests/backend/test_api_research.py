@@ -242,8 +242,8 @@ def test_the_last_recorded_episode_can_be_deleted(api) -> None:
 
 
 def test_a_new_run_with_a_deleted_runs_id_lists_its_metrics(api) -> None:
-    first = _run(api, name="deleted")
-    assert api.call("DELETE", f"/runs/{first}").status_code == 204
+    first = _run(api, name="deleted")  # no owner: an admin deletes it
+    assert api.call("DELETE", f"/runs/{first}", "admin").status_code == 204
     second = _run(api, name="new")
     assert second == first  # SQLite hands the id on
     keys = api.call("GET", f"/runs/{second}/metrics/keys", "labeler").json()
