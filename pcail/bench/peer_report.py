@@ -11,6 +11,7 @@ policy's final ``gen/std``. The verdicts are the issue's acceptance lines.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -39,6 +40,12 @@ def _stats_text(s: CellStats | None) -> tuple[str, str]:
 
 def side_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Scores, stochastic scores and diagnostics of one (task, side)."""
+    with warnings.catch_warnings():  # a side without a discriminator: all NaN
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _side_summary(records)
+
+
+def _side_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     scores = [r["score"] for r in records]
     stoch = [run_score_of(r["curve"], "eval/return_stochastic_mean") for r in records]
     med = {
