@@ -59,16 +59,17 @@ def _done(run_dir: Path, algo: str, seed: int, timesteps: int) -> bool:
 
 def diagnostics(run_dir: Path) -> dict[str, float]:
     """Second-half medians of the trust-region and discriminator keys, and more."""
+    from pcail.bench.diagnostics import second_half_median
+
     rows = [json.loads(line) for line in (run_dir / "metrics.jsonl").open()]
-    half = rows[len(rows) // 2 :]
 
     def med(key: str, among: list[dict]) -> float:
         values = [r[key] for r in among if key in r]
         return float(np.median(values)) if values else float("nan")
 
     return {
-        "approx_kl": med("gen/approx_kl", half),
-        "policy_median": med("disc/policy_median", half),
+        "approx_kl": second_half_median(rows, "gen/approx_kl"),
+        "policy_median": second_half_median(rows, "disc/policy_median"),
         "std": rows[-1].get("gen/std", float("nan")),
         "alpha_end": rows[-1].get("schedule/alpha", float("nan")),
         "promise_r2": med("assess/promise_r2", rows),

@@ -64,12 +64,10 @@ def _figure(key: str, runs: list[list[dict[str, Any]]], path: Path) -> Path:
     n = min(len(r) for r in runs)
 
     def mean_of(k: str) -> np.ndarray:
-        with np.errstate(all="ignore"), warnings.catch_warnings():
+        values = [[row.get(k, np.nan) for row in r[:n]] for r in runs]
+        with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)  # an all-NaN column
-            return _nanmean(k)
-
-    def _nanmean(k: str) -> np.ndarray:
-        return np.nanmean([[row.get(k, np.nan) for row in r[:n]] for r in runs], axis=0)
+            return np.nanmean(values, axis=0)
 
     x = np.arange(n)
     axes[0].plot(x, mean_of("schedule/alpha"), label="alpha")
