@@ -54,6 +54,11 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     run.add_argument("--out", help=_ROOT_HELP)
     run.add_argument("--remote", help="submit to the run service at this URL")
     run.add_argument("--token", default=os.environ.get("PCAIL_TOKEN"))
+    run.add_argument("--methods", nargs="*", default=(), help="only these methods")
+    run.add_argument(
+        "--datasets", nargs="*", default=(), help="only these dataset keys"
+    )
+    run.add_argument("--seeds", nargs="*", type=int, default=(), help="only these")
     run.set_defaults(func=_run)
 
     report = sub.add_parser("report", help="write report.md and figures")
@@ -103,6 +108,11 @@ def _root(suite: str, given: str | None) -> Path:
 def _run(args: argparse.Namespace) -> int:
     suite = get_suite(args.suite)
     root = _root(suite.name, args.out)
+    try:
+        suite = suite.subset(args.methods, args.datasets, args.seeds)
+    except ValueError as exc:
+        print(exc)
+        return 2
     if args.remote:
         from pcail.bench.remote import submit_suite
 
@@ -159,7 +169,8 @@ def _peer(args: argparse.Namespace) -> int:
     if not args.report_only:
         todo = cells(chosen, args.sides or SIDES, args.seeds)
         failures = run_cells(todo, root, jobs=args.jobs)
-    path = write_report(tasks, load_cells(root), Path(args.out))
+    records, stale = load_cells(root, tasks)
+    path = write_report(tasks, records, Path(args.out), stale=stale)
     print(f"report: {path}")
     return 1 if failures else 0
 

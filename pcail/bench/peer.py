@@ -29,6 +29,7 @@ import dataclasses
 import json
 import multiprocessing as mp
 import os
+import shutil
 import subprocess
 import time
 from collections.abc import Callable, Sequence
@@ -310,6 +311,48 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     }
 
 
+def cell_settings(cell: Cell) -> dict[str, Any]:
+    """What a cell's result depends on besides its seed: budget, PPO settings
+    and (for the GAIL sides) the discriminator budget."""
+    env_id = cell.task.dataset.env_id
+    if cell.side in ("ppo", "ppo-legacy"):
+        ppo = LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
+        return {"ppo": dataclasses.asdict(ppo)}
+    params = TrainConfig(algo="gail", env_id=env_id, dataset="-").params
+    return {
+        "ppo": dataclasses.asdict(PPO_DEFAULTS[env_id]),
+        "disc": {
+            "batch_size": params.disc_batch_size,
+            "updates": params.disc_updates,
+            "lr": params.disc_lr,
+        },
+    }
+
+
+def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
+    """:func:`cell_settings` as a stored cell recorded them."""
+    config = record.get("config", {})
+    out: dict[str, Any] = {"ppo": config.get("ppo")}
+    if "disc" in config:  # the imitation side's job
+        out["disc"] = config["disc"]
+    elif "params" in config:  # our TrainConfig
+        p = config["params"]
+        out["disc"] = {
+            "batch_size": p.get("disc_batch_size"),
+            "updates": p.get("disc_updates"),
+            "lr": p.get("disc_lr"),
+        }
+    return out
+
+
+def is_current(cell: Cell, root: Path) -> bool:
+    """Whether ``cell`` is stored under the settings it would run with now."""
+    path = cell.path(root)
+    if not path.is_file():
+        return False
+    return stored_settings(json.loads(path.read_text())) == cell_settings(cell)
+
+
 def run_cell(job: tuple[Cell, str, str]) -> tuple[str, dict[str, Any] | str]:
     """One cell in a worker process: its record, or the error text."""
     import torch
@@ -343,10 +386,18 @@ def run_cells(
     run_root: Path = RUN_ROOT,
     log: Callable[[str], None] = print,
 ) -> dict[str, str]:
-    """Run the cells not stored yet in ``jobs`` processes; returns the failures."""
-    missing = [c for c in todo if not c.path(root).is_file()]
+    """Run the cells not stored yet, or stored under other settings (their run
+    folders are removed first, so nothing resumes from a stale checkpoint), in
+    ``jobs`` processes; returns the failures."""
+    missing = [c for c in todo if not is_current(c, root)]
+    stale = [c for c in missing if c.path(root).is_file()]
+    for cell in stale:
+        shutil.rmtree(Path(run_root) / cell.cell_id, ignore_errors=True)
     done = len(todo) - len(missing)
-    log(f"{done} of {len(todo)} cells stored; running {len(missing)}")
+    log(
+        f"{done} of {len(todo)} cells stored; running {len(missing)}"
+        + (f" ({len(stale)} stored under earlier settings)" if stale else "")
+    )
     failures: dict[str, str] = {}
     if not missing:
         return failures
@@ -374,9 +425,23 @@ def run_score_of(curve: Sequence[dict[str, float]], key: str) -> float:
     return float(np.mean(values[-5:])) if values else float("nan")
 
 
-def load_cells(root: Path) -> dict[str, dict[str, Any]]:
-    """Every stored cell record by cell id."""
-    return {
-        str(p.relative_to(root).with_suffix("")): json.loads(p.read_text())
-        for p in sorted(root.glob("*/*/s*.json"))
-    }
+def load_cells(
+    root: Path, tasks: Sequence[PeerTask]
+) -> tuple[dict[str, dict[str, Any]], list[str]]:
+    """The stored records of ``tasks`` by cell id that match today's settings,
+    and the ids of those stored under earlier settings (left out)."""
+    by_key = {t.key: t for t in tasks}
+    records: dict[str, dict[str, Any]] = {}
+    stale: list[str] = []
+    for path in sorted(root.glob("*/*/s*.json")):
+        task_key, side, seed = path.relative_to(root).with_suffix("").parts
+        task = by_key.get(task_key)
+        if task is None or side not in task.sides:
+            continue
+        cell = Cell(task, side, int(seed.removeprefix("s")))
+        record = json.loads(path.read_text())
+        if stored_settings(record) == cell_settings(cell):
+            records[cell.cell_id] = record
+        else:
+            stale.append(cell.cell_id)
+    return records, stale

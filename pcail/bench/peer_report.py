@@ -162,9 +162,13 @@ def curves_figure(
 
 
 def write_report(
-    tasks: Sequence[PeerTask], records: dict[str, dict[str, Any]], out_dir: Path
+    tasks: Sequence[PeerTask],
+    records: dict[str, dict[str, Any]],
+    out_dir: Path,
+    stale: Sequence[str] = (),
 ) -> Path:
-    """``report.md`` and one curve figure per task under ``out_dir``."""
+    """``report.md`` and one curve figure per task under ``out_dir``; ``stale``
+    names stored cells measured under earlier settings, left out."""
     lines = [
         "# Our GAIL beside `imitation`'s: same data, budget, network, evaluation",
         "",
@@ -177,6 +181,13 @@ def write_report(
         "(current PPO settings), `ppo-legacy` = the settings before this change.",
         "",
     ]
+    if stale:
+        lines += [
+            f"{len(stale)} stored cells were measured under earlier PPO or "
+            "discriminator settings and are left out until `pcail bench peer` "
+            f"reruns them: {', '.join(stale)}.",
+            "",
+        ]
     for task in tasks:
         by_side: dict[str, list[dict[str, Any]]] = {}
         for side in task.sides:

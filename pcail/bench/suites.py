@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+from collections.abc import Sequence
 from typing import Any, Literal
 
 from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, TrainConfig
@@ -127,6 +128,39 @@ class Suite:
     eval_every: int = 10
     eval_episodes: int = 5
     checkpoint_every: int = 10
+
+    def subset(
+        self,
+        methods: Sequence[str] = (),
+        datasets: Sequence[str] = (),
+        seeds: Sequence[int] = (),
+    ) -> Suite:
+        """The same suite (name, store, configs) cut to some of its methods,
+        datasets (by key) and seeds; an empty selection keeps all.
+
+        Raises:
+            ValueError: naming the field and the values it does not have.
+        """
+        keys = [t.dataset.key for t in self.tasks]
+        for field, asked, known in (
+            ("--methods", methods, self.methods),
+            ("--datasets", datasets, keys),
+            ("--seeds", seeds, self.seeds),
+        ):
+            unknown = [str(v) for v in asked if v not in known]
+            if unknown:
+                raise ValueError(
+                    f"{field}: {self.name} has no {', '.join(unknown)}; "
+                    f"it has {', '.join(str(v) for v in known)}"
+                )
+        return dataclasses.replace(
+            self,
+            methods=tuple(m for m in self.methods if not methods or m in methods),
+            tasks=tuple(
+                t for t in self.tasks if not datasets or t.dataset.key in datasets
+            ),
+            seeds=tuple(s for s in self.seeds if not seeds or s in seeds),
+        )
 
     def runs(self) -> list[RunSpec]:
         """The matrix, seed-major: every cell at seed 0 first, then seed 1, ...;

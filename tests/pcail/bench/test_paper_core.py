@@ -58,3 +58,19 @@ def test_ant_progression_from_the_uid_files(tmp_path, peer_demos, monkeypatch):
         [0.0, 0.6, 0.87, 1.0]
     )
     assert dataset_path(ANT_UID, tmp_path) == path  # cached
+
+
+def test_a_subset_keeps_the_configs_and_refuses_unknown_values():
+    part = PAPER_CORE.subset(["gail"], ["swimmer-2iwil", "usv-operators"], [3])
+    assert [r.run_id for r in part.runs()] == [
+        "swimmer-2iwil/gail/nolabels/s3",
+        "usv-operators/gail/nolabels/s3",
+    ]
+    whole = {r.run_id: r for r in PAPER_CORE.runs()}
+    for spec in part.runs():  # same config as in the whole suite: shared cells
+        assert part.config(spec, "d") == PAPER_CORE.config(whole[spec.run_id], "d")
+    assert len(PAPER_CORE.subset().runs()) == len(PAPER_CORE.runs())
+    with pytest.raises(ValueError, match="--methods: paper-core has no dagger"):
+        PAPER_CORE.subset(["dagger"])
+    with pytest.raises(ValueError, match="--seeds: paper-core has no 9"):
+        PAPER_CORE.subset(seeds=[9])

@@ -12,8 +12,10 @@ from pcail.bench.peer import (
     CURVE_KEYS,
     Cell,
     PeerTask,
+    cell_settings,
     cells,
     demo_arrays,
+    is_current,
     load_cells,
     peer_tasks,
     run_cells,
@@ -63,7 +65,8 @@ def test_cells_are_stored_once_with_their_curves(tmp_path):
     root, runs = tmp_path / "store", tmp_path / "runs"
     todo = cells((TINY,), ("ours", "ppo"), (0,))
     assert run_cells(todo, root, jobs=1, run_root=runs, log=lambda _: None) == {}
-    stored = load_cells(root)
+    stored, stale = load_cells(root, (TINY,))
+    assert stale == []
     assert set(stored) == {"pendulum-pngail/ours/s0", "pendulum-pngail/ppo/s0"}
     ours = stored["pendulum-pngail/ours/s0"]
     assert ours["timesteps"] == 2048 and np.isfinite(ours["score"])
@@ -77,6 +80,19 @@ def test_cells_are_stored_once_with_their_curves(tmp_path):
     assert run_cells(todo, root, jobs=1, run_root=runs, log=lines.append) == {}
     assert lines == ["2 of 2 cells stored; running 0"]
     assert Cell(TINY, "ours", 0).path(root).stat().st_mtime_ns == before
+    # settings changed since: the cell reruns from scratch, not from its checkpoint
+    cell = Cell(TINY, "ours", 0)
+    record = json.loads(cell.path(root).read_text())
+    record["config"]["ppo"]["gamma"] = 0.5
+    cell.path(root).write_text(json.dumps(record))
+    marker = runs / cell.cell_id / "stale-marker"
+    marker.write_text("from the earlier settings")
+    lines.clear()
+    assert run_cells(todo, root, jobs=1, run_root=runs, log=lines.append) == {}
+    assert (
+        lines[0] == "1 of 2 cells stored; running 1 (1 stored under earlier settings)"
+    )
+    assert not marker.exists() and is_current(cell, root)
 
 
 def _record(score: float, kl: float, pmed: float, n: int = 20) -> dict:
@@ -146,9 +162,34 @@ def test_cli_refuses_an_unknown_task_by_name(capsys):
     assert "--tasks: no task 'walker'" in capsys.readouterr().out
 
 
+def _store(root, cell: Cell, settings: dict) -> None:
+    path = cell.path(root)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    config = {"ppo": settings["ppo"]}
+    if "disc" in settings:
+        config["disc"] = settings["disc"]
+    record = {"cell": cell.cell_id, "config": config, **_record(-1, 0.01, 0.5)}
+    path.write_text(json.dumps(record))
+
+
 def test_stored_cell_is_plain_json(tmp_path):
     cell = Cell(TINY, "ours", 3)
-    path = cell.path(tmp_path)
-    path.parent.mkdir(parents=True)
-    path.write_text(json.dumps({"cell": cell.cell_id, **_record(-1, 0.01, 0.5)}))
-    assert list(load_cells(tmp_path)) == ["pendulum-pngail/ours/s3"]
+    _store(tmp_path, cell, cell_settings(cell))
+    assert is_current(cell, tmp_path)
+    assert list(load_cells(tmp_path, (TINY,))[0]) == ["pendulum-pngail/ours/s3"]
+
+
+def test_cells_stored_under_other_settings_are_stale(tmp_path):
+    """A change of PPO or discriminator settings must not leave old results in
+    the report as if they were today's: such cells rerun, from scratch."""
+    ours, ppo = Cell(TINY, "ours", 0), Cell(TINY, "ppo", 0)
+    changed = cell_settings(ours)
+    changed["ppo"] = {**changed["ppo"], "gamma": 0.5}
+    _store(tmp_path, ours, changed)
+    older_disc = cell_settings(ppo) | {"disc": {"batch_size": 1, "updates": 1, "lr": 1}}
+    _store(tmp_path, ppo, older_disc)
+    assert not is_current(ours, tmp_path) and not is_current(ppo, tmp_path)
+    records, stale = load_cells(tmp_path, (TINY,))
+    assert records == {} and sorted(stale) == [ours.cell_id, ppo.cell_id]
+    path = write_report((TINY,), records, tmp_path / "report", stale=stale)
+    assert "2 stored cells were measured under earlier" in path.read_text()
