@@ -330,7 +330,10 @@ CPU = Suite(
 )
 
 _PAPER_STEPS = 1_000_000
-_PAPER_PENDULUM_STEPS = 500_000
+# 300 Pendulum iterations (4 x 512 transitions each): issue 15 asks every
+# budget where PCAIL's schedule matters for 300 (window = 100), issue 18's
+# 500k would give 244.
+_PAPER_PENDULUM_STEPS = 300 * 2048
 
 
 def _paper_tasks(label_fractions: tuple[float, ...]) -> tuple[TaskSpec, ...]:
@@ -351,7 +354,7 @@ def _paper_tasks(label_fractions: tuple[float, ...]) -> tuple[TaskSpec, ...]:
 PAPER_CORE = Suite(
     name="paper-core",
     description=(
-        "the paper's seven tasks (Pendulum 500k, the rest 1M timesteps: 244 and "
+        "the paper's seven tasks (Pendulum 614k, the rest 1M timesteps: 300 and "
         "489 iterations), every method, 20 % labeled, 5 seeds: the headline result"
     ),
     tasks=_paper_tasks((0.2,)),

@@ -25,7 +25,8 @@ def test_matrix_is_every_method_on_seven_tasks_at_20_percent_and_5_seeds():
         "ant-uid",
         "usv-operators",
     ]
-    assert tasks["pendulum-pngail"].total_timesteps == 500_000
+    # at least 300 iterations where PCAIL's schedule matters (issue 15)
+    assert tasks["pendulum-pngail"].total_timesteps == 614_400
     assert {t.total_timesteps for k, t in tasks.items() if k != "pendulum-pngail"} == {
         1_000_000
     }
@@ -74,3 +75,9 @@ def test_a_subset_keeps_the_configs_and_refuses_unknown_values():
         PAPER_CORE.subset(["dagger"])
     with pytest.raises(ValueError, match="--seeds: paper-core has no 9"):
         PAPER_CORE.subset(seeds=[9])
+
+
+def test_every_paper_core_budget_gives_300_iterations_for_the_schedule():
+    for spec in {r.task.dataset.key: r for r in PAPER_CORE.runs()}.values():
+        config = PAPER_CORE.config(spec, "d")
+        assert config.n_iterations >= 300, spec.run_id
