@@ -361,6 +361,24 @@ PAPER_CORE = Suite(
     seeds=(0, 1, 2, 3, 4),
 )
 
+ABLATION = Suite(
+    name="ablation",
+    description=(
+        "PCAIL's parts (pcail, pcail-d, pcail-s) beside gail, 2iwil and bc-conf on "
+        "Pendulum (PN-GAIL file and bundled set, 300 iterations), Hopper pairs and "
+        "USV operators (1M), 20 % labeled, 5 seeds: issue 15's evidence; shares "
+        "paper-core's cells"
+    ),
+    tasks=(
+        TaskSpec(PENDULUM_PNGAIL, _PAPER_PENDULUM_STEPS, label_fractions=(0.2,)),
+        TaskSpec(PENDULUM_BUNDLED, _PAPER_PENDULUM_STEPS, label_fractions=(0.2,)),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _PAPER_STEPS, (0.2,)),
+        TaskSpec(USV_OPERATORS, _PAPER_STEPS, label_fractions=(0.2,)),
+    ),
+    methods=("pcail", "pcail-d", "pcail-s", "gail", "2iwil", "bc-conf"),
+    seeds=(0, 1, 2, 3, 4),
+)
+
 _SWEEP = (0.2, 0.15, 0.10, 0.05, 0.03, 0.01)
 PAPER = Suite(
     name="paper",
@@ -372,7 +390,9 @@ PAPER = Suite(
     seeds=(0, 1, 2, 3, 4),
 )
 
-SUITES: dict[str, Suite] = {s.name: s for s in (SMOKE, CPU, PAPER_CORE, PAPER)}
+SUITES: dict[str, Suite] = {
+    s.name: s for s in (SMOKE, CPU, PAPER_CORE, ABLATION, PAPER)
+}
 """Every suite by name."""
 
 

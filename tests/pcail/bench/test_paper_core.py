@@ -8,7 +8,7 @@ import pytest
 from pcail.bench.cli import COMMITTED_ROOTS
 from pcail.bench.datasets import dataset_path
 from pcail.bench.store import comparable
-from pcail.bench.suites import ANT_UID, PAPER, PAPER_CORE
+from pcail.bench.suites import ABLATION, ANT_UID, PAPER, PAPER_CORE
 from pcail.config import ALGORITHMS
 from pcail.data.dataset import Dataset
 
@@ -81,3 +81,25 @@ def test_every_paper_core_budget_gives_300_iterations_for_the_schedule():
     for spec in {r.task.dataset.key: r for r in PAPER_CORE.runs()}.values():
         config = PAPER_CORE.config(spec, "d")
         assert config.n_iterations >= 300, spec.run_id
+
+
+def test_ablation_is_issue_15s_matrix_and_shares_paper_core_cells():
+    runs = ABLATION.runs()
+    assert {r.method for r in runs} == {
+        "pcail",
+        "pcail-d",
+        "pcail-s",
+        "gail",
+        "2iwil",
+        "bc-conf",
+    }
+    assert len({r.seed for r in runs}) == 5
+    core = {r.run_id: r for r in PAPER_CORE.runs()}
+    shared = [r for r in runs if r.run_id in core]
+    assert {r.task.dataset.key for r in runs if r.run_id not in core} == {
+        "pendulum-bundled"
+    }
+    for spec in shared:
+        mine = comparable(ABLATION.config(spec, "d").to_dict())
+        assert mine == comparable(PAPER_CORE.config(core[spec.run_id], "d").to_dict())
+    assert COMMITTED_ROOTS["ablation"] == COMMITTED_ROOTS["paper-core"]
