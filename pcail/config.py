@@ -96,9 +96,10 @@ PPO_DEFAULTS: dict[str, PPOParams] = {
         n_steps=512,
         batch_size=256,
         n_epochs=10,
-        learning_rate=1e-3,
-        gamma=0.9,
+        learning_rate=5e-4,
+        gamma=0.99,
         gae_lambda=0.95,
+        ent_coef=0.005,
         use_sde=True,
         sde_sample_freq=4,
         target_kl=0.02,
@@ -119,7 +120,10 @@ half with the earlier 4 x 256, lr 1e-3 settings; -1383 +- 170 at 200k). With
 it, on the PN-GAIL Pendulum file at 200k (GAIL, seeds 0-2): 4 x 512,
 minibatch 256: -623 (median approx_kl 0.02); 4 x 256, minibatch 64: -953
 (seed 0); SB3-like 4 x 512, lr 3e-4, gamma 0.99, no gSDE: -738 (seed 0).
-The MuJoCo setting is the one the project's Hopper and Ant experts were
+Then, at 4 x 512 with the guard (GAIL, mean of seeds 0-4): lr 1e-3, gamma
+0.9: -760; gamma 0.99: -585; gamma 0.99, lr 5e-4: -561; gamma 0.99, entropy
+0.005: -562; gamma 0.99, lr 5e-4, entropy 0.005 (chosen): -489, and -520 on
+the held-out seeds 5-9. The MuJoCo setting is the one the project's Hopper and Ant experts were
 trained with (true reward: Hopper 3112 at 300k); 1M timesteps give 489
 iterations, 200k on Pendulum 98."""
 
