@@ -1,19 +1,20 @@
-"""The ``imitation`` library's GAIL on our Hopper pairs, in a virtual env of its own.
+"""The ``imitation`` library's GAIL, in a virtual environment of its own.
 
 ``imitation`` pins old gymnasium (0.29) and stable-baselines3 (2.2)
 versions, so it cannot share this project's environment. :func:`ensure_venv`
 creates one with ``python -m venv`` and pip, and lets it see this
 environment's torch (a ``.pth`` file pointing at a folder of links to torch
-alone) instead of downloading another; :func:`compare` writes a small script
-(:data:`SCRIPT`) into that folder and runs it there on the same pairs,
-budget and PPO settings as our GAIL speed run. Gymnasium 0.29 has no
-``Hopper-v5``; the script uses ``Hopper-v4`` (same observation layout and
-model). Any failure (no network, a resolver conflict, a crash) comes back as
-``{"status": "failed", "error": ...}`` for the report, never as an exception.
+alone) instead of downloading another. :func:`imitation_job` describes a run
+as our GAIL would make it (the same arrays, budget, PPO settings, network
+and discriminator budget) and :func:`run_job` runs the one peer script,
+``peer_scripts/imitation_gail.py``, on it: ``pcail bench peer`` for learning,
+:func:`compare` (``pcail bench speed``) for timesteps/s. Gymnasium 0.29 has
+no v5 MuJoCo tasks; the script uses v4 (same observation layout and model).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -21,6 +22,10 @@ from collections.abc import Callable
 from importlib import metadata
 from pathlib import Path
 from typing import Any
+
+import numpy as np
+
+from pcail.config import TrainConfig
 
 PACKAGES = (
     "imitation==1.0.1",
@@ -30,96 +35,10 @@ PACKAGES = (
 )
 """What the peer environment installs (torch comes from this environment)."""
 INSTALL_TIMEOUT_S = 1800
-RUN_TIMEOUT_S = 1800
+RUN_TIMEOUT_S = 4 * 3600
 
-SCRIPT = '''"""imitation's GAIL on the 2IWIL Hopper pairs; prints one JSON line."""
-import json
-import sys
-import time
-
-import gymnasium as gym
-import imitation
-import numpy as np
-import stable_baselines3
-import torch
-from imitation.algorithms.adversarial.gail import GAIL
-from imitation.data.types import Transitions
-from imitation.data.wrappers import RolloutInfoWrapper
-from imitation.rewards.reward_nets import BasicRewardNet
-from imitation.util.networks import RunningNorm
-from stable_baselines3 import PPO
-from stable_baselines3.common.vec_env import DummyVecEnv
-
-path, timesteps, seed, n_steps = sys.argv[1], *map(int, sys.argv[2:5])
-torch.set_num_threads(1)
-env_id = "Hopper-v4"
-rows = np.load(path).astype(np.float32)
-obs, acts = rows[:, :11], np.clip(rows[:, 11:], -1.0, 1.0)
-demos = Transitions(
-    obs=obs,
-    acts=acts,
-    infos=np.array([{}] * len(obs)),
-    next_obs=obs,
-    dones=np.zeros(len(obs), dtype=bool),
-)
-venv = DummyVecEnv([lambda: RolloutInfoWrapper(gym.make(env_id))])
-venv.seed(seed)
-hidden = [64, 64, 64]
-learner = PPO(
-    "MlpPolicy",
-    venv,
-    n_steps=n_steps,
-    batch_size=64,
-    n_epochs=10,
-    learning_rate=3e-4,
-    gamma=0.99,
-    gae_lambda=0.95,
-    policy_kwargs={
-        "net_arch": {"pi": hidden, "vf": hidden},
-        "activation_fn": torch.nn.Tanh,
-    },
-    seed=seed,
-    device="cpu",
-)
-reward_net = BasicRewardNet(
-    venv.observation_space,
-    venv.action_space,
-    hid_sizes=hidden,
-    normalize_input_layer=RunningNorm,
-)
-trainer = GAIL(
-    demonstrations=demos,
-    demo_batch_size=256,
-    gen_replay_buffer_capacity=n_steps,
-    n_disc_updates_per_round=10,
-    venv=venv,
-    gen_algo=learner,
-    reward_net=reward_net,
-    allow_variable_horizon=True,
-)
-start = time.perf_counter()
-trainer.train(timesteps)
-wall = time.perf_counter() - start
-env = gym.make(env_id)
-ob, _ = env.reset(seed=seed + 100_000)
-total, done = 0.0, False
-while not done:
-    act, _ = learner.predict(ob, deterministic=True)
-    ob, rew, terminated, truncated, _ = env.step(act)
-    total, done = total + float(rew), terminated or truncated
-print(json.dumps({
-    "status": "ok",
-    "steps_per_s": learner.num_timesteps / wall,
-    "timesteps": learner.num_timesteps,
-    "wall_s": wall,
-    "eval_return": total,
-    "env_id": env_id,
-    "version": imitation.__version__,
-    "gymnasium": gym.__version__,
-    "sb3": stable_baselines3.__version__,
-}))
-'''
-"""The peer script; arguments: pairs file, timesteps, seed, PPO n_steps."""
+SCRIPT = Path(__file__).parent / "peer_scripts" / "imitation_gail.py"
+"""The peer script: ``python imitation_gail.py JOB.json`` in the peer venv."""
 
 
 class PeerUnavailable(RuntimeError):
@@ -173,41 +92,122 @@ def ensure_venv(venv: Path, log: Callable[[str], None] = print) -> Path:
     return python
 
 
+def demo_arrays(data: Path, env_id: str, out: Path) -> Path:
+    """Our loaded demonstrations as a plain ``.npz`` for the peer script."""
+    from pcail.data.loading import load_dataset
+    from pcail.trainer.setup import spaces_of
+
+    dataset = load_dataset(str(data), env_id=env_id)
+    _, act_space = spaces_of(env_id)
+    obs = np.asarray(dataset.obs, dtype=np.float32)
+    nxt = obs if dataset.next_obs is None else np.asarray(dataset.next_obs)
+    nxt = np.where(np.isfinite(nxt), nxt, obs)
+    dones = (
+        np.zeros(len(obs)) if dataset.terminals is None else dataset.terminals
+    ).astype(bool)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    np.savez(
+        out,
+        obs=obs,
+        acts=np.clip(dataset.acts, act_space.low, act_space.high),
+        next_obs=nxt,
+        dones=dones,
+    )
+    return out
+
+
+def imitation_job(config: TrainConfig, run_dir: Path) -> dict[str, Any]:
+    """The peer script's job for the run our GAIL makes of ``config``."""
+    from pcail.algorithms.networks import HIDDEN
+
+    params = config.params
+    return {
+        "env_id": config.env_id,
+        "data": str(
+            demo_arrays(Path(config.dataset), config.env_id, run_dir / "demos.npz")
+        ),
+        # whole iterations, as ours rounds up (the library rounds down)
+        "timesteps": config.n_iterations * config.steps_per_iteration,
+        "seed": config.seed,
+        "hidden": list(HIDDEN),
+        "ppo": dataclasses.asdict(config.ppo_params),
+        "disc": {
+            "batch_size": params.disc_batch_size,
+            "updates": params.disc_updates,
+            "lr": params.disc_lr,
+        },
+        "eval_every": config.eval_every,
+        "eval_episodes": config.eval_episodes,
+        "out": str(run_dir / "result.json"),
+    }
+
+
+def run_job(python: Path, job: dict[str, Any], run_dir: Path) -> dict[str, Any]:
+    """Run the peer script on ``job`` in ``run_dir``; its result.
+
+    Raises:
+        RuntimeError: the script failed or timed out (its last lines).
+    """
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "job.json").write_text(json.dumps(job, indent=1))
+    with (run_dir / "log.txt").open("w") as log:
+        try:
+            proc = subprocess.run(
+                [str(python), str(SCRIPT), str(run_dir / "job.json")],
+                stdout=log,
+                stderr=subprocess.STDOUT,
+                timeout=RUN_TIMEOUT_S,
+            )
+        except subprocess.TimeoutExpired as exc:
+            raise RuntimeError(
+                f"imitation script timed out after {exc.timeout} s"
+            ) from exc
+    if proc.returncode != 0:
+        tail = (run_dir / "log.txt").read_text().strip().splitlines()[-3:]
+        raise RuntimeError(f"imitation script failed: {' '.join(tail)}")
+    return json.loads(Path(job["out"]).read_text())
+
+
 def compare(
     venv: Path,
     pairs: Path,
     timesteps: int,
     ours: dict[str, Any],
     *,
-    n_steps: int = 2048,
     seed: int = 0,
     log: Callable[[str], None] = print,
 ) -> dict[str, Any]:
-    """Run the peer script; its JSON result with ``ours`` beside it, or the error."""
+    """The library's GAIL on the Hopper pairs at our Hopper settings, one
+    evaluation at the end; its rate with ``ours`` beside it, or the error.
+    Never raises: a failure is ``{"status": "failed", "error": ...}``."""
     try:
         python = ensure_venv(venv, log)
-    except PeerUnavailable as exc:
-        return {"status": "failed", "error": f"install: {exc}", "ours": ours}
-    script = venv / "imitation_gail.py"
-    script.write_text(SCRIPT)
-    cmd = [
-        str(python),
-        str(script),
-        str(pairs),
-        str(timesteps),
-        str(seed),
-        str(n_steps),
-    ]
-    try:
-        proc = subprocess.run(
-            cmd, capture_output=True, text=True, timeout=RUN_TIMEOUT_S
+        config = TrainConfig(
+            algo="gail",
+            env_id="Hopper-v5",
+            dataset=str(pairs),
+            seed=seed,
+            total_timesteps=timesteps,
+            device="cpu",
         )
-    except subprocess.TimeoutExpired:
-        return {"status": "failed", "error": "timed out", "ours": ours}
-    lines = proc.stdout.strip().splitlines()
-    if proc.returncode != 0 or not lines:
-        tail = " ".join(proc.stderr.strip().splitlines()[-3:])
-        return {"status": "failed", "error": f"script: {tail}", "ours": ours}
-    result = json.loads(lines[-1])
-    log(f"imitation GAIL: {result['steps_per_s']:.0f} timesteps/s")
-    return {**result, "ours": ours}
+        config = dataclasses.replace(config, eval_every=config.n_iterations)
+        result = run_job(
+            python, imitation_job(config, venv / "speed-run"), venv / "speed-run"
+        )
+    except (PeerUnavailable, RuntimeError, OSError) as exc:
+        return {"status": "failed", "error": str(exc), "ours": ours}
+    versions = result["versions"]
+    out = {
+        "status": "ok",
+        "steps_per_s": result["timesteps"] / (result["wall_s"] - result["eval_s"]),
+        "timesteps": result["timesteps"],
+        "wall_s": result["wall_s"],
+        "eval_return": result["score"],
+        "env_id": result["env_id"],
+        "version": versions["imitation"],
+        "gymnasium": versions["gymnasium"],
+        "sb3": versions["sb3"],
+        "ours": ours,
+    }
+    log(f"imitation GAIL: {out['steps_per_s']:.0f} timesteps/s")
+    return out

@@ -30,7 +30,6 @@ import json
 import multiprocessing as mp
 import os
 import shutil
-import subprocess
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -52,10 +51,8 @@ CURVE_KEYS = (
 )
 """The per-iteration keys a cell keeps."""
 SIDES = ("ours", "imitation", "ppo", "ppo-legacy")
-SCRIPT = Path(__file__).parent / "peer_scripts" / "imitation_gail.py"
 RUN_ROOT = Path("runs/bench/peer")
 """Run folders, generated datasets and the peer venv (not committed)."""
-PEER_TIMEOUT_S = 4 * 3600
 
 LEGACY_PPO: dict[str, PPOParams] = {
     "Pendulum-v1": PPOParams(
@@ -187,67 +184,12 @@ def run_ours(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
     }
 
 
-def demo_arrays(data: Path, env_id: str, out: Path) -> Path:
-    """Our loaded demonstrations as a plain ``.npz`` for the peer script."""
-    from pcail.data.loading import load_dataset
-    from pcail.trainer.setup import spaces_of
-
-    dataset = load_dataset(str(data), env_id=env_id)
-    _, act_space = spaces_of(env_id)
-    obs = np.asarray(dataset.obs, dtype=np.float32)
-    nxt = obs if dataset.next_obs is None else np.asarray(dataset.next_obs)
-    nxt = np.where(np.isfinite(nxt), nxt, obs)
-    dones = (
-        np.zeros(len(obs)) if dataset.terminals is None else dataset.terminals
-    ).astype(bool)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    np.savez(
-        out,
-        obs=obs,
-        acts=np.clip(dataset.acts, act_space.low, act_space.high),
-        next_obs=nxt,
-        dones=dones,
-    )
-    return out
-
-
 def run_imitation(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
-    from pcail.algorithms.networks import HIDDEN
-    from pcail.bench.imitation_peer import ensure_venv
+    from pcail.bench.imitation_peer import ensure_venv, imitation_job, run_job
 
-    config = train_config(cell, data)
-    params, ppo = config.params, config.ppo_params
     python = ensure_venv(RUN_ROOT / "imitation-venv")
-    run_dir.mkdir(parents=True, exist_ok=True)
-    job = {
-        "env_id": config.env_id,
-        "data": str(demo_arrays(data, config.env_id, run_dir / "demos.npz")),
-        # whole iterations, as ours rounds up (the library rounds down)
-        "timesteps": config.n_iterations * config.steps_per_iteration,
-        "seed": config.seed,
-        "hidden": list(HIDDEN),
-        "ppo": dataclasses.asdict(ppo),
-        "disc": {
-            "batch_size": params.disc_batch_size,
-            "updates": params.disc_updates,
-            "lr": params.disc_lr,
-        },
-        "eval_every": config.eval_every,
-        "eval_episodes": config.eval_episodes,
-        "out": str(run_dir / "result.json"),
-    }
-    (run_dir / "job.json").write_text(json.dumps(job, indent=1))
-    with (run_dir / "log.txt").open("w") as log:
-        proc = subprocess.run(
-            [str(python), str(SCRIPT), str(run_dir / "job.json")],
-            stdout=log,
-            stderr=subprocess.STDOUT,
-            timeout=PEER_TIMEOUT_S,
-        )
-    if proc.returncode != 0:
-        tail = (run_dir / "log.txt").read_text().strip().splitlines()[-3:]
-        raise RuntimeError(f"imitation script failed: {' '.join(tail)}")
-    result = json.loads((run_dir / "result.json").read_text())
+    job = imitation_job(train_config(cell, data), run_dir)
+    result = run_job(python, job, run_dir)
     return {"config": job, **{k: v for k, v in result.items() if k != "status"}}
 
 

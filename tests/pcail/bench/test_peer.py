@@ -8,13 +8,13 @@ import numpy as np
 import pytest
 
 from pcail.bench.cli import register
+from pcail.bench.imitation_peer import demo_arrays
 from pcail.bench.peer import (
     CURVE_KEYS,
     Cell,
     PeerTask,
     cell_settings,
     cells,
-    demo_arrays,
     is_current,
     load_cells,
     peer_tasks,
@@ -193,3 +193,24 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     assert records == {} and sorted(stale) == [ours.cell_id, ppo.cell_id]
     path = write_report((TINY,), records, tmp_path / "report", stale=stale)
     assert "2 stored cells were measured under earlier" in path.read_text()
+
+
+def test_a_failing_peer_script_comes_back_as_an_error_not_an_exception(
+    tmp_path, peer_demos
+):
+    """`bench speed` must finish its report when the peer library breaks."""
+    from pcail.bench.imitation_peer import PACKAGES, compare
+
+    venv = tmp_path / "venv"
+    (venv / "bin").mkdir(parents=True)
+    (venv / "pcail-installed.txt").write_text("\n".join(PACKAGES))
+    python = venv / "bin" / "python"
+    python.write_text("#!/bin/sh\necho 'ModuleNotFoundError: imitation' >&2\nexit 3\n")
+    python.chmod(0o755)
+    pairs = peer_demos / "2iwil/Hopper-v2_mixture.npy"
+    out = compare(venv, pairs, 2048, {"steps_per_s": 1.0}, log=lambda _: None)
+    assert out["status"] == "failed" and out["ours"] == {"steps_per_s": 1.0}
+    assert "imitation script failed: ModuleNotFoundError: imitation" in out["error"]
+    job = json.loads((venv / "speed-run" / "job.json").read_text())
+    assert job["env_id"] == "Hopper-v5" and job["ppo"]["n_envs"] == 8
+    assert job["eval_every"] == 1  # one 2048-step iteration: the final evaluation
