@@ -21,6 +21,7 @@ marks its runs unavailable and the report says they are not yet measured.
 from __future__ import annotations
 
 import os
+import uuid
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -96,7 +97,9 @@ def _cached(spec: DatasetSpec, suite_dir: Path, make: Callable[[], Dataset]) -> 
         except (DatasetError, FileNotFoundError, KeyError) as exc:
             raise DatasetUnavailable(f"{spec.key}: cannot make it: {exc}") from exc
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(".tmp.npz")
+        # a name of its own: cells in other processes may make the same file at
+        # the same time (the same seeded content); the last rename wins
+        tmp = path.with_name(f"{path.stem}.{uuid.uuid4().hex}.tmp.npz")
         dataset.save(tmp)
         tmp.replace(path)
     return path
