@@ -123,9 +123,9 @@ minibatch 256: -623 (median approx_kl 0.02); 4 x 256, minibatch 64: -953
 Then, at 4 x 512 with the guard (GAIL, mean of seeds 0-4): lr 1e-3, gamma
 0.9: -760; gamma 0.99: -585; gamma 0.99, lr 5e-4: -561; gamma 0.99, entropy
 0.005: -562; gamma 0.99, lr 5e-4, entropy 0.005 (chosen): -489, and -520 on
-the held-out seeds 5-9. The MuJoCo setting is the one the project's Hopper and Ant experts were
-trained with (true reward: Hopper 3112 at 300k); 1M timesteps give 489
-iterations, 200k on Pendulum 98."""
+the held-out seeds 5-9. The MuJoCo setting is the one the project's Hopper
+and Ant experts were trained with (true reward: Hopper 3112 at 300k); 1M
+timesteps give 489 iterations, 200k on Pendulum 98."""
 
 
 @dataclasses.dataclass(frozen=True)

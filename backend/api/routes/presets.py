@@ -46,7 +46,7 @@ def list_presets(_: Labeler) -> list[TaskPresets]:
     """
     out = []
     for env_id in ENV_IDS:
-        rate, _, source = presets.speed_of(env_id)
+        rate, _measured, source = presets.speed_of(env_id)
         ppo = PPO_DEFAULTS[env_id]
         out.append(
             TaskPresets(
