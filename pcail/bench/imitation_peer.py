@@ -18,7 +18,7 @@ import dataclasses
 import json
 import subprocess
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from importlib import metadata
 from pathlib import Path
 from typing import Any
@@ -116,11 +116,24 @@ def demo_arrays(data: Path, env_id: str, out: Path) -> Path:
     return out
 
 
+DISC_BUDGET = {
+    "batch_size": "disc_batch_size",
+    "updates": "disc_updates",
+    "lr": "disc_lr",
+}
+"""The peer script's discriminator budget keys and the AlgoParams they read."""
+
+
+def disc_budget(params: Mapping[str, Any]) -> dict[str, Any]:
+    """The discriminator budget of method parameters (an AlgoParams as a dict,
+    or one stored in a run's config)."""
+    return {key: params.get(field) for key, field in DISC_BUDGET.items()}
+
+
 def imitation_job(config: TrainConfig, run_dir: Path) -> dict[str, Any]:
     """The peer script's job for the run our GAIL makes of ``config``."""
     from pcail.algorithms.networks import HIDDEN
 
-    params = config.params
     return {
         "env_id": config.env_id,
         "data": str(
@@ -131,11 +144,7 @@ def imitation_job(config: TrainConfig, run_dir: Path) -> dict[str, Any]:
         "seed": config.seed,
         "hidden": list(HIDDEN),
         "ppo": dataclasses.asdict(config.ppo_params),
-        "disc": {
-            "batch_size": params.disc_batch_size,
-            "updates": params.disc_updates,
-            "lr": params.disc_lr,
-        },
+        "disc": disc_budget(dataclasses.asdict(config.params)),
         "eval_every": config.eval_every,
         "eval_episodes": config.eval_episodes,
         "out": str(run_dir / "result.json"),

@@ -202,7 +202,7 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     from pcail.trainer.setup import make_ppo, make_vec_env, seed_everything
 
     env_id = cell.task.dataset.env_id
-    ppo = LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
+    ppo = ppo_of(cell)
     seed_everything(cell.seed)
     cfg = TrainConfig(
         algo="gail",
@@ -253,46 +253,47 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     }
 
 
-def cell_settings(cell: Cell) -> dict[str, Any]:
-    """What a cell's result depends on besides its seed: budget, PPO settings
-    and (for the GAIL sides) the discriminator budget."""
+def ppo_of(cell: Cell) -> PPOParams:
+    """The PPO settings a cell runs with."""
     env_id = cell.task.dataset.env_id
-    if cell.side in ("ppo", "ppo-legacy"):
-        ppo = LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
-        return {"ppo": dataclasses.asdict(ppo)}
-    params = TrainConfig(algo="gail", env_id=env_id, dataset="-").params
-    return {
-        "ppo": dataclasses.asdict(PPO_DEFAULTS[env_id]),
-        "disc": {
-            "batch_size": params.disc_batch_size,
-            "updates": params.disc_updates,
-            "lr": params.disc_lr,
-        },
-    }
+    return LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
+
+
+def cell_settings(cell: Cell) -> dict[str, Any]:
+    """What a cell's result depends on besides its seed and budget: its PPO
+    settings and (the GAIL sides) the discriminator budget."""
+    from pcail.bench.imitation_peer import disc_budget
+
+    out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
+    if cell.side in ("ours", "imitation"):
+        params = train_config(cell, Path("-")).params
+        out["disc"] = disc_budget(dataclasses.asdict(params))
+    return out
 
 
 def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     """:func:`cell_settings` as a stored cell recorded them."""
+    from pcail.bench.imitation_peer import disc_budget
+
     config = record.get("config", {})
     out: dict[str, Any] = {"ppo": config.get("ppo")}
     if "disc" in config:  # the imitation side's job
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
-        p = config["params"]
-        out["disc"] = {
-            "batch_size": p.get("disc_batch_size"),
-            "updates": p.get("disc_updates"),
-            "lr": p.get("disc_lr"),
-        }
+        out["disc"] = disc_budget(config["params"])
     return out
 
 
-def is_current(cell: Cell, root: Path) -> bool:
-    """Whether ``cell`` is stored under the settings it would run with now."""
+def is_current(cell: Cell, record: dict[str, Any] | None) -> bool:
+    """Whether ``record`` (a cell's stored record, None if there is none) was
+    measured under the settings the cell would run with now."""
+    return record is not None and stored_settings(record) == cell_settings(cell)
+
+
+def stored_record(cell: Cell, root: Path) -> dict[str, Any] | None:
+    """A cell's stored record, or None."""
     path = cell.path(root)
-    if not path.is_file():
-        return False
-    return stored_settings(json.loads(path.read_text())) == cell_settings(cell)
+    return json.loads(path.read_text()) if path.is_file() else None
 
 
 def run_cell(job: tuple[Cell, str, str]) -> tuple[str, dict[str, Any] | str]:
@@ -331,7 +332,7 @@ def run_cells(
     """Run the cells not stored yet, or stored under other settings (their run
     folders are removed first, so nothing resumes from a stale checkpoint), in
     ``jobs`` processes; returns the failures."""
-    missing = [c for c in todo if not is_current(c, root)]
+    missing = [c for c in todo if not is_current(c, stored_record(c, root))]
     stale = [c for c in missing if c.path(root).is_file()]
     for cell in stale:
         shutil.rmtree(Path(run_root) / cell.cell_id, ignore_errors=True)
@@ -382,7 +383,7 @@ def load_cells(
             continue
         cell = Cell(task, side, int(seed.removeprefix("s")))
         record = json.loads(path.read_text())
-        if stored_settings(record) == cell_settings(cell):
+        if is_current(cell, record):
             records[cell.cell_id] = record
         else:
             stale.append(cell.cell_id)

@@ -330,10 +330,11 @@ CPU = Suite(
 )
 
 _PAPER_STEPS = 1_000_000
-# 300 Pendulum iterations (4 x 512 transitions each): issue 15 asks every
-# budget where PCAIL's schedule matters for 300 (window = 100), issue 18's
-# 500k would give 244.
-_PAPER_PENDULUM_STEPS = 300 * 2048
+# 300 Pendulum iterations at its PPO defaults: issue 15 asks every budget
+# where PCAIL's schedule matters for 300 (window = 100); issue 18's 500k
+# would give 244.
+_PENDULUM_PPO = PPO_DEFAULTS["Pendulum-v1"]
+_PAPER_PENDULUM_STEPS = 300 * _PENDULUM_PPO.n_envs * _PENDULUM_PPO.n_steps
 
 
 def _paper_tasks(label_fractions: tuple[float, ...]) -> tuple[TaskSpec, ...]:

@@ -20,6 +20,7 @@ from pcail.bench.peer import (
     peer_tasks,
     run_cells,
     run_score_of,
+    stored_record,
 )
 from pcail.bench.peer_report import side_summary, verdicts, write_report
 from pcail.bench.suites import PENDULUM_PNGAIL
@@ -92,7 +93,7 @@ def test_cells_are_stored_once_with_their_curves(tmp_path):
     assert (
         lines[0] == "1 of 2 cells stored; running 1 (1 stored under earlier settings)"
     )
-    assert not marker.exists() and is_current(cell, root)
+    assert not marker.exists() and is_current(cell, stored_record(cell, root))
 
 
 def _record(score: float, kl: float, pmed: float, n: int = 20) -> dict:
@@ -175,7 +176,7 @@ def _store(root, cell: Cell, settings: dict) -> None:
 def test_stored_cell_is_plain_json(tmp_path):
     cell = Cell(TINY, "ours", 3)
     _store(tmp_path, cell, cell_settings(cell))
-    assert is_current(cell, tmp_path)
+    assert is_current(cell, stored_record(cell, tmp_path))
     assert list(load_cells(tmp_path, (TINY,))[0]) == ["pendulum-pngail/ours/s3"]
 
 
@@ -188,7 +189,9 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     _store(tmp_path, ours, changed)
     older_disc = cell_settings(ppo) | {"disc": {"batch_size": 1, "updates": 1, "lr": 1}}
     _store(tmp_path, ppo, older_disc)
-    assert not is_current(ours, tmp_path) and not is_current(ppo, tmp_path)
+    assert not is_current(ours, stored_record(ours, tmp_path))
+    assert not is_current(ppo, stored_record(ppo, tmp_path))
+    assert not is_current(Cell(TINY, "ours", 9), None)
     records, stale = load_cells(tmp_path, (TINY,))
     assert records == {} and sorted(stale) == [ours.cell_id, ppo.cell_id]
     path = write_report((TINY,), records, tmp_path / "report", stale=stale)
