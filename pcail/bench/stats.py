@@ -61,14 +61,22 @@ def iqm_ci(
         return None
     from rliable import library, metrics
 
-    with warnings.catch_warnings():  # arch's notice about its random_state argument
-        warnings.simplefilter("ignore", FutureWarning)
-        _, intervals = library.get_interval_estimates(
-            {"cell": scores[:, None]},
-            lambda s: np.array([metrics.aggregate_iqm(s)]),
-            reps=reps,
-            random_state=np.random.RandomState(seed),
-        )
+    # rliable's StratifiedBootstrap draws its resamples from numpy's global
+    # generator whatever random_state says: seed that one for the call only,
+    # so a report rewritten from the same cells gives the same intervals
+    outside = np.random.get_state()
+    np.random.seed(seed)
+    try:
+        with warnings.catch_warnings():  # arch's notice about random_state
+            warnings.simplefilter("ignore", FutureWarning)
+            _, intervals = library.get_interval_estimates(
+                {"cell": scores[:, None]},
+                lambda s: np.array([metrics.aggregate_iqm(s)]),
+                reps=reps,
+                random_state=np.random.RandomState(seed),
+            )
+    finally:
+        np.random.set_state(outside)
     low, high = intervals["cell"][:, 0]
     return float(low), float(high)
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from pcail.bench import tables
@@ -76,6 +77,15 @@ def test_iqm_interval_is_deterministic_and_brackets_the_iqm():
     assert 10.0 <= low <= iqm(values) <= high <= 100.0
     assert iqm_ci([5.0]) is None
     assert cell_stats([5.0]).ci is None
+    # rliable resamples from numpy's global generator: the interval must not
+    # depend on what ran before (seen: two report runs, two intervals)
+    scores = [-507.0, -667.0, -412.0, -393.0, -465.0]
+    first = iqm_ci(scores)
+    np.random.seed(12345)
+    marker = np.random.random()
+    np.random.seed(12345)
+    assert iqm_ci(scores) == first == iqm_ci(scores)
+    assert np.random.random() == marker  # the caller's generator is left alone
     constant = cell_stats([40.0] * 4)
     assert (constant.ci, constant.std) == ((40.0, 40.0), 0.0)
 
