@@ -128,6 +128,16 @@ and Ant experts were trained with (true reward: Hopper 3112 at 300k); 1M
 timesteps give 489 iterations, 200k on Pendulum 98."""
 
 
+DISC_GRAD_PENALTY: dict[str, float] = {
+    **{env_id: 0.0 for env_id in ENV_IDS},
+    "Swimmer-v5": 10.0,
+}
+"""Per-task default of ``AlgoParams.disc_grad_penalty``, chosen by measurement
+(docs/benchmarks.md, "Discriminator"): without it Swimmer's discriminator wins
+(GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second half of
+1M timesteps); elsewhere it stays off, D(policy) being 0.57-0.80 there."""
+
+
 @dataclasses.dataclass(frozen=True)
 class AlgoParams:
     """Method hyper-parameters. Each method reads only the ones `pcail algos` lists."""
@@ -138,6 +148,10 @@ class AlgoParams:
     """Discriminator minibatch steps per iteration."""
     disc_batch_size: int = 256
     """Samples per class in each discriminator minibatch."""
+    disc_grad_penalty: float | None = None
+    """Weight of the gradient penalty E||d logit / d z||^2 on points between
+    policy and demonstration samples, z the normalised (s, a); 0: off; empty
+    (None): the task's default, DISC_GRAD_PENALTY."""
     lambda_cons: float = 1.0
     """PCAIL: weight of the confidence consistency term (Eq. 5)."""
     assess_pretrain_steps: int = 2000
@@ -196,7 +210,7 @@ class AlgoParams:
     """BC: gradient steps between evaluations."""
 
 
-_DISC = ("disc_lr", "disc_updates", "disc_batch_size")
+_DISC = ("disc_lr", "disc_updates", "disc_batch_size", "disc_grad_penalty")
 _ASSESSOR = (*_DISC, "lambda_cons", "assess_pretrain_steps", "assess_updates")
 _PROMISE = (
     *_ASSESSOR,
@@ -305,6 +319,10 @@ class TrainConfig:
             raise ConfigError("checkpoint_every", "must be >= 0")
         if self.ppo is None:
             object.__setattr__(self, "ppo", PPO_DEFAULTS[self.env_id])
+        if self.params.disc_grad_penalty is None:
+            penalty = DISC_GRAD_PENALTY[self.env_id]
+            params = dataclasses.replace(self.params, disc_grad_penalty=penalty)
+            object.__setattr__(self, "params", params)
         _check_positive(self.ppo, "ppo")
         _check_positive(self.params, "params")
         object.__setattr__(self, "tags", tuple(self.tags))
@@ -354,6 +372,7 @@ _PROBABILITIES = {
 }
 _SIGNED = {"sde_sample_freq"}
 _MAY_BE_ZERO = {
+    "disc_grad_penalty",
     "ent_coef",
     "eps",
     "lambda_cons",
@@ -391,6 +410,7 @@ UPPER_BOUNDS: dict[str, float] = {
     "disc_lr": 1.0,
     "disc_updates": 1000,
     "disc_batch_size": 65_536,
+    "disc_grad_penalty": 1000.0,
     "lambda_cons": 1000.0,
     "assess_pretrain_steps": 1_000_000,
     "assess_updates": 1000,

@@ -163,7 +163,9 @@ class AdversarialMethod(nn.Module):
 
     # -- the loop ------------------------------------------------------------
     def update(self, batch: PolicyBatch, progress: float | None) -> dict[str, float]:
-        """One iteration: the method's scores, then ``disc_updates`` D steps.
+        """One iteration: the method's scores, then ``disc_updates`` D steps,
+        each on the method's loss plus ``disc_grad_penalty`` times
+        :meth:`gradient_penalty` when that weight is positive.
 
         Args:
             batch: this iteration's policy samples.
@@ -173,7 +175,8 @@ class AdversarialMethod(nn.Module):
         metrics = {"disc/policy_median": self.policy_median(batch)}
         metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
-        losses, exp_d, pol_d, acc = [], [], [], []
+        weight = self.params.disc_grad_penalty or 0.0
+        losses, exp_d, pol_d, acc, penalties = [], [], [], [], []
         for _ in range(self.params.disc_updates):
             pol_idx = torch.as_tensor(
                 self.ctx.rng.integers(0, len(batch), size=n), device=batch.obs.device
@@ -187,6 +190,10 @@ class AdversarialMethod(nn.Module):
             )
             exp_logits = self.expert_logits(exp_idx)
             loss = self.disc_loss(pol_logits, exp_logits, exp_idx)
+            if weight > 0:
+                penalty = self.gradient_penalty(batch, pol_idx, exp_idx)
+                penalties.append(penalty.item())
+                loss = loss + weight * penalty
             self.disc_opt.zero_grad()
             loss.backward()
             self.disc_opt.step()
@@ -210,7 +217,44 @@ class AdversarialMethod(nn.Module):
                 "disc/accuracy": float(np.mean(acc)),
             }
         )
+        if penalties:
+            metrics["disc/grad_penalty"] = float(np.mean(penalties))
         return metrics
+
+    def gradient_penalty(
+        self, batch: PolicyBatch, pol_idx: torch.Tensor, exp_idx: torch.Tensor
+    ) -> torch.Tensor:
+        """``E ||d logit(x_hat) / d z||^2`` at ``x_hat = u x_E + (1 - u) x_pi``,
+        ``u ~ U(0, 1)`` per pair, ``z = (x - mean) / std`` the normalised
+        ``(s, a)``: a zero-centred penalty on the logit's slope between the two
+        sample sets, so the learned reward cannot turn into a step.
+
+        The slope is taken in normalised units (scale-free across tasks); AIRL's
+        next-state term is interpolated with its state but not differentiated.
+        """
+        d = self.demos
+        u = torch.as_tensor(
+            self.ctx.rng.random(len(pol_idx)),
+            dtype=batch.obs.dtype,
+            device=batch.obs.device,
+        ).unsqueeze(1)
+
+        def mix(pol: torch.Tensor, exp: torch.Tensor) -> torch.Tensor:
+            return u * exp + (1.0 - u) * pol
+
+        obs = mix(batch.obs[pol_idx], d.obs[exp_idx]).requires_grad_(True)
+        acts = mix(batch.acts[pol_idx], d.acts[exp_idx]).requires_grad_(True)
+        next_obs = batch.next_obs[pol_idx]
+        if d.next_obs is not None:
+            exp_next = d.next_obs[exp_idx]
+            known = torch.isfinite(exp_next).all(1, keepdim=True)
+            next_obs = torch.where(known, mix(next_obs, exp_next), next_obs)
+        logits = self.disc_logits(obs, acts, next_obs, batch.dones[pol_idx])
+        g_obs, g_acts = torch.autograd.grad(
+            logits.sum(), (obs, acts), create_graph=True
+        )
+        slope = torch.cat([g_obs, g_acts], 1) * self.input_norm.std
+        return slope.pow(2).sum(1).mean()
 
     @torch.no_grad()
     def policy_median(self, batch: PolicyBatch) -> float:

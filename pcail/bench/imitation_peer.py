@@ -131,8 +131,20 @@ def disc_budget(params: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def imitation_job(config: TrainConfig, run_dir: Path) -> dict[str, Any]:
-    """The peer script's job for the run our GAIL makes of ``config``."""
+    """The peer script's job for the run our GAIL makes of ``config``.
+
+    Raises:
+        ValueError: ``config`` has a gradient penalty, which the library's GAIL
+            has not, so the two sides would not run the same method.
+    """
     from pcail.algorithms.networks import HIDDEN
+
+    if config.params.disc_grad_penalty:
+        raise ValueError(
+            "params.disc_grad_penalty: the imitation library's GAIL has no "
+            f"gradient penalty, so {config.env_id} with "
+            f"{config.params.disc_grad_penalty} is not a like-for-like peer job"
+        )
 
     return {
         "env_id": config.env_id,

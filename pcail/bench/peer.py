@@ -38,6 +38,7 @@ from typing import Any
 import numpy as np
 
 from pcail.bench.datasets import dataset_path
+from pcail.bench.store import ADDED_PARAMS
 from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
 from pcail.config import PPO_DEFAULTS, PPOParams, TrainConfig
 
@@ -261,13 +262,16 @@ def ppo_of(cell: Cell) -> PPOParams:
 
 def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
-    settings and (the GAIL sides) the discriminator budget."""
+    settings, (the GAIL sides) the discriminator budget and (ours) the
+    discriminator's gradient penalty."""
     from pcail.bench.imitation_peer import disc_budget
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
     if cell.side in ("ours", "imitation"):
         params = train_config(cell, Path("-")).params
         out["disc"] = disc_budget(dataclasses.asdict(params))
+    if cell.side == "ours":
+        out["grad_penalty"] = params.disc_grad_penalty
     return out
 
 
@@ -280,7 +284,9 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     if "disc" in config:  # the imitation side's job
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
-        out["disc"] = disc_budget(config["params"])
+        params = {**ADDED_PARAMS, **config["params"]}
+        out["disc"] = disc_budget(params)
+        out["grad_penalty"] = params["disc_grad_penalty"]
     return out
 
 

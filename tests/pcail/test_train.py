@@ -12,6 +12,7 @@ import pytest
 from pcail.algorithms.base import MethodError
 from pcail.config import (
     ALGORITHMS,
+    DISC_GRAD_PENALTY,
     PPO_DEFAULTS,
     AlgoParams,
     ConfigError,
@@ -240,6 +241,16 @@ def test_same_config_and_seed_give_the_same_metrics(peer_demos, tmp_path, algo):
             "ppo.n_steps",
             "> 0",
         ),
+        (
+            {
+                "algo": "gail",
+                "env_id": "Swimmer-v5",
+                "dataset": "x",
+                "params": {"disc_grad_penalty": -1.0},
+            },
+            "params.disc_grad_penalty",
+            ">= 0",
+        ),
         ({"algo": "gail", "env_id": "Hopper-v5"}, "dataset", "missing"),
     ],
 )
@@ -257,6 +268,20 @@ def test_config_round_trips_through_json():
     assert TrainConfig.from_json(config.to_json()) == config
     assert config.ppo_params.gamma == 0.9999  # per-environment default
     assert config.n_iterations == 489
+
+
+def test_gradient_penalty_takes_the_tasks_default_unless_given():
+    def penalty(env_id: str, **params: float) -> float | None:
+        config = TrainConfig.from_dict(
+            {"algo": "gail", "env_id": env_id, "dataset": "d", "params": params}
+        )
+        return config.params.disc_grad_penalty
+
+    assert penalty("Swimmer-v5") == DISC_GRAD_PENALTY["Swimmer-v5"] > 0
+    assert penalty("Hopper-v5") == 0.0
+    assert penalty("Swimmer-v5", disc_grad_penalty=0.0) == 0.0
+    assert penalty("Hopper-v5", disc_grad_penalty=2.5) == 2.5
+    assert penalty("Swimmer-v5", disc_lr=1e-4) == DISC_GRAD_PENALTY["Swimmer-v5"]
 
 
 def test_dataset_without_confidence_needs_a_label_file(peer_demos, tmp_path):

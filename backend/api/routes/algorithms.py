@@ -40,7 +40,7 @@ def _constraints(group: str, name: str, hint: typing.Any) -> dict[str, typing.An
     out: dict[str, typing.Any] = {"nullable": type(None) in args}
     if typing.get_origin(hint) is typing.Literal:
         out["choices"] = [str(a) for a in args]
-    elif hint in (int, float):
+    elif hint in (int, float) or (out["nullable"] and set(args) & {int, float}):
         low, high, exclusive = numeric_bounds(group, name)
         out.update(minimum=low, maximum=high, exclusive_minimum=exclusive)
     return out

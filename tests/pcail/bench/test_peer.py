@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pcail.bench.cli import register
-from pcail.bench.imitation_peer import demo_arrays
+from pcail.bench.imitation_peer import DISC_BUDGET, demo_arrays
 from pcail.bench.peer import (
     CURVE_KEYS,
     Cell,
@@ -167,7 +167,13 @@ def _store(root, cell: Cell, settings: dict) -> None:
     path = cell.path(root)
     path.parent.mkdir(parents=True, exist_ok=True)
     config = {"ppo": settings["ppo"]}
-    if "disc" in settings:
+    if cell.side == "ours":  # our TrainConfig, as a run stores it
+        config["params"] = {
+            field: settings["disc"][key] for key, field in DISC_BUDGET.items()
+        }
+        if "grad_penalty" in settings:
+            config["params"]["disc_grad_penalty"] = settings["grad_penalty"]
+    elif "disc" in settings:  # the imitation side's job
         config["disc"] = settings["disc"]
     record = {"cell": cell.cell_id, "config": config, **_record(-1, 0.01, 0.5)}
     path.write_text(json.dumps(record))
@@ -192,6 +198,14 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     assert not is_current(ours, stored_record(ours, tmp_path))
     assert not is_current(ppo, stored_record(ppo, tmp_path))
     assert not is_current(Cell(TINY, "ours", 9), None)
+    # Ours stored before the gradient penalty existed ran without one: current.
+    before = Cell(TINY, "ours", 1)
+    older = {k: v for k, v in cell_settings(before).items() if k != "grad_penalty"}
+    _store(tmp_path, before, older)
+    assert is_current(before, stored_record(before, tmp_path))
+    _store(tmp_path, before, cell_settings(before) | {"grad_penalty": 1.0})
+    assert not is_current(before, stored_record(before, tmp_path))
+    before.path(tmp_path).unlink()
     records, stale = load_cells(tmp_path, (TINY,))
     assert records == {} and sorted(stale) == [ours.cell_id, ppo.cell_id]
     path = write_report((TINY,), records, tmp_path / "report", stale=stale)

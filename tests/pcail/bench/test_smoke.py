@@ -124,6 +124,16 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     config["total_timesteps"] = 4096
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
+    # A cell stored before the gradient penalty existed ran without one.
+    del config["params"]["disc_grad_penalty"]
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
+    config["params"]["disc_grad_penalty"] = 1.0
+    (folder / "config.json").write_text(json.dumps(config))
+    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
+    config["params"]["disc_grad_penalty"] = 0.0
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
 
 
 def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):

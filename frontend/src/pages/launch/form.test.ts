@@ -39,6 +39,15 @@ describe("field checks mirror the server's", () => {
     expect(problem(f({ type: "str | None", nullable: true }), "")).toBeNull();
   });
 
+  it("takes a nullable number as a number or as empty (the task's default)", () => {
+    const penalty = f({ name: "params.disc_grad_penalty", group: "params", type: "float | None", nullable: true, default: null, minimum: 0 });
+    expect(problem(penalty, "")).toBeNull();
+    expect(problem(penalty, "ten")).toBe('must be a number, got "ten"');
+    expect(problem(penalty, "-1")).toBe("must be >= 0, got -1");
+    expect(buildConfig([penalty], { "params.disc_grad_penalty": "10" }, {})).toEqual({ params: { disc_grad_penalty: 10 } });
+    expect(buildConfig([penalty], { "params.disc_grad_penalty": "" }, {})).toEqual({});
+  });
+
   it("collects problems by field, skipping the picked ones", () => {
     const fields = [f({ name: "seed" }), f({ name: "eval_every", minimum: 1 })];
     expect(problems(fields, { seed: "x", eval_every: "0" })).toEqual({ eval_every: "must be >= 1, got 0" });

@@ -12,9 +12,11 @@ export const PICKED = new Set(["algo", "env_id", "dataset", "label_file", "seed"
 
 export function kind(field: ConfigField): "int" | "float" | "bool" | "choice" | "text" {
   if (field.choices) return "choice";
-  if (field.type === "int") return "int";
-  if (field.type === "float") return "float";
-  if (field.type === "bool") return "bool";
+  // A nullable number ("float | None") is a number that may be left empty.
+  const type = field.type.replace(/ \| None$/, "");
+  if (type === "int") return "int";
+  if (type === "float") return "float";
+  if (type === "bool") return "bool";
   return "text";
 }
 

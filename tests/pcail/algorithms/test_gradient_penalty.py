@@ -1,0 +1,95 @@
+"""The discriminator's gradient penalty (``params.disc_grad_penalty``)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+from torch import nn
+
+from pcail.algorithms import METHODS, MethodContext
+from pcail.algorithms.demos import DemoTensors, PolicyBatch
+from pcail.config import AlgoParams
+
+N, OBS, ACT = 512, 3, 1
+
+
+def _demos(gen: torch.Generator) -> DemoTensors:
+    obs = torch.randn(N, OBS, generator=gen) + 2.0
+    dones = torch.zeros(N)
+    dones[99::100] = 1.0
+    labels = torch.full((N,), float("nan"))
+    labels[:100], labels[100:200] = 1.0, 0.0
+    t = torch.arange(N - 1)
+    pairs = torch.stack([t, t + 1], 1)[dones[:-1] == 0]
+    return DemoTensors(
+        obs=obs,
+        acts=torch.randn(N, ACT, generator=gen) * 0.5 + 0.5,
+        next_obs=obs + 0.1,
+        dones=dones,
+        labels=labels,
+        pairs=pairs,
+    )
+
+
+def _batch(gen: torch.Generator) -> PolicyBatch:
+    obs = torch.randn(N, OBS, generator=gen)
+    return PolicyBatch(
+        obs=obs,
+        acts=torch.randn(N, ACT, generator=gen) * 0.5,
+        next_obs=obs + 0.1,
+        dones=torch.zeros(N),
+        rews=torch.zeros(N),
+    )
+
+
+def _method(algo: str, penalty: float, seed: int = 0):
+    gen = torch.Generator().manual_seed(seed)
+    params = dataclasses.replace(
+        AlgoParams(),
+        disc_grad_penalty=penalty,
+        disc_updates=5,
+        classifier_steps=20,
+        assess_pretrain_steps=5,
+    )
+    ctx = MethodContext(
+        params=params,
+        label_fraction=200 / N,
+        gamma=0.99,
+        policy_log_prob=lambda obs, acts: -0.5 * acts.pow(2).sum(1),
+        rng=np.random.default_rng(seed),
+        log=lambda line: None,
+        return_range=(0.0, 1.0),
+    )
+    torch.manual_seed(seed)
+    method = METHODS[algo](_demos(gen), ctx)
+    method.prepare()
+    return method, _batch(gen)
+
+
+def test_penalty_is_the_squared_slope_in_normalised_units():
+    method, batch = _method("gail", 1.0)
+    linear = nn.Linear(OBS + ACT, 1)
+    method.disc = linear
+    idx = torch.arange(64)
+    penalty = method.gradient_penalty(batch, idx, idx)
+    # logit = w . z + b with z the normalised input: slope w wherever it is read.
+    assert penalty.item() == pytest.approx(linear.weight.pow(2).sum().item(), rel=1e-5)
+
+
+@pytest.mark.parametrize("algo", sorted(METHODS))
+def test_every_method_reports_the_penalty_and_it_flattens_the_logit(algo):
+    def slope_after(penalty: float) -> tuple[float, dict[str, float]]:
+        method, batch = _method(algo, penalty)
+        for _ in range(20):
+            metrics = method.update(batch, 0.5)
+        idx = torch.arange(N)
+        return method.gradient_penalty(batch, idx, idx).item(), metrics
+
+    free, free_metrics = slope_after(0.0)
+    held, held_metrics = slope_after(10.0)
+    assert "disc/grad_penalty" not in free_metrics
+    assert np.isfinite(held_metrics["disc/grad_penalty"])
+    assert held < 0.5 * free
