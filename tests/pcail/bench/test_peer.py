@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pcail.bench.cli import register
-from pcail.bench.imitation_peer import DISC_BUDGET, demo_arrays
+from pcail.bench.imitation_peer import DISC_BUDGET, demo_arrays, imitation_job
 from pcail.bench.peer import (
     CURVE_KEYS,
     Cell,
@@ -24,6 +24,7 @@ from pcail.bench.peer import (
 )
 from pcail.bench.peer_report import side_summary, verdicts, write_report
 from pcail.bench.suites import PENDULUM_PNGAIL
+from pcail.config import TrainConfig
 
 TINY = PeerTask(PENDULUM_PNGAIL, 2048, ("ours", "ppo"))
 
@@ -59,6 +60,19 @@ def test_demo_arrays_are_what_our_loader_reads(tmp_path, peer_demos):
     assert data["next_obs"].shape == (1000, 3) and np.isfinite(data["next_obs"]).all()
     # PN-GAIL stores half the torque; our loader doubles it, clipped to [-2, 2]
     assert np.abs(data["acts"]).max() <= 2.0 and np.abs(data["acts"]).max() > 1.0
+
+
+def test_a_gradient_penalty_is_no_peer_job(tmp_path, peer_demos):
+    """The library's GAIL has no gradient penalty: such a job would not be the
+    same method on both sides, so it is refused by name."""
+    config = TrainConfig(
+        algo="gail",
+        env_id="Swimmer-v5",
+        dataset=str(peer_demos / "2iwil/Swimmer-v2_mixture.npy"),
+    )
+    assert config.params.disc_grad_penalty > 0
+    with pytest.raises(ValueError, match="params.disc_grad_penalty"):
+        imitation_job(config, tmp_path)
 
 
 @pytest.mark.slow
