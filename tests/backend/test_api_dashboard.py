@@ -110,4 +110,8 @@ def test_algorithm_fields_carry_what_a_form_validates(api) -> None:
     assert fields["params.eps"]["exclusive_minimum"] is False
     assert fields["device"]["choices"] == ["auto", "cpu", "cuda"]
     assert fields["label_file"]["nullable"] is True
+    # Empty takes the task's default; a number has the numbers' bounds.
+    penalty = fields["params.disc_grad_penalty"]
+    assert penalty["nullable"] is True and penalty["default"] is None
+    assert (penalty["minimum"], penalty["exclusive_minimum"]) == (0.0, False)
     assert fields["ppo.sde_sample_freq"]["minimum"] is None
