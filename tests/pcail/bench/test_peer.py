@@ -71,7 +71,7 @@ def test_a_gradient_penalty_is_no_peer_job(tmp_path, peer_demos):
         dataset=str(peer_demos / "2iwil/Swimmer-v2_mixture.npy"),
     )
     assert config.params.disc_grad_penalty > 0
-    with pytest.raises(ValueError, match="params.disc_grad_penalty"):
+    with pytest.raises(ValueError, match=r"params\.disc_grad_penalty"):
         imitation_job(config, tmp_path)
 
 
