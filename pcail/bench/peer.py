@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from pcail.bench.datasets import dataset_path
-from pcail.bench.store import ADDED_PARAMS
+from pcail.bench.store import ADDED_PARAMS, ADDED_PPO
 from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
 from pcail.config import PPO_DEFAULTS, PPOParams, TrainConfig
 
@@ -213,7 +213,11 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
         total_timesteps=cell.task.total_timesteps,
         ppo=ppo,
     )
-    venv = VecNormalize(make_vec_env(env_id, ppo.n_envs, cell.seed), gamma=ppo.gamma)
+    venv = VecNormalize(
+        make_vec_env(env_id, ppo.n_envs, cell.seed),
+        norm_reward=ppo.norm_reward,
+        gamma=ppo.gamma,
+    )
     model = make_ppo(venv, ppo, cell.seed, torch.device("cpu"))
     evaluator = Evaluator(env_id, cfg.eval_episodes, cell.seed)
     rows, evals, wall = [], [], 0.0
@@ -280,7 +284,8 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     from pcail.bench.imitation_peer import disc_budget
 
     config = record.get("config", {})
-    out: dict[str, Any] = {"ppo": config.get("ppo")}
+    ppo = config.get("ppo")
+    out: dict[str, Any] = {"ppo": {**ADDED_PPO, **ppo} if ppo else ppo}
     if "disc" in config:  # the imitation side's job
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig

@@ -108,12 +108,15 @@ ADDED_PARAMS: dict[str, Any] = {"disc_grad_penalty": 0.0}
 """Method parameters added after cells were stored, with the value that gives
 the behaviour of the runs made before them (a stored config without the field
 ran with it)."""
+ADDED_PPO: dict[str, Any] = {"norm_reward": True}
+"""The same for PPO settings."""
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
     """A config as plain JSON data without its dataset path and tags (the suite's
     name is a tag: a cell that two suites share is done for both), with the
-    parameters of :data:`ADDED_PARAMS` filled in where a stored one lacks them."""
+    fields of :data:`ADDED_PARAMS` and :data:`ADDED_PPO` filled in where a
+    stored one lacks them."""
     out = {
         k: v
         for k, v in json.loads(json.dumps(config)).items()
@@ -121,6 +124,8 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     }
     if isinstance(out.get("params"), dict):
         out["params"] = {**ADDED_PARAMS, **out["params"]}
+    if isinstance(out.get("ppo"), dict):
+        out["ppo"] = {**ADDED_PPO, **out["ppo"]}
     return out
 
 

@@ -97,7 +97,7 @@ class AdversarialTrainer:
         self.venv = VecNormalize(
             self.recorder, norm_obs=True, norm_reward=False, gamma=ppo.gamma
         )
-        self.scaler = RewardScaler(ppo.n_envs, ppo.gamma)
+        self.scaler = RewardScaler(ppo.n_envs, ppo.gamma, enabled=ppo.norm_reward)
         self.model = make_ppo(self.venv, ppo, config.seed, device)
         ctx = MethodContext(
             params=config.params,

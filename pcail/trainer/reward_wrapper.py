@@ -9,7 +9,7 @@ iteration in one batch, into SB3's rollout buffer and recomputes returns and
 advantages. SB3 has already added ``gamma * V(s_T)`` to the (zero) reward of
 every truncated step; that bootstrap term is kept. Rewards are scaled by the
 running std of their discounted return (VecNormalize's rule), the same for
-every method.
+every method, unless ``ppo.norm_reward`` is off.
 """
 
 from __future__ import annotations
@@ -86,12 +86,15 @@ class TransitionRecorder(VecEnvWrapper):
 
 
 class RewardScaler:
-    """Divides rewards by the running std of their discounted return."""
+    """Divides rewards by the running std of their discounted return; with
+    ``enabled`` False it passes them through (and still tracks the std)."""
 
-    def __init__(self, n_envs: int, gamma: float, clip: float = 10.0) -> None:
+    def __init__(
+        self, n_envs: int, gamma: float, clip: float = 10.0, enabled: bool = True
+    ) -> None:
         self.rms = RunningMeanStd(shape=())
         self.ret = np.zeros(n_envs)
-        self.gamma, self.clip = gamma, clip
+        self.gamma, self.clip, self.enabled = gamma, clip, enabled
 
     def __call__(self, rews: np.ndarray, episode_starts: np.ndarray) -> np.ndarray:
         """``rews`` and ``episode_starts`` of shape (n_steps, n_envs)."""
@@ -100,6 +103,8 @@ class RewardScaler:
             self.ret = self.ret * self.gamma * (1.0 - episode_starts[t]) + rews[t]
             returns[t] = self.ret
         self.rms.update(returns.reshape(-1))
+        if not self.enabled:
+            return rews
         return np.clip(rews / np.sqrt(self.rms.var + 1e-8), -self.clip, self.clip)
 
     def state(self) -> dict[str, object]:

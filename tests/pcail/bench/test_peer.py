@@ -215,6 +215,7 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     # Ours stored before the gradient penalty existed ran without one: current.
     before = Cell(TINY, "ours", 1)
     older = {k: v for k, v in cell_settings(before).items() if k != "grad_penalty"}
+    older["ppo"] = {k: v for k, v in older["ppo"].items() if k != "norm_reward"}
     _store(tmp_path, before, older)
     assert is_current(before, stored_record(before, tmp_path))
     _store(tmp_path, before, cell_settings(before) | {"grad_penalty": 1.0})

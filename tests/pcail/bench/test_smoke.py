@@ -134,6 +134,16 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     config["params"]["disc_grad_penalty"] = 0.0
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
+    # ... and one stored before reward scaling could be turned off scaled it.
+    del config["ppo"]["norm_reward"]
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
+    config["ppo"]["norm_reward"] = False
+    (folder / "config.json").write_text(json.dumps(config))
+    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
+    config["ppo"]["norm_reward"] = True
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
 
 
 def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
