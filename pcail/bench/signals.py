@@ -120,7 +120,7 @@ def signals_section(
         lines.append(
             f"| {key} | {len(runs)} | {med('iterations'):.0f} "
             f"| {_fmt(med('alpha_end'))} | {_fmt(med('phase_change'), 0)} "
-            f"| {_fmt(med('promise_r2'), 3)} | {_fmt(med('target_high_alpha'))} "
+            f"| {_fmt(med('promise_r2'), 3)} | {_fmt(med('target_high_alpha'))} | "
             + " | ".join(_fmt(med(f"target_{g}")) for g in GROUPS)
             + " |"
         )

@@ -182,6 +182,8 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     signals = parts["PCAIL's signals"]
     assert "| pendulum-pngail | 1 | 2 | 1.00 | - |" in signals
     assert "| hopper-2iwil | 1 | 2 | 1.00 | - |" in signals
+    table = [line for line in signals.splitlines() if line.startswith("|")]
+    assert {line.count("|") for line in table} == {11}  # every row, every column
     trust = parts["Trust diagnostics"]
     assert "| pendulum-pngail | gail | 1 |" in trust
     assert (
