@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 
 from pcail.bench.datasets import dataset_path
-from pcail.bench.store import ADDED_PARAMS, ADDED_PPO
+from pcail.bench.store import comparable
 from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
 from pcail.config import PPO_DEFAULTS, PPOParams, TrainConfig
 
@@ -274,8 +274,8 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
     if cell.side in ("ours", "imitation"):
         params = train_config(cell, Path("-")).params
         out["disc"] = disc_budget(dataclasses.asdict(params))
-    if cell.side == "ours":
-        out["grad_penalty"] = params.disc_grad_penalty
+        if cell.side == "ours":
+            out["grad_penalty"] = params.disc_grad_penalty
     return out
 
 
@@ -283,15 +283,13 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     """:func:`cell_settings` as a stored cell recorded them."""
     from pcail.bench.imitation_peer import disc_budget
 
-    config = record.get("config", {})
-    ppo = config.get("ppo")
-    out: dict[str, Any] = {"ppo": {**ADDED_PPO, **ppo} if ppo else ppo}
+    config = comparable(record.get("config", {}))  # fields added since: filled
+    out: dict[str, Any] = {"ppo": config.get("ppo")}
     if "disc" in config:  # the imitation side's job
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
-        params = {**ADDED_PARAMS, **config["params"]}
-        out["disc"] = disc_budget(params)
-        out["grad_penalty"] = params["disc_grad_penalty"]
+        out["disc"] = disc_budget(config["params"])
+        out["grad_penalty"] = config["params"]["disc_grad_penalty"]
     return out
 
 

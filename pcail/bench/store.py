@@ -104,28 +104,27 @@ def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
     return [json.loads(line) for line in text.splitlines() if line]
 
 
-ADDED_PARAMS: dict[str, Any] = {"disc_grad_penalty": 0.0}
-"""Method parameters added after cells were stored, with the value that gives
-the behaviour of the runs made before them (a stored config without the field
-ran with it)."""
-ADDED_PPO: dict[str, Any] = {"norm_reward": True}
-"""The same for PPO settings."""
+ADDED_FIELDS: dict[str, dict[str, Any]] = {
+    "params": {"disc_grad_penalty": 0.0},
+    "ppo": {"norm_reward": True},
+}
+"""Fields added to a config group after cells were stored, with the value that
+gives the behaviour of the runs made before them (a stored config without the
+field ran with it)."""
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
     """A config as plain JSON data without its dataset path and tags (the suite's
     name is a tag: a cell that two suites share is done for both), with the
-    fields of :data:`ADDED_PARAMS` and :data:`ADDED_PPO` filled in where a
-    stored one lacks them."""
+    fields of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
     out = {
         k: v
         for k, v in json.loads(json.dumps(config)).items()
         if k not in ("dataset", "tags")
     }
-    if isinstance(out.get("params"), dict):
-        out["params"] = {**ADDED_PARAMS, **out["params"]}
-    if isinstance(out.get("ppo"), dict):
-        out["ppo"] = {**ADDED_PPO, **out["ppo"]}
+    for group, added in ADDED_FIELDS.items():
+        if isinstance(out.get(group), dict):
+            out[group] = {**added, **out[group]}
     return out
 
 

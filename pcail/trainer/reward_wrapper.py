@@ -87,7 +87,7 @@ class TransitionRecorder(VecEnvWrapper):
 
 class RewardScaler:
     """Divides rewards by the running std of their discounted return; with
-    ``enabled`` False it passes them through (and still tracks the std)."""
+    ``enabled`` False it passes them through untouched."""
 
     def __init__(
         self, n_envs: int, gamma: float, clip: float = 10.0, enabled: bool = True
@@ -98,13 +98,13 @@ class RewardScaler:
 
     def __call__(self, rews: np.ndarray, episode_starts: np.ndarray) -> np.ndarray:
         """``rews`` and ``episode_starts`` of shape (n_steps, n_envs)."""
+        if not self.enabled:
+            return rews
         returns = np.empty_like(rews, dtype=np.float64)
         for t in range(len(rews)):
             self.ret = self.ret * self.gamma * (1.0 - episode_starts[t]) + rews[t]
             returns[t] = self.ret
         self.rms.update(returns.reshape(-1))
-        if not self.enabled:
-            return rews
         return np.clip(rews / np.sqrt(self.rms.var + 1e-8), -self.clip, self.clip)
 
     def state(self) -> dict[str, object]:

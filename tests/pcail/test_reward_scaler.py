@@ -27,9 +27,8 @@ def test_scaling_divides_by_the_discounted_returns_std():
     assert ratio[0, 0] > 5.0  # returns over ~100 steps are far wider than a step
 
 
-def test_off_passes_rewards_through_and_still_tracks_the_std():
+def test_off_passes_rewards_through():
     rews, starts = _rewards()
     off, on = RewardScaler(4, 0.99, enabled=False), RewardScaler(4, 0.99)
     assert np.array_equal(off(rews, starts), rews)
-    on(rews, starts)
-    assert off.rms.var == pytest.approx(on.rms.var)
+    assert not np.allclose(on(rews, starts), rews)
