@@ -108,7 +108,7 @@ PPO_DEFAULTS: dict[str, PPOParams] = {
         sde_sample_freq=4,
         target_kl=0.02,
     ),
-    "Hopper-v5": _MUJOCO,
+    "Hopper-v5": dataclasses.replace(_MUJOCO, norm_reward=False),
     "Walker2d-v5": _MUJOCO,
     "HalfCheetah-v5": _MUJOCO,
     "Swimmer-v5": dataclasses.replace(_MUJOCO, gamma=0.9999),
@@ -129,7 +129,11 @@ Then, at 4 x 512 with the guard (GAIL, mean of seeds 0-4): lr 1e-3, gamma
 0.005: -562; gamma 0.99, lr 5e-4, entropy 0.005 (chosen): -489, and -520 on
 the held-out seeds 5-9. The MuJoCo setting is the one the project's Hopper
 and Ant experts were trained with (true reward: Hopper 3112 at 300k); 1M
-timesteps give 489 iterations, 200k on Pendulum 98."""
+timesteps give 489 iterations, 200k on Pendulum 98. On Hopper the learned
+reward reaches PPO unscaled (``norm_reward`` off, imitation's recipe): GAIL
+on the 2IWIL pairs at 1M, seeds 0-4, scored 2389 +- 1074 with the running
+scale and 2909 +- 538 without (docs/benchmarks.md, "Reward scaling on
+Hopper"); the other tasks keep the scale until measured."""
 
 
 DISC_GRAD_PENALTY: dict[str, float] = {

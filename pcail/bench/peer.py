@@ -266,11 +266,13 @@ def ppo_of(cell: Cell) -> PPOParams:
 
 def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
-    settings, (the GAIL sides) the discriminator budget and (ours) the
-    discriminator's gradient penalty."""
-    from pcail.bench.imitation_peer import disc_budget
+    settings (the imitation side: those its script reads), (the GAIL sides)
+    the discriminator budget and (ours) the discriminator's gradient penalty."""
+    from pcail.bench.imitation_peer import disc_budget, peer_ppo
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
+    if cell.side == "imitation":
+        out["ppo"] = peer_ppo(out["ppo"])
     if cell.side in ("ours", "imitation"):
         params = train_config(cell, Path("-")).params
         out["disc"] = disc_budget(dataclasses.asdict(params))
@@ -281,11 +283,12 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
 
 def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     """:func:`cell_settings` as a stored cell recorded them."""
-    from pcail.bench.imitation_peer import disc_budget
+    from pcail.bench.imitation_peer import disc_budget, peer_ppo
 
     config = comparable(record.get("config", {}))  # fields added since: filled
     out: dict[str, Any] = {"ppo": config.get("ppo")}
     if "disc" in config:  # the imitation side's job
+        out["ppo"] = peer_ppo(config["ppo"])
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
         out["disc"] = disc_budget(config["params"])

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -18,6 +19,7 @@ from pcail.bench.peer import (
     is_current,
     load_cells,
     peer_tasks,
+    ppo_of,
     run_cells,
     run_score_of,
     stored_record,
@@ -227,6 +229,20 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     assert "2 stored cells were measured under earlier" in path.read_text()
 
 
+def test_reward_scaling_is_no_setting_of_the_imitation_side(tmp_path):
+    """The library feeds PPO the raw reward, so a change of ``norm_reward``
+    (Hopper's default went off) must not stale its cells, but does stale ours."""
+    peer, ours = Cell(TINY, "imitation", 0), Cell(TINY, "ours", 0)
+    assert "norm_reward" not in cell_settings(peer)["ppo"]
+    for cell in (peer, ours):
+        settings = cell_settings(cell)
+        flipped = not dataclasses.asdict(ppo_of(cell))["norm_reward"]
+        settings["ppo"] = {**settings["ppo"], "norm_reward": flipped}
+        _store(tmp_path, cell, settings)
+    assert is_current(peer, stored_record(peer, tmp_path))
+    assert not is_current(ours, stored_record(ours, tmp_path))
+
+
 def test_a_failing_peer_script_comes_back_as_an_error_not_an_exception(
     tmp_path, peer_demos
 ):
@@ -245,4 +261,5 @@ def test_a_failing_peer_script_comes_back_as_an_error_not_an_exception(
     assert "imitation script failed: ModuleNotFoundError: imitation" in out["error"]
     job = json.loads((venv / "speed-run" / "job.json").read_text())
     assert job["env_id"] == "Hopper-v5" and job["ppo"]["n_envs"] == 8
+    assert "norm_reward" not in job["ppo"]  # the library never scales it
     assert job["eval_every"] == 1  # one 2048-step iteration: the final evaluation
