@@ -132,8 +132,8 @@ and Ant experts were trained with (true reward: Hopper 3112 at 300k); 1M
 timesteps give 489 iterations, 200k on Pendulum 98. On Hopper the learned
 reward reaches PPO unscaled (``norm_reward`` off, imitation's recipe): GAIL
 on the 2IWIL pairs at 1M, seeds 0-4, scored 2389 +- 1074 with the running
-scale and 2909 +- 538 without (docs/benchmarks.md, "Reward scaling on
-Hopper"); the other tasks keep the scale until measured."""
+scale and 2909 +- 538 without (docs/benchmarks.md, "Reward scaling"); the
+other tasks keep the scale until measured."""
 
 
 DISC_GRAD_PENALTY: dict[str, float] = {
