@@ -139,11 +139,14 @@ other tasks keep the scale until measured."""
 DISC_GRAD_PENALTY: dict[str, float] = {
     **{env_id: 0.0 for env_id in ENV_IDS},
     "Swimmer-v5": 10.0,
+    "HalfCheetah-v5": 10.0,
 }
 """Per-task default of ``AlgoParams.disc_grad_penalty``, chosen by measurement
-(docs/benchmarks.md, "Discriminator"): without it Swimmer's discriminator wins
-(GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second half of
-1M timesteps); elsewhere it stays off, D(policy) being 0.57-0.80 there."""
+(docs/benchmarks.md, "Discriminator"): without it the discriminator wins on
+Swimmer (GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second
+half of 1M timesteps) and on HalfCheetah's clean expert episodes (D 1.000,
+4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %);
+elsewhere it stays off, D(policy) being 0.57-0.80 there."""
 
 
 @dataclasses.dataclass(frozen=True)

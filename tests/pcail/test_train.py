@@ -278,6 +278,7 @@ def test_gradient_penalty_takes_the_tasks_default_unless_given():
         return config.params.disc_grad_penalty
 
     assert penalty("Swimmer-v5") == DISC_GRAD_PENALTY["Swimmer-v5"] > 0
+    assert penalty("HalfCheetah-v5") == DISC_GRAD_PENALTY["HalfCheetah-v5"] > 0
     assert penalty("Hopper-v5") == 0.0
     assert penalty("Swimmer-v5", disc_grad_penalty=0.0) == 0.0
     assert penalty("Hopper-v5", disc_grad_penalty=2.5) == 2.5
