@@ -87,9 +87,10 @@ class PPOParams:
     """Trust-region guard: PPO ends an iteration's epochs once a minibatch's
     approx_kl exceeds 1.5 * target_kl (SB3's rule); 0 turns the guard off."""
     norm_reward: bool = True
-    """Divide the reward (a method's learned reward; the true one for PPO
-    alone) by the running std of its discounted return, VecNormalize's rule;
-    off, PPO sees it as it is (imitation's recipe)."""
+    """Divide a method's learned reward by the running std of its discounted
+    return, VecNormalize's rule; off, PPO sees it as it is (imitation's
+    recipe). PPO on the true reward (the peer benchmark's ppo sides) always
+    scales it."""
 
 
 _MUJOCO = PPOParams(n_envs=8, n_steps=256, batch_size=256, target_kl=0.02)

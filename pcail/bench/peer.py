@@ -195,7 +195,11 @@ def run_imitation(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
 
 
 def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
-    """The generator alone on the true reward, evaluated like every side."""
+    """The generator alone on the true reward, evaluated like every side.
+
+    The true reward is always scaled (VecNormalize), whatever ``norm_reward``
+    says of the learned one: unscaled, Hopper's true-reward PPO (seed 0)
+    ended at 719 against 3550 scaled."""
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -214,9 +218,7 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
         ppo=ppo,
     )
     venv = VecNormalize(
-        make_vec_env(env_id, ppo.n_envs, cell.seed),
-        norm_reward=ppo.norm_reward,
-        gamma=ppo.gamma,
+        make_vec_env(env_id, ppo.n_envs, cell.seed), norm_reward=True, gamma=ppo.gamma
     )
     model = make_ppo(venv, ppo, cell.seed, torch.device("cpu"))
     evaluator = Evaluator(env_id, cfg.eval_episodes, cell.seed)
@@ -249,7 +251,11 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     finally:
         evaluator.close()
     return {
-        "config": {"env_id": env_id, "ppo": dataclasses.asdict(ppo), "true_reward": 1},
+        "config": {
+            "env_id": env_id,
+            "ppo": {**dataclasses.asdict(ppo), "norm_reward": True},
+            "true_reward": 1,
+        },
         "score": run_score(evals),
         "iterations": cfg.n_iterations,
         "timesteps": int(model.num_timesteps),
@@ -266,12 +272,13 @@ def ppo_of(cell: Cell) -> PPOParams:
 
 def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
-    settings (the imitation side: those its script reads), (the GAIL sides)
+    settings (but for ours, without ``norm_reward``: the library never scales
+    its reward, true-reward PPO always does), (the GAIL sides)
     the discriminator budget and (ours) the discriminator's gradient penalty."""
     from pcail.bench.imitation_peer import disc_budget, peer_ppo
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
-    if cell.side == "imitation":
+    if cell.side != "ours":  # norm_reward is the scale of our learned reward
         out["ppo"] = peer_ppo(out["ppo"])
     if cell.side in ("ours", "imitation"):
         params = train_config(cell, Path("-")).params
@@ -287,8 +294,9 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
 
     config = comparable(record.get("config", {}))  # fields added since: filled
     out: dict[str, Any] = {"ppo": config.get("ppo")}
+    if "params" not in config and isinstance(out["ppo"], dict):  # not ours
+        out["ppo"] = peer_ppo(out["ppo"])
     if "disc" in config:  # the imitation side's job
-        out["ppo"] = peer_ppo(config["ppo"])
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
         out["disc"] = disc_budget(config["params"])

@@ -229,18 +229,21 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     assert "2 stored cells were measured under earlier" in path.read_text()
 
 
-def test_reward_scaling_is_no_setting_of_the_imitation_side(tmp_path):
-    """The library feeds PPO the raw reward, so a change of ``norm_reward``
-    (Hopper's default went off) must not stale its cells, but does stale ours."""
-    peer, ours = Cell(TINY, "imitation", 0), Cell(TINY, "ours", 0)
-    assert "norm_reward" not in cell_settings(peer)["ppo"]
-    for cell in (peer, ours):
+def test_reward_scaling_is_a_setting_of_our_side_only(tmp_path):
+    """``norm_reward`` scales our learned reward: the library never scales
+    its reward and true-reward PPO always does, so flipping it (Hopper's
+    default went off) must stale our cells only."""
+    ours = Cell(TINY, "ours", 0)
+    others = (Cell(TINY, "imitation", 0), Cell(TINY, "ppo", 0))
+    for cell in (ours, *others):
+        assert ("norm_reward" in cell_settings(cell)["ppo"]) == (cell is ours)
         settings = cell_settings(cell)
         flipped = not dataclasses.asdict(ppo_of(cell))["norm_reward"]
         settings["ppo"] = {**settings["ppo"], "norm_reward": flipped}
         _store(tmp_path, cell, settings)
-    assert is_current(peer, stored_record(peer, tmp_path))
     assert not is_current(ours, stored_record(ours, tmp_path))
+    for cell in others:
+        assert is_current(cell, stored_record(cell, tmp_path))
 
 
 def test_a_failing_peer_script_comes_back_as_an_error_not_an_exception(
