@@ -130,9 +130,10 @@ def disc_budget(params: Mapping[str, Any]) -> dict[str, Any]:
     return {key: params.get(field) for key, field in DISC_BUDGET.items()}
 
 
-def peer_ppo(ppo: Mapping[str, Any]) -> dict[str, Any]:
-    """The PPO settings the peer script reads: all but ``norm_reward``, since
-    the library feeds PPO the raw learned reward whatever that says."""
+def without_reward_scale(ppo: Mapping[str, Any]) -> dict[str, Any]:
+    """PPO settings without ``norm_reward``, the scale of our learned reward:
+    the library feeds PPO its raw reward, true-reward PPO always scales it, so
+    neither side's job depends on that field."""
     return {k: v for k, v in ppo.items() if k != "norm_reward"}
 
 
@@ -161,7 +162,7 @@ def imitation_job(config: TrainConfig, run_dir: Path) -> dict[str, Any]:
         "timesteps": config.n_iterations * config.steps_per_iteration,
         "seed": config.seed,
         "hidden": list(HIDDEN),
-        "ppo": peer_ppo(dataclasses.asdict(config.ppo_params)),
+        "ppo": without_reward_scale(dataclasses.asdict(config.ppo_params)),
         "disc": disc_budget(dataclasses.asdict(config.params)),
         "eval_every": config.eval_every,
         "eval_episodes": config.eval_episodes,

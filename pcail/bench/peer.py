@@ -272,14 +272,13 @@ def ppo_of(cell: Cell) -> PPOParams:
 
 def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
-    settings (but for ours, without ``norm_reward``: the library never scales
-    its reward, true-reward PPO always does), (the GAIL sides)
-    the discriminator budget and (ours) the discriminator's gradient penalty."""
-    from pcail.bench.imitation_peer import disc_budget, peer_ppo
+    settings (``norm_reward`` on our side only), (the GAIL sides) the
+    discriminator budget and (ours) the discriminator's gradient penalty."""
+    from pcail.bench.imitation_peer import disc_budget, without_reward_scale
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
     if cell.side != "ours":  # norm_reward is the scale of our learned reward
-        out["ppo"] = peer_ppo(out["ppo"])
+        out["ppo"] = without_reward_scale(out["ppo"])
     if cell.side in ("ours", "imitation"):
         params = train_config(cell, Path("-")).params
         out["disc"] = disc_budget(dataclasses.asdict(params))
@@ -290,12 +289,12 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
 
 def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     """:func:`cell_settings` as a stored cell recorded them."""
-    from pcail.bench.imitation_peer import disc_budget, peer_ppo
+    from pcail.bench.imitation_peer import disc_budget, without_reward_scale
 
     config = comparable(record.get("config", {}))  # fields added since: filled
     out: dict[str, Any] = {"ppo": config.get("ppo")}
     if "params" not in config and isinstance(out["ppo"], dict):  # not ours
-        out["ppo"] = peer_ppo(out["ppo"])
+        out["ppo"] = without_reward_scale(out["ppo"])
     if "disc" in config:  # the imitation side's job
         out["disc"] = config["disc"]
     elif "params" in config:  # our TrainConfig
