@@ -147,7 +147,10 @@ DISC_GRAD_PENALTY: dict[str, float] = {
 Swimmer (GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second
 half of 1M timesteps) and on HalfCheetah's clean expert episodes (D 1.000,
 4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %);
-elsewhere it stays off, D(policy) being 0.57-0.80 there."""
+elsewhere it stays off, GAIL's D(policy) being 0.57-0.80 there. On Pendulum
+PCAIL's and PCAIL\\D's D(policy) saturates (0.99-1.00) without it, but the
+penalty costs their learning (PCAIL\\D, seed 0: -305 off, -1067 at 1), so
+it stays off there too."""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -2,7 +2,9 @@
 
 Per task and side, over seeds: mean +- std, IQM with its 95 % bootstrap
 interval (:mod:`pcail.bench.stats`) of the score (deterministic) and of the
-stochastic evaluations' last-5 mean, and the diagnostics that say whether a
+stochastic evaluations' last-5 mean; the deterministic mean over each run's
+second half of evaluations (a steadier figure than the last 5, which one
+fall of the hopper moves by hundreds), and the diagnostics that say whether a
 run can be trusted, each the median over seeds of a per-run median over the
 second half of the run: ``gen/approx_kl`` (trust region: at most 0.05),
 ``disc/policy_median`` (learned reward alive: at most 0.95), and the
@@ -48,6 +50,7 @@ def side_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
 def _side_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
     scores = [r["score"] for r in records]
     stoch = [run_score_of(r["curve"], "eval/return_stochastic_mean") for r in records]
+    late = [second_half_mean(r["curve"], "eval/return_mean") for r in records]
     med = {
         key: float(np.nanmedian([second_half_median(r["curve"], key) for r in records]))
         for key in ("gen/approx_kl", "disc/policy_median")
@@ -63,6 +66,7 @@ def _side_summary(records: Sequence[dict[str, Any]]) -> dict[str, Any]:
         "stochastic": cell_stats([s for s in stoch if np.isfinite(s)])
         if any(np.isfinite(s) for s in stoch)
         else None,
+        "second_half": cell_stats(late),
         "approx_kl": med["gen/approx_kl"],
         "policy_median": med["disc/policy_median"],
         "std_end": float(np.nanmedian(std_end)) if std_end else float("nan"),
@@ -98,6 +102,11 @@ def verdicts(task: PeerTask, summary: dict[str, dict[str, Any]]) -> list[str]:
                 else ""
             )
         )
+        out.append(
+            f"- over the second half of the evaluations: ours "
+            f"{ours['second_half'].mean:.0f} against imitation's "
+            f"{peer['second_half'].mean:.0f}."
+        )
     if task.dataset.env_id == "Pendulum-v1":
         ok = mean >= PENDULUM_TARGET
         out.append(
@@ -115,6 +124,12 @@ def verdicts(task: PeerTask, summary: dict[str, dict[str, Any]]) -> list[str]:
             line += f": {'passes' if ok else 'FAILS'} the 85 % bar."
         out.append(line + ("" if line.endswith(".") else "."))
     return out
+
+
+def second_half_mean(curve: Sequence[dict[str, float]], key: str) -> float:
+    """Mean of ``key`` over the second half of the rows that carry it."""
+    values = [x[key] for x in curve if key in x]
+    return float(np.mean(values[len(values) // 2 :])) if values else float("nan")
 
 
 def _overlap(a: CellStats, b: CellStats) -> bool:
@@ -174,7 +189,9 @@ def write_report(
         "",
         "Written by `pcail bench peer` (see `docs/benchmarks.md`). Score = mean "
         "deterministic eval return of the last 5 evaluations (5 episodes every 10 "
-        "iterations); 'stochastic' = the same with sampled actions. IQM with its "
+        "iterations); 'second half' = the deterministic mean over the second half "
+        "of a run's evaluations; 'stochastic' = the last 5 with sampled actions. "
+        "IQM with its "
         "95 % bootstrap interval over seeds. approx_kl and D(policy) are medians "
         "over the second half of each run, then over seeds; std is the policy's "
         "final action std. `ppo` = the generator alone on the true reward "
@@ -208,15 +225,17 @@ def write_report(
         summary = {side: side_summary(rs) for side, rs in by_side.items()}
         lines += [
             "| side | seeds | iterations | score mean +- std | score IQM [95 % CI] "
-            "| stochastic mean +- std | approx_kl | D(policy) | final std "
-            "| timesteps/s |",
-            "|---|---|---|---|---|---|---|---|---|---|",
+            "| second half mean +- std | stochastic mean +- std | approx_kl "
+            "| D(policy) | final std | timesteps/s |",
+            "|---|---|---|---|---|---|---|---|---|---|---|",
         ]
         for side, s in summary.items():
             mean, iqm = _stats_text(s["score"])
             stoch, _ = _stats_text(s["stochastic"])
+            late, _ = _stats_text(s["second_half"])
             lines.append(
-                f"| {side} | {s['n']} | {s['iterations']} | {mean} | {iqm} | {stoch} "
+                f"| {side} | {s['n']} | {s['iterations']} | {mean} | {iqm} | {late} "
+                f"| {stoch} "
                 f"| {_fmt(s['approx_kl'], 3)} | {_fmt(s['policy_median'], 3)} "
                 f"| {_fmt(s['std_end'], 2)} | {_fmt(s['steps_per_s'])} |"
             )

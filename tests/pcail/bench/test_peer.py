@@ -146,6 +146,17 @@ def test_verdicts_name_what_fails():
     assert "OVER" not in text and "at least as good" in text and "met" in text
 
 
+def test_second_half_mean_reads_the_late_evaluations_only():
+    early_low = _record(-400, 0.02, 0.6)
+    for row in early_low["curve"][:10]:  # the first half of 20 evaluations
+        row["eval/return_mean"] = -1000.0
+    ours = side_summary([early_low])
+    assert ours["second_half"].mean == pytest.approx(-400)
+    peer = side_summary([_record(-500, 0.02, 0.6)])
+    text = "\n".join(verdicts(peer_tasks()[0], {"ours": ours, "imitation": peer}))
+    assert "second half of the evaluations: ours -400 against imitation's -500" in text
+
+
 def test_expert_check_against_85_percent():
     hopper = peer_tasks()[2]
     assert hopper.expert_return is not None
@@ -163,7 +174,8 @@ def test_report_has_a_table_and_a_figure_per_measured_task(tmp_path):
     }
     path = write_report(peer_tasks(), records, tmp_path)
     text = path.read_text()
-    assert "| ours | 2 | 20 | -525 +- 35 |" in text
+    assert "| ours | 2 | 20 | -525 +- 35 | -525 [" in text
+    assert "| -525 +- 35 | -535 +- 35 |" in text  # second half, then stochastic
     assert "| imitation | 1 | 20 | -600 +- 0 | -600 one seed: no interval |" in text
     assert (tmp_path / "figures" / "pendulum-pngail.png").stat().st_size > 5000
     assert text.count("Not measured yet.") == 3
