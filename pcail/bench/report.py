@@ -30,7 +30,7 @@ from pcail.bench.records import TASK_METRICS, RunRecord, load_records
 from pcail.bench.signals import signals_section
 from pcail.bench.stats import CellStats
 from pcail.bench.store import SuiteStore
-from pcail.bench.suites import Suite, TaskSpec, applies
+from pcail.bench.suites import Suite, TaskSpec, applies, get_suite
 from pcail.envs import USV_ENV_ID
 
 NA = "not available here"
@@ -103,8 +103,27 @@ def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> lis
         "",
         f"Reproduce: `pcail bench run --suite {suite.name}` then "
         f"`pcail bench report --suite {suite.name}` (results in `{store.root}`).",
+        *_superseded(suite),
     ]
     return lines
+
+
+def _superseded(suite: Suite) -> list[str]:
+    """The note that a larger suite measures this one's datasets at scale."""
+    if not suite.superseded_by:
+        return []
+    other = get_suite(suite.superseded_by)
+    keys = {t.dataset.key for t in other.tasks}
+    shared = [t.dataset.key for t in suite.tasks if t.dataset.key in keys]
+    if not shared:
+        return []
+    return [
+        "",
+        f"**Superseded** on {', '.join(shared)} by suite `{other.name}`: the same "
+        f"data at the paper's budgets with {len(other.seeds)} seeds "
+        f"(`docs/results/{other.name}/report.md`). Read this suite's figures "
+        "there as a quick look at a smaller budget, not as the result.",
+    ]
 
 
 def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:

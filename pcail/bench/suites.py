@@ -117,6 +117,8 @@ class Suite:
         eval_every: iterations between evaluations.
         eval_episodes: episodes per evaluation.
         checkpoint_every: iterations between checkpoints.
+        superseded_by: the suite whose report measures this one's datasets at
+            the paper's budgets; this one's report says so and points there.
     """
 
     name: str
@@ -128,6 +130,7 @@ class Suite:
     eval_every: int = 10
     eval_episodes: int = 5
     checkpoint_every: int = 10
+    superseded_by: str = ""
 
     def subset(
         self,
@@ -327,6 +330,7 @@ CPU = Suite(
         ),
         TaskSpec(PENDULUM_BUNDLED, _CPU_PENDULUM_STEPS),
     ),
+    superseded_by="paper-core",
 )
 
 _PAPER_STEPS = 1_000_000

@@ -8,7 +8,7 @@ import pytest
 from pcail.bench.cli import COMMITTED_ROOTS
 from pcail.bench.datasets import dataset_path
 from pcail.bench.store import comparable
-from pcail.bench.suites import ABLATION, ANT_UID, PAPER, PAPER_CORE
+from pcail.bench.suites import ABLATION, ANT_UID, PAPER, PAPER_CORE, SUITES, get_suite
 from pcail.config import ALGORITHMS
 from pcail.data.dataset import Dataset
 
@@ -103,3 +103,19 @@ def test_ablation_is_issue_15s_matrix_and_shares_paper_core_cells():
         mine = comparable(ABLATION.config(spec, "d").to_dict())
         assert mine == comparable(PAPER_CORE.config(core[spec.run_id], "d").to_dict())
     assert COMMITTED_ROOTS["ablation"] == COMMITTED_ROOTS["paper-core"]
+
+
+def test_cpu_report_says_paper_core_supersedes_it_on_the_shared_data(tmp_path):
+    from pcail.bench.report import write_report
+
+    cpu = write_report(get_suite("cpu"), tmp_path / "cpu").read_text()
+    assert (
+        "**Superseded** on hopper-2iwil, pendulum-pngail, usv-operators, "
+        "halfcheetah-2iwil by suite `paper-core`: the same data at the paper's "
+        "budgets with 5 seeds (`docs/results/paper-core/report.md`)"
+    ) in cpu
+    core = write_report(get_suite("paper-core"), tmp_path / "core").read_text()
+    assert "Superseded" not in core
+    assert all(
+        not s.superseded_by or s.superseded_by in SUITES for s in SUITES.values()
+    )
