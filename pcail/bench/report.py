@@ -13,11 +13,11 @@ from __future__ import annotations
 
 import datetime as dt
 import json
-import math
 from collections.abc import Sequence
 from pathlib import Path
 
 from pcail.bench import figures, tables
+from pcail.bench.datasets import DatasetUnavailable, dataset_path
 from pcail.bench.diagnostics import diagnostics_section
 from pcail.bench.paper import (
     ISSUE_REFERENCES,
@@ -276,17 +276,21 @@ def _usv(
     table = tables.metric_table(
         records, key, task.label_fractions[0], suite.methods, TASK_METRICS
     )
-    path = store.root / "datasets" / f"{key}-s{task.dataset.seed}.npz"
-    demo = demonstrator_metrics(path) if path.is_file() else {}
     lines = _header(["method", *TASK_METRICS])
-    lines.append(
-        _row(
-            [
-                "demonstrators (this data)",
-                *(f"{demo.get(n, math.nan):.2f}" for n in TASK_METRICS),
-            ]
+    try:  # made (seconds) where a fresh clone's store does not hold it yet
+        demo = demonstrator_metrics(dataset_path(task.dataset, store.root))
+        lines.append(
+            _row(
+                [
+                    "demonstrators (this data)",
+                    *(f"{demo[n]:.2f}" for n in TASK_METRICS),
+                ]
+            )
         )
-    )
+    except DatasetUnavailable as exc:
+        lines.append(
+            _row([f"demonstrators (not available: {exc})", *["-"] * len(TASK_METRICS)])
+        )
     for name, figures_of in (
         ("paper's human operators", PAPER_USV_OPERATORS),
         ("paper's PCAIL", PAPER_USV_PCAIL),

@@ -119,3 +119,13 @@ def test_cpu_report_says_paper_core_supersedes_it_on_the_shared_data(tmp_path):
     assert all(
         not s.superseded_by or s.superseded_by in SUITES for s in SUITES.values()
     )
+
+
+def test_usv_table_reads_the_demonstrators_from_a_fresh_store(tmp_path):
+    from pcail.bench.report import write_report
+
+    text = write_report(get_suite("paper-core"), tmp_path).read_text()
+    row = next(x for x in text.splitlines() if x.startswith("| demonstrators"))
+    success, efficiency, safety = (float(c) for c in row.strip("|").split("|")[1:])
+    # the simulated operators sit near the paper's human ones (62 %, 1.48, 82 %)
+    assert 0.4 < success < 0.8 and 1.2 < efficiency < 1.8 and 0.6 < safety < 1.0
