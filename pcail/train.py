@@ -69,7 +69,11 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
     rng = np.random.default_rng([config.seed, 1])
     threshold = None if config.soft_labels else config.label_threshold
     labels = simulate_labels(
-        dataset, config.label_fraction, rng=rng, threshold=threshold
+        dataset,
+        config.label_fraction,
+        rng=rng,
+        threshold=threshold,
+        stratified=config.stratified_labels,
     )
     return labels.to_step_labels(dataset)
 

@@ -105,12 +105,13 @@ def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
 
 
 ADDED_FIELDS: dict[str, dict[str, Any]] = {
+    "config": {"stratified_labels": False},
     "params": {"disc_grad_penalty": 0.0},
     "ppo": {"norm_reward": True},
 }
-"""Fields added to a config group after cells were stored, with the value that
-gives the behaviour of the runs made before them (a stored config without the
-field ran with it)."""
+"""Fields added to a config group (``config``: the top level) after cells were
+stored, with the value that gives the behaviour of the runs made before them
+(a stored config without the field ran with it)."""
 
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
@@ -123,7 +124,9 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
         if k not in ("dataset", "tags")
     }
     for group, added in ADDED_FIELDS.items():
-        if isinstance(out.get(group), dict):
+        if group == "config":
+            out = {**added, **out}
+        elif isinstance(out.get(group), dict):
             out[group] = {**added, **out[group]}
     return out
 

@@ -9,7 +9,7 @@ Subcommands::
     pcail data info PATH [--labels LABELS.json] [--env-id ID] [--json]
     pcail data label PATH --out LABELS.json [--fraction F] [--seed N]
                           [--segment-length L] [--threshold T | --soft]
-                          [--env-id ID]
+                          [--stratified] [--env-id ID]
 
 The main CLI calls :func:`register`; ``python -m pcail.cli.data`` runs
 :func:`main` alone. Input errors print one line naming the file or flag and
@@ -138,6 +138,7 @@ def _label(args: argparse.Namespace) -> int:
             rng=np.random.default_rng(args.seed),
             segment_length=args.segment_length,
             threshold=None if args.soft else args.threshold,
+            stratified=args.stratified,
         )
     except LabelError as exc:
         raise LabelError(f"{args.path}: {exc}") from exc
@@ -224,6 +225,11 @@ def register(
     )
     label.add_argument(
         "--soft", action="store_true", help="keep each segment's mean confidence"
+    )
+    label.add_argument(
+        "--stratified",
+        action="store_true",
+        help="draw optimal and sub-optimal segments apart, each to --fraction",
     )
     label.add_argument("--env-id", help="the task (checked against the file's)")
     label.set_defaults(func=_label)

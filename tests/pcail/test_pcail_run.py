@@ -102,3 +102,5 @@ def test_simulated_labels_are_binary_unless_soft(peer_demos):
     assert np.array_equal(seen, (conf >= 0.9).astype(float))
     soft = step_labels(dataclasses.replace(cfg, soft_labels=True), data)
     np.testing.assert_allclose(soft[~np.isnan(soft)], conf, rtol=1e-6)
+    both = step_labels(dataclasses.replace(cfg, stratified_labels=True), data)
+    assert np.sum(both == 1) == 40 and np.sum(both == 0) == 160

@@ -129,3 +129,12 @@ def test_usv_table_reads_the_demonstrators_from_a_fresh_store(tmp_path):
     success, efficiency, safety = (float(c) for c in row.strip("|").split("|")[1:])
     # the simulated operators sit near the paper's human ones (62 %, 1.48, 82 %)
     assert 0.4 < success < 0.8 and 1.2 < efficiency < 1.8 and 0.6 < safety < 1.0
+
+
+def test_a_cell_stored_before_stratified_labels_existed_is_still_done():
+    spec = ABLATION.runs()[0]
+    stored = ABLATION.config(spec, "d").to_dict()
+    del stored["stratified_labels"]  # written before the field existed
+    assert comparable(stored) == comparable(ABLATION.config(spec, "d").to_dict())
+    stored["stratified_labels"] = True
+    assert comparable(stored) != comparable(ABLATION.config(spec, "d").to_dict())

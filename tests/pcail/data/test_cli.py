@@ -113,6 +113,13 @@ def test_generate_info_label(tmp_path: Path, capsys) -> None:
     labels = LabelSet.load(labels_path)
     assert labels.coverage(dataset) == pytest.approx(0.25)
     assert labels.meta["seed"] == 1
+    both = tmp_path / "both.json"
+    args = ["label", str(data), "--fraction", "0.25", "--stratified", "--out"]
+    assert main([*args, str(both)]) == 0
+    steps = LabelSet.load(both).to_step_labels(dataset)
+    optimal = dataset.confidence >= 0.9
+    assert np.sum(steps[optimal] == 1) == round(0.25 * optimal.sum())
+    assert LabelSet.load(both).meta["stratified"] is True
     capsys.readouterr()
     assert main(["info", str(data), "--labels", str(labels_path)]) == 0
     text = capsys.readouterr().out

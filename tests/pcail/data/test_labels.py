@@ -71,6 +71,30 @@ def test_simulated_is_deterministic_per_seed(pendulum: Dataset) -> None:
     assert a.content_hash() != c.content_hash()
 
 
+def test_stratified_draw_labels_both_classes_in_their_shares(pendulum: Dataset) -> None:
+    # PN-GAIL's five trajectories, one optimal: the plain draw of seed [1, 1]
+    # (a run's seed 1) labels no optimal segment
+    plain = simulate_labels(pendulum, 0.2, rng=np.random.default_rng([1, 1]))
+    assert sum(s.value for s in plain.segments) == 0
+    rng = np.random.default_rng([1, 1])
+    labels = simulate_labels(pendulum, 0.2, rng=rng, stratified=True)
+    steps = labels.to_step_labels(pendulum)
+    optimal = pendulum.confidence >= 0.9
+    assert np.sum(steps[optimal] == 1) == 40  # 20 % of the optimal 200 steps
+    assert np.sum(steps[~optimal] == 0) == 160  # and of the other 800
+    assert labels.coverage(pendulum) == pytest.approx(0.2)
+    assert labels.meta["stratified"] is True
+    soft = simulate_labels(
+        pendulum,
+        0.2,
+        rng=np.random.default_rng([1, 1]),
+        threshold=None,
+        stratified=True,
+    )
+    labeled = ~np.isnan(soft.to_step_labels(pendulum))
+    assert labeled[optimal].sum() == 40  # classes by the binary threshold
+
+
 def test_unstructured_rows_are_single_step_segments(peer_demos: Path) -> None:
     hopper = load_dataset(peer_demos / "2iwil/Hopper-v2_mixture.npy")
     labels = simulate_labels(
