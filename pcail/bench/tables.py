@@ -141,6 +141,15 @@ def _fmt(x: float) -> str:
     return f"{x:.1f}"
 
 
+def firmness(a: CellStats, b: CellStats) -> str:
+    """How sure a comparison of two cells is, from their IQM intervals."""
+    if a.ci is None or b.ci is None:
+        return "too few seeds for an interval"
+    if a.clearly_above(b) or b.clearly_above(a):
+        return "firm: the IQM intervals are apart"
+    return "not resolved: the IQM intervals overlap"
+
+
 def best_method_claim(
     table: Table,
     datasets: Sequence[str],
@@ -163,7 +172,7 @@ def best_method_claim(
         holds = mine.mean > theirs[best].mean
         evidence = (
             f"{candidate} {_fmt(mine.mean)} vs best other {best} "
-            f"{_fmt(theirs[best].mean)}"
+            f"{_fmt(theirs[best].mean)}; {firmness(mine, theirs[best])}"
         )
         verdict: Verdict = "reproduced" if holds else "not reproduced"
         if missing:

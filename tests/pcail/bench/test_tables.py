@@ -134,6 +134,21 @@ def test_a_lead_over_some_rivals_is_not_yet_a_verdict(table):
     assert rows[0].verdict == "not reproduced"  # already behind pcail
 
 
+def test_each_verdict_says_how_sure_it_is():
+    high = cell_stats([100.0, 101.0, 102.0, 103.0, 104.0])
+    low = cell_stats([0.0, 1.0, 2.0, 3.0, 4.0])
+    near = cell_stats([-50.0, 90.0, 101.0, 110.0, 250.0])
+    table = {("d", "a"): high, ("d", "b"): low, ("e", "a"): high, ("e", "b"): near}
+    firm, loose = tables.best_method_claim(table, ["d", "e"], "a", ["b"], "c")
+    assert firm.verdict == "reproduced" and firm.evidence.endswith(
+        "firm: the IQM intervals are apart"
+    )
+    assert loose.evidence.endswith("not resolved: the IQM intervals overlap")
+    one = {("d", "a"): cell_stats([1.0]), ("d", "b"): low}
+    (row,) = tables.best_method_claim(one, ["d"], "a", ["b"], "c")
+    assert row.evidence.endswith("too few seeds for an interval")
+
+
 def test_equal_means_do_not_count_as_beating():
     table = {("d", "a"): cell_stats([1.0]), ("d", "b"): cell_stats([1.0])}
     (row,) = tables.best_method_claim(table, ["d"], "a", ["b"], "c")
