@@ -275,10 +275,11 @@ class TrainConfig:
     confidence is at least this, else sub-optimal (y = 0), as in Eq. 5."""
     soft_labels: bool = False
     """Simulated labels carry the segment's mean confidence instead of 0/1."""
-    stratified_labels: bool = False
+    stratified_labels: bool = True
     """Simulated labels are drawn per class (optimal or not by label_threshold),
     each to label_fraction of its transitions, so both are labeled whenever the
-    data hold both (docs/algorithms.md, "Labels")."""
+    data hold both; off: one draw over all segments, which on a file of few
+    trajectories can label no optimal one (docs/algorithms.md, "Labels")."""
     seed: int = 0
     """Seed of everything random in the run."""
     total_timesteps: int = 1_000_000

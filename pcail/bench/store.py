@@ -114,18 +114,30 @@ stored, with the value that gives the behaviour of the runs made before them
 (a stored config without the field ran with it)."""
 
 
+LABEL_FIELDS = (
+    "label_fraction",
+    "label_file",
+    "label_threshold",
+    "soft_labels",
+    "stratified_labels",
+)
+"""Config fields that only a method reading labels depends on."""
+
+
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
     """A config as plain JSON data without its dataset path and tags (the suite's
-    name is a tag: a cell that two suites share is done for both), with the
-    fields of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
-    out = {
-        k: v
-        for k, v in json.loads(json.dumps(config)).items()
-        if k not in ("dataset", "tags")
-    }
+    name is a tag: a cell that two suites share is done for both) and, for a
+    method that reads no labels, without :data:`LABEL_FIELDS`; with the fields
+    of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
+    from pcail.bench.suites import uses_labels
+
+    dropped = {"dataset", "tags"}
+    if not uses_labels(str(config.get("algo"))):
+        dropped.update(LABEL_FIELDS)
+    out = {k: v for k, v in json.loads(json.dumps(config)).items() if k not in dropped}
     for group, added in ADDED_FIELDS.items():
         if group == "config":
-            out = {**added, **out}
+            out = {**{k: v for k, v in added.items() if k not in dropped}, **out}
         elif isinstance(out.get(group), dict):
             out[group] = {**added, **out[group]}
     return out

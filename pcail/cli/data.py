@@ -9,7 +9,7 @@ Subcommands::
     pcail data info PATH [--labels LABELS.json] [--env-id ID] [--json]
     pcail data label PATH --out LABELS.json [--fraction F] [--seed N]
                           [--segment-length L] [--threshold T | --soft]
-                          [--stratified] [--env-id ID]
+                          [--no-stratified] [--env-id ID]
 
 The main CLI calls :func:`register`; ``python -m pcail.cli.data`` runs
 :func:`main` alone. Input errors print one line naming the file or flag and
@@ -228,8 +228,10 @@ def register(
     )
     label.add_argument(
         "--stratified",
-        action="store_true",
-        help="draw optimal and sub-optimal segments apart, each to --fraction",
+        action=argparse.BooleanOptionalAction,
+        default=True,
+        help="draw optimal and sub-optimal segments apart, each to --fraction "
+        "(default; --no-stratified: one draw over all segments)",
     )
     label.add_argument("--env-id", help="the task (checked against the file's)")
     label.set_defaults(func=_label)

@@ -131,10 +131,12 @@ def test_usv_table_reads_the_demonstrators_from_a_fresh_store(tmp_path):
     assert 0.4 < success < 0.8 and 1.2 < efficiency < 1.8 and 0.6 < safety < 1.0
 
 
-def test_a_cell_stored_before_stratified_labels_existed_is_still_done():
-    spec = ABLATION.runs()[0]
-    stored = ABLATION.config(spec, "d").to_dict()
-    del stored["stratified_labels"]  # written before the field existed
-    assert comparable(stored) == comparable(ABLATION.config(spec, "d").to_dict())
-    stored["stratified_labels"] = True
-    assert comparable(stored) != comparable(ABLATION.config(spec, "d").to_dict())
+def test_label_draw_stales_only_the_cells_that_read_labels():
+    by_method = {spec.method: spec for spec in ABLATION.runs() if spec.seed == 0}
+    for method, stale in (("pcail", True), ("2iwil", True), ("gail", False)):
+        config = ABLATION.config(by_method[method], "d").to_dict()
+        stored = dict(config)
+        del stored["stratified_labels"]  # written before the field existed
+        assert (comparable(stored) != comparable(config)) is stale, method
+    gail = ABLATION.config(by_method["gail"], "d").to_dict()
+    assert comparable({**gail, "label_fraction": 0.05}) == comparable(gail)
