@@ -30,6 +30,7 @@ import os
 from pathlib import Path
 from typing import Any, Literal
 
+from pcail.bench.suites import uses_labels
 from pcail.config import TrainConfig
 
 State = Literal["done", "resume", "fresh"]
@@ -129,8 +130,6 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     name is a tag: a cell that two suites share is done for both) and, for a
     method that reads no labels, without :data:`LABEL_FIELDS`; with the fields
     of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
-    from pcail.bench.suites import uses_labels
-
     dropped = {"dataset", "tags"}
     if not uses_labels(str(config.get("algo"))):
         dropped.update(LABEL_FIELDS)

@@ -251,7 +251,7 @@ def simulate_labels(
     rng: np.random.Generator,
     segment_length: int = DEFAULT_SEGMENT_LENGTH,
     threshold: float | None = BINARY_THRESHOLD,
-    stratified: bool = False,
+    stratified: bool = True,
 ) -> LabelSet:
     """Label a seeded random choice of whole segments from ground truth.
 
@@ -265,7 +265,8 @@ def simulate_labels(
     as a labeler gives them. With ``threshold=None`` it keeps that mean
     (soft labels).
 
-    ``stratified`` draws the optimal and the sub-optimal segments apart,
+    ``stratified`` (the default) draws the optimal and the sub-optimal
+    segments apart,
     each class to ``fraction`` of its own transitions (the class by
     ``threshold``, or by :data:`BINARY_THRESHOLD` for soft labels), so the
     labeled subset holds both whenever the data do. On a file of five
@@ -280,7 +281,9 @@ def simulate_labels(
         segment_length: Steps per segment, >= 1.
         threshold: Mean confidence from which a segment is optimal, in
             (0, 1]; None keeps the mean itself.
-        stratified: Draw each class to ``fraction`` of its transitions.
+        stratified: Draw each class to ``fraction`` of its transitions
+            (the covered share can then differ from ``fraction`` by a
+            rounding step per class); False: one draw over all segments.
 
     Returns:
         Version 1 of a label set bound to ``dataset`` by its content hash.

@@ -74,10 +74,12 @@ def test_simulated_is_deterministic_per_seed(pendulum: Dataset) -> None:
 def test_stratified_draw_labels_both_classes_in_their_shares(pendulum: Dataset) -> None:
     # PN-GAIL's five trajectories, one optimal: the plain draw of seed [1, 1]
     # (a run's seed 1) labels no optimal segment
-    plain = simulate_labels(pendulum, 0.2, rng=np.random.default_rng([1, 1]))
+    plain = simulate_labels(
+        pendulum, 0.2, rng=np.random.default_rng([1, 1]), stratified=False
+    )
     assert sum(s.value for s in plain.segments) == 0
     rng = np.random.default_rng([1, 1])
-    labels = simulate_labels(pendulum, 0.2, rng=rng, stratified=True)
+    labels = simulate_labels(pendulum, 0.2, rng=rng)  # stratified by default
     steps = labels.to_step_labels(pendulum)
     optimal = pendulum.confidence >= 0.9
     assert np.sum(steps[optimal] == 1) == 40  # 20 % of the optimal 200 steps
@@ -107,8 +109,8 @@ def test_unstructured_rows_are_single_step_segments(peer_demos: Path) -> None:
 
 def test_segments_are_whole_and_last_one_trimmed() -> None:
     dataset = _toy([7, 30, 13])
-    labels = simulate_labels(
-        dataset, 0.5, rng=np.random.default_rng(1), segment_length=10
+    labels = simulate_labels(  # one draw: 25 of the 50 steps
+        dataset, 0.5, rng=np.random.default_rng(1), segment_length=10, stratified=False
     )
     assert sum(s.length for s in labels.segments) == 25
     assert all(s.t0 % 10 == 0 for s in labels.segments)
