@@ -175,8 +175,10 @@ class AlgoParams:
     """PCAIL: assessor steps per iteration, alternating confidence and promise."""
     promise_neighbours: int = 8
     """PCAIL: K policy samples nearest to a demonstration for its m_k (Eq. 8)."""
-    promise_horizon: int = 5
-    """PCAIL: horizon H in iterations of the promise target Delta_k (Eq. 8)."""
+    promise_horizon: int = 20
+    """PCAIL: horizon H in iterations of the promise target Delta_k (Eq. 8).
+    20 by measurement: the head's held-out R^2 rises with H (docs/algorithms.md,
+    "Horizon"); 20 is 7 % of the shortest suite budget (300 iterations)."""
     promise_anchors: int = 1024
     """PCAIL: demonstration samples (fixed, seeded) that carry a promise target."""
     promise_target: Literal["likelihood_gain", "fixed_disc", "disc_reward"] = (

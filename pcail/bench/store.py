@@ -14,7 +14,8 @@ Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
 A cell is *done* when its folder holds ``result.json`` of a run that was not
 stopped and its ``config.json`` equals the cell's config (the dataset path
 aside, so that moving the peer-demos folder does not void results, and the
-tags aside, so that suites sharing a store share their common cells). A cell
+tags aside, so that suites sharing a store share their common cells, and
+the hyper-parameters the method does not read aside: ``comparable``). A cell
 whose folder holds the same config but no final result was interrupted and
 *resumes* from its checkpoint; anything else starts *fresh*. The index
 records every cell's last outcome (``done``, ``failed`` with the error,
@@ -31,7 +32,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pcail.bench.suites import uses_labels
-from pcail.config import TrainConfig
+from pcail.config import PARAMS_USED, TrainConfig
 
 State = Literal["done", "resume", "fresh"]
 
@@ -127,11 +128,14 @@ LABEL_FIELDS = (
 
 def comparable(config: dict[str, Any]) -> dict[str, Any]:
     """A config as plain JSON data without its dataset path and tags (the suite's
-    name is a tag: a cell that two suites share is done for both) and, for a
-    method that reads no labels, without :data:`LABEL_FIELDS`; with the fields
-    of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
+    name is a tag: a cell that two suites share is done for both); for a method
+    that reads no labels, without :data:`LABEL_FIELDS`; its ``params`` cut to
+    the fields the method reads (``PARAMS_USED``), so that a new default of
+    one method's hyper-parameter stales that method's cells only; with the
+    fields of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
+    algo = str(config.get("algo"))
     dropped = {"dataset", "tags"}
-    if not uses_labels(str(config.get("algo"))):
+    if not uses_labels(algo):
         dropped.update(LABEL_FIELDS)
     out = {k: v for k, v in json.loads(json.dumps(config)).items() if k not in dropped}
     for group, added in ADDED_FIELDS.items():
@@ -139,6 +143,9 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
             out = {**{k: v for k, v in added.items() if k not in dropped}, **out}
         elif isinstance(out.get(group), dict):
             out[group] = {**added, **out[group]}
+    if algo in PARAMS_USED and isinstance(out.get("params"), dict):
+        used = PARAMS_USED[algo]
+        out["params"] = {k: v for k, v in out["params"].items() if k in used}
     return out
 
 

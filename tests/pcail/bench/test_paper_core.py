@@ -140,3 +140,15 @@ def test_label_draw_stales_only_the_cells_that_read_labels():
         assert (comparable(stored) != comparable(config)) is stale, method
     gail = ABLATION.config(by_method["gail"], "d").to_dict()
     assert comparable({**gail, "label_fraction": 0.05}) == comparable(gail)
+
+
+def test_a_promise_default_stales_only_the_cells_that_read_the_promise():
+    by_method = {spec.method: spec for spec in ABLATION.runs() if spec.seed == 0}
+    for method in ABLATION.methods:
+        config = ABLATION.config(by_method[method], "d").to_dict()
+        old = {**config, "params": {**config["params"], "promise_horizon": 3}}
+        stale = method in ("pcail", "pcail-s")
+        assert (comparable(old) != comparable(config)) is stale, method
+    pcail_d = ABLATION.config(by_method["pcail-d"], "d").to_dict()
+    changed = {**pcail_d, "params": {**pcail_d["params"], "lambda_cons": 9.0}}
+    assert comparable(changed) != comparable(pcail_d)  # a field pcail-d reads
