@@ -23,6 +23,8 @@ from pcail.bench.store import SuiteStore, read_run_metrics
 from pcail.bench.suites import Suite
 
 GROUPS = ("optimal", "suboptimal", "unlabeled")
+R2_AXIS = 1.0
+"""The promise R^2 panel's axis bound (values beyond it are drawn at it)."""
 
 
 def _median(values: list[float]) -> float:
@@ -73,9 +75,13 @@ def _figure(key: str, runs: list[list[dict[str, Any]]], path: Path) -> Path:
     axes[0].plot(x, mean_of("schedule/alpha"), label="alpha")
     axes[0].plot(x, mean_of("schedule/rbar"), label="Rbar (scaled)")
     axes[0].set_title("schedule")
-    axes[1].plot(x, mean_of("assess/promise_r2"), color="tab:green")
+    # The first target after H iterations of the prior meets a head still at
+    # the prior (R^2 far below 0): the axis shows [-1, 1], where it is read.
+    r2 = np.clip(mean_of("assess/promise_r2"), -R2_AXIS, R2_AXIS)
+    axes[1].plot(x, r2, color="tab:green")
     axes[1].axhline(0.05, color="grey", linestyle=":")
-    axes[1].set_title("promise R^2 (held-out anchors)")
+    axes[1].set_ylim(-R2_AXIS - 0.05, R2_AXIS + 0.05)
+    axes[1].set_title("promise R^2 (held-out anchors, clipped to [-1, 1])")
     for g in GROUPS:
         axes[2].plot(x, mean_of(f"assess/target_mean_{g}"), label=g)
     axes[2].set_title("mean demonstration target")
