@@ -254,7 +254,9 @@ def paper_claim(
             verdict: Verdict = (
                 "reproduced" if mine.mean >= 0.9 * theirs else "not reproduced"
             )
-            rows.append(ClaimRow(claim, dataset, verdict, f"ours {_fmt(mine.mean)}"))
+            share = 100 * mine.mean / theirs
+            evidence = f"ours {_fmt(mine.mean)}, {share:.0f} % of it; the bar is 90 %"
+            rows.append(ClaimRow(claim, dataset, verdict, evidence))
     return rows
 
 

@@ -185,6 +185,7 @@ def test_paper_numbers_only_at_the_paper_budget(table):
     assert [r.verdict for r in short] == ["not yet measured", "not yet measured"]
     full = tables.paper_claim(table, {"hop": 10**6}, paper, budget=10**6)
     assert full[0].verdict == "reproduced"  # 40 >= 0.9 * 44
+    assert full[0].evidence == "ours 40.0, 91 % of it; the bar is 90 %"
     low = tables.paper_claim(table, {"hop": 10**6}, {("hop", "pcail"): 50.0}, 10**6)
     assert low[0].verdict == "not reproduced"
 
