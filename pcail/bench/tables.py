@@ -30,6 +30,8 @@ Table = dict[tuple[str, str], CellStats]
 
 ABLATIONS = ("pcail", "pcail-d", "pcail-s")
 """PCAIL and its two ablations (Table I)."""
+PAPER_BAR = 0.9
+"""The share of the paper's figure at which our mean counts as reproducing it."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -232,7 +234,7 @@ def paper_claim(
 ) -> list[ClaimRow]:
     """Our cell against the paper's number; judged only at the paper's budget.
 
-    Reproduced when our mean reaches 90 % of the paper's figure (or more).
+    Reproduced when our mean reaches ``PAPER_BAR`` of the paper's figure.
     """
     rows = []
     for (dataset, method), theirs in paper.items():
@@ -252,10 +254,13 @@ def paper_claim(
             )
         else:
             verdict: Verdict = (
-                "reproduced" if mine.mean >= 0.9 * theirs else "not reproduced"
+                "reproduced" if mine.mean >= PAPER_BAR * theirs else "not reproduced"
             )
             share = 100 * mine.mean / theirs
-            evidence = f"ours {_fmt(mine.mean)}, {share:.0f} % of it; the bar is 90 %"
+            evidence = (
+                f"ours {_fmt(mine.mean)}, {share:.0f} % of it; "
+                f"the bar is {100 * PAPER_BAR:.0f} %"
+            )
             rows.append(ClaimRow(claim, dataset, verdict, evidence))
     return rows
 
