@@ -274,7 +274,8 @@ class TrainConfig:
     """A label-set JSON file; overrides label_fraction."""
     label_threshold: float = 0.9
     """Simulated labels: a segment is optimal (y = 1) when its mean ground-truth
-    confidence is at least this, else sub-optimal (y = 0), as in Eq. 5."""
+    confidence is at least this share of the dataset's highest, else
+    sub-optimal (y = 0), as in Eq. 5 (docs/algorithms.md, "Labels")."""
     soft_labels: bool = False
     """Simulated labels carry the segment's mean confidence instead of 0/1."""
     stratified_labels: bool = True

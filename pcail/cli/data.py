@@ -221,7 +221,8 @@ def register(
         "--threshold",
         type=_fraction,
         default=0.9,
-        help="mean confidence from which a segment is optimal (1), else 0",
+        help="share of the highest confidence from which a segment is optimal (1), "
+        "else 0",
     )
     label.add_argument(
         "--soft", action="store_true", help="keep each segment's mean confidence"

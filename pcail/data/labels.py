@@ -35,10 +35,15 @@ FORMAT_VERSION = 1
 DEFAULT_SEGMENT_LENGTH = 20
 """Steps per simulated segment (rows of unstructured data are 1-step segments)."""
 BINARY_THRESHOLD = 0.9
-"""Mean ground-truth confidence from which a simulated segment is optimal. The
-public files' optimal demonstrators sit at 1.0 and their sub-optimal ones at
-0.51 or below (PN-GAIL Pendulum) or about 0 (2IWIL), so 0.9 separates them;
-a generated progression's middle checkpoints fall on the sub-optimal side."""
+"""Share of the dataset's best ground-truth confidence from which a simulated
+segment is optimal: ``mean c >= 0.9 max c``. The public files' optimal
+demonstrators sit at 1.0 and their sub-optimal ones at 0.51 or below (PN-GAIL
+Pendulum) or about 0 (2IWIL), so 0.9 separates them; a generated
+progression's middle checkpoints fall on the sub-optimal side. The simulated
+USV operators' skill tops out at 0.82, so an absolute 0.9 would label none of
+them optimal; relative to the best it labels the best operators' episodes
+(skill >= 0.74, 9 % of the transitions), as a labeler marking the best
+driving would."""
 
 
 class LabelError(DatasetError):
@@ -261,9 +266,10 @@ def simulate_labels(
     trimmed to hit the target exactly. Rows of unstructured data are
     one-step trajectories, so their segments are single rows. A segment is
     optimal (1) when the mean ground-truth confidence over its steps is at
-    least ``threshold``, else sub-optimal (0): the binary labels of Eq. 5,
-    as a labeler gives them. With ``threshold=None`` it keeps that mean
-    (soft labels).
+    least ``threshold`` times the dataset's highest confidence (the
+    threshold itself where that is 0), else sub-optimal (0): the binary
+    labels of Eq. 5, as a labeler gives them. With ``threshold=None`` it
+    keeps that mean (soft labels).
 
     ``stratified`` (the default) draws the optimal and the sub-optimal
     segments apart,
@@ -279,8 +285,8 @@ def simulate_labels(
         fraction: Share of transitions to label, in [0, 1].
         rng: The random generator (the only source of randomness).
         segment_length: Steps per segment, >= 1.
-        threshold: Mean confidence from which a segment is optimal, in
-            (0, 1]; None keeps the mean itself.
+        threshold: Share of the highest confidence from which a segment's
+            mean is optimal, in (0, 1]; None keeps the mean itself.
         stratified: Draw each class to ``fraction`` of its transitions
             (the covered share can then differ from ``fraction`` by a
             rounding step per class); False: one draw over all segments.
@@ -313,8 +319,9 @@ def simulate_labels(
     seg_traj, seg_t0 = np.concatenate(trajs), np.concatenate(offsets)
     seg_t1 = np.minimum(seg_t0 + segment_length, lengths[seg_traj])
     begins = dataset.episode_starts[seg_traj]
+    best = float(dataset.confidence.max())
+    cut = (BINARY_THRESHOLD if threshold is None else threshold) * (best or 1.0)
     if stratified:
-        cut = BINARY_THRESHOLD if threshold is None else threshold
         total = np.concatenate([[0.0], np.cumsum(dataset.confidence, dtype=float)])
         mean = (total[begins + seg_t1] - total[begins + seg_t0]) / (seg_t1 - seg_t0)
         optimal = mean >= cut
@@ -331,7 +338,7 @@ def simulate_labels(
         begin = begins[k]
         value = float(np.mean(dataset.confidence[begin + t0 : begin + t1]))
         if threshold is not None:
-            value = float(value >= threshold)
+            value = float(value >= cut)
         segments.append(
             Segment(
                 int(seg_traj[k]), t0, t1, min(max(value, 0.0), 1.0), "simulated", now

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from pathlib import Path
 
@@ -55,6 +56,20 @@ def test_simulated_fraction_and_values(pendulum: Dataset) -> None:
         simulate_labels(pendulum, 0.2, rng=np.random.default_rng(0), threshold=0.0)
     assert all(s.length <= 20 and s.labeler == "simulated" for s in labels.segments)
     assert labels.dataset_hash == pendulum.content_hash()
+
+
+def test_threshold_is_relative_to_the_best_confidence() -> None:
+    """Skill topping out at 0.82 (the USV operators) still has an optimal class:
+    segments at >= 0.9 * 0.82 of it; an all-zero set has none."""
+    toy = _toy([20] * 6)
+    capped = dataclasses.replace(toy, confidence=toy.confidence * 0.82)
+    labels = simulate_labels(capped, 1.0, rng=np.random.default_rng(0))
+    values = {s.traj: s.value for s in labels.segments}
+    # trajectory k has confidence 0.164 k, the cut is 0.738: only k = 5 is over it
+    assert values == {k: float(k == 5) for k in range(6)}
+    zero = dataclasses.replace(toy, confidence=np.zeros_like(toy.confidence))
+    labels = simulate_labels(zero, 1.0, rng=np.random.default_rng(0))
+    assert {s.value for s in labels.segments} == {0.0}
 
 
 def test_simulated_is_deterministic_per_seed(pendulum: Dataset) -> None:
