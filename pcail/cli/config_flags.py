@@ -35,6 +35,7 @@ def _add_fields(
         help_text = docs.get(field.name, "")
         if default not in (None, ()):
             help_text += f" (default: {default})"
+        help_text = help_text.replace("%", "%%")  # argparse formats help with %
         args = [a for a in get_args(hint) if a is not type(None)]
         base = args[0] if get_origin(hint) is not Literal and args else hint
         if get_origin(hint) is Literal:

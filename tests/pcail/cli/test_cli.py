@@ -146,3 +146,15 @@ def test_module_entry_point_prints_help():
         cwd=ROOT,
     ).stdout
     assert "train" in out and "algos" in out and "data" in out
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["train"], ["eval"], ["algos"], ["data", "label"], ["bench", "run"], ["remote"]],
+)
+def test_subcommand_help_prints(command, capsys):
+    """Field docs with a percent sign ("20 %") once crashed argparse's help."""
+    with pytest.raises(SystemExit) as stop:
+        main([*command, "--help"])
+    assert stop.value.code == 0
+    assert "usage:" in capsys.readouterr().out
