@@ -110,7 +110,7 @@ PPO_DEFAULTS: dict[str, PPOParams] = {
         target_kl=0.02,
     ),
     "Hopper-v5": dataclasses.replace(_MUJOCO, norm_reward=False),
-    "Walker2d-v5": _MUJOCO,
+    "Walker2d-v5": dataclasses.replace(_MUJOCO, norm_reward=False),
     "HalfCheetah-v5": _MUJOCO,
     "Swimmer-v5": dataclasses.replace(_MUJOCO, gamma=0.9999),
     "Ant-v5": _MUJOCO,
@@ -130,11 +130,12 @@ Then, at 4 x 512 with the guard (GAIL, mean of seeds 0-4): lr 1e-3, gamma
 0.005: -562; gamma 0.99, lr 5e-4, entropy 0.005 (chosen): -489, and -520 on
 the held-out seeds 5-9. The MuJoCo setting is the one the project's Hopper
 and Ant experts were trained with (true reward: Hopper 3112 at 300k); 1M
-timesteps give 489 iterations, 200k on Pendulum 98. On Hopper the learned
-reward reaches PPO unscaled (``norm_reward`` off, imitation's recipe): GAIL
-on the 2IWIL pairs at 1M, seeds 0-4, scored 2389 +- 1074 with the running
-scale and 2909 +- 538 without (docs/benchmarks.md, "Reward scaling"); the
-other tasks keep the scale until measured."""
+timesteps give 489 iterations, 200k on Pendulum 98. On Hopper and Walker2d
+the learned reward reaches PPO unscaled (``norm_reward`` off, imitation's
+recipe): GAIL on their 2IWIL pairs at 1M, seeds 0-4, scored 2389 +- 1074
+(Hopper) and 576 +- 214 (Walker2d) with the running scale, 2909 +- 538 and
+757 +- 380 without (docs/benchmarks.md, "Reward scaling"); the other tasks
+keep the scale."""
 
 
 DISC_GRAD_PENALTY: dict[str, float] = {

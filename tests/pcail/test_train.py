@@ -285,15 +285,15 @@ def test_gradient_penalty_takes_the_tasks_default_unless_given():
     assert penalty("Swimmer-v5", disc_lr=1e-4) == DISC_GRAD_PENALTY["Swimmer-v5"]
 
 
-def test_hopper_feeds_ppo_the_learned_reward_unscaled_by_default():
+def test_hopper_and_walker2d_feed_ppo_the_learned_reward_unscaled_by_default():
     def scaled(env_id: str) -> bool:
         config = TrainConfig.from_dict(
             {"algo": "gail", "env_id": env_id, "dataset": "d"}
         )
         return config.ppo_params.norm_reward
 
-    assert not scaled("Hopper-v5")  # measured: docs/benchmarks.md
-    assert scaled("Pendulum-v1") and scaled("Walker2d-v5") and scaled("Swimmer-v5")
+    assert not scaled("Hopper-v5") and not scaled("Walker2d-v5")  # measured
+    assert scaled("Pendulum-v1") and scaled("Swimmer-v5") and scaled("Ant-v5")
 
 
 def test_dataset_without_confidence_needs_a_label_file(peer_demos, tmp_path):
