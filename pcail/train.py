@@ -11,6 +11,8 @@ and ``result.json`` with the score (mean of the last 5 evaluations).
 from __future__ import annotations
 
 import dataclasses
+import functools
+import hashlib
 import json
 import logging
 import shutil
@@ -36,6 +38,7 @@ class RunResult:
     timesteps: int
     stopped: bool
     wall_s: float
+    inputs_hash: str
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -47,6 +50,7 @@ class RunResult:
             "algo": self.config.algo,
             "env_id": self.config.env_id,
             "seed": self.config.seed,
+            "inputs_hash": self.inputs_hash,
         }
 
 
@@ -76,6 +80,31 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
         stratified=config.stratified_labels,
     )
     return labels.to_step_labels(dataset)
+
+
+def inputs_hash(dataset: Dataset, labels: np.ndarray) -> str:
+    """SHA-256 over what a run learns from besides its config: the
+    demonstrations' content and the per-step labels it reads (NaN where
+    unlabeled). Two runs of one config with different hashes saw different
+    data or labels, e.g. after the label rule or a generated dataset changed."""
+    digest = hashlib.sha256(dataset.content_hash().encode())
+    digest.update(np.ascontiguousarray(labels, dtype=np.float32).tobytes())
+    return digest.hexdigest()
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_dataset(path: str, env_id: str, mtime_ns: int) -> Dataset:
+    from pcail.data.loading import load_dataset
+
+    return load_dataset(path, env_id=env_id)
+
+
+def current_inputs_hash(config: TrainConfig) -> str:
+    """:func:`inputs_hash` of the run ``config`` would make now (the dataset
+    is loaded once per file version)."""
+    path = Path(config.dataset)
+    dataset = _cached_dataset(str(path), config.env_id, path.stat().st_mtime_ns)
+    return inputs_hash(dataset, step_labels(config, dataset))
 
 
 def _file_logger(out_dir: Path) -> logging.Logger:
@@ -170,6 +199,7 @@ def run(
         timesteps=timesteps,
         stopped=stopped,
         wall_s=trainer.wall_s,
+        inputs_hash=inputs_hash(dataset, labels),
     )
     (out_dir / "result.json").write_text(json.dumps(result.to_dict(), indent=2))
     run_log.info(

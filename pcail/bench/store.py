@@ -15,7 +15,10 @@ A cell is *done* when its folder holds ``result.json`` of a run that was not
 stopped and its ``config.json`` equals the cell's config (the dataset path
 aside, so that moving the peer-demos folder does not void results, and the
 tags aside, so that suites sharing a store share their common cells, and
-the hyper-parameters the method does not read aside: ``comparable``). A cell
+the hyper-parameters the method does not read aside: ``comparable``) and,
+where the result records it, its ``inputs_hash`` equals the hash of the
+data and labels the cell would train on now (so a changed label rule or
+regenerated dataset stales the cells it touches). A cell
 whose folder holds the same config but no final result was interrupted and
 *resumes* from its checkpoint; anything else starts *fresh*. The index
 records every cell's last outcome (``done``, ``failed`` with the error,
@@ -33,6 +36,7 @@ from typing import Any, Literal
 
 from pcail.bench.suites import uses_labels
 from pcail.config import PARAMS_USED, TrainConfig
+from pcail.train import current_inputs_hash
 
 State = Literal["done", "resume", "fresh"]
 
@@ -171,9 +175,12 @@ class SuiteStore:
         if comparable(stored) != comparable(config.to_dict()):
             return "fresh"
         result = self.result(run_id)
-        if result is not None and not result.get("stopped", False):
-            return "done"
-        return "resume"
+        if result is None or result.get("stopped", False):
+            return "resume"
+        recorded = result.get("inputs_hash")  # cells stored before it: trusted
+        if recorded is not None and recorded != current_inputs_hash(config):
+            return "fresh"
+        return "done"
 
     def result(self, run_id: str) -> dict[str, Any] | None:
         """A cell's ``result.json``, or None."""

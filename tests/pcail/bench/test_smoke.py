@@ -146,6 +146,40 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     assert plan(SMOKE, store).jobs == []
 
 
+def test_changed_labels_stale_the_cells_that_read_them(suite_dir, monkeypatch):
+    """A new label draw under an unchanged config (how the USV cells went
+    stale unnoticed before runs recorded their inputs) stales the cells that
+    read labels, and only those."""
+    import numpy as np
+
+    import pcail.data.labels as labels
+
+    store = SuiteStore(suite_dir, "smoke")
+    result_path = store.run_dir("pendulum-pngail/pcail/lf200/s0") / "result.json"
+    stored = result_path.read_text()
+    assert len(json.loads(stored)["inputs_hash"]) == 64
+    assert plan(SMOKE, store).jobs == []
+    draw = labels.simulate_labels
+
+    def other_draw(*args, **kwargs):
+        return draw(*args, **{**kwargs, "rng": np.random.default_rng(12345)})
+
+    monkeypatch.setattr(labels, "simulate_labels", other_draw)
+    stale = {j.run_id for j in plan(SMOKE, store).jobs}
+    assert {"pendulum-pngail/pcail/lf200/s0", "hopper-2iwil/pcail-d/lf200/s0"} <= stale
+    assert {run_id.split("/")[1] for run_id in stale} <= {
+        m for m in ALGORITHMS if uses_labels(m)
+    }
+    # A cell stored before runs recorded their inputs is trusted as before.
+    result_path.write_text(json.dumps({**json.loads(stored), "inputs_hash": None}))
+    try:
+        assert "pendulum-pngail/pcail/lf200/s0" not in {
+            j.run_id for j in plan(SMOKE, store).jobs
+        }
+    finally:
+        result_path.write_text(stored)
+
+
 def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     speed = tmp_path / "speed.json"
     speed.write_text(json.dumps(SPEED))
