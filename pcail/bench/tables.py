@@ -166,8 +166,9 @@ def best_method_claim(
         theirs = {m: table[(dataset, m)] for m in rivals if (dataset, m) in table}
         missing = [m for m in rivals if m not in theirs]
         if mine is None or not theirs:
+            absent = candidate if mine is None else "no rival"
             rows.append(
-                ClaimRow(claim, dataset, "not yet measured", "no finished runs yet")
+                ClaimRow(claim, dataset, "not yet measured", f"{absent}: no runs yet")
             )
             continue
         best = max(theirs, key=lambda m: theirs[m].mean)

@@ -109,6 +109,7 @@ def test_claims(records, table):
         "reproduced",
         "not yet measured",
     ]
+    assert rows[2].evidence == "pcail: no runs yet"
     ablation = tables.best_method_claim(
         table, ["hop"], "pcail", ["pcail-d", "pcail-s"], "ablation"
     )
