@@ -312,8 +312,8 @@ CPU = Suite(
     name="cpu",
     description=(
         "Pendulum, USV at 200k and Hopper, HalfCheetah at 300k timesteps (98-147 "
-        "iterations at the tasks' PPO defaults), every method, 3 seeds: a day on "
-        "2 cores"
+        "iterations at the tasks' PPO defaults), every method, 3 seeds: about 4 "
+        "hours on 2 cores"
     ),
     tasks=(
         TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_MUJOCO_STEPS),
