@@ -149,9 +149,10 @@ Swimmer (GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second
 half of 1M timesteps) and on HalfCheetah's clean expert episodes (D 1.000,
 4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %);
 elsewhere it stays off, GAIL's D(policy) being 0.57-0.80 there. On Pendulum
-PCAIL's and PCAIL\\D's D(policy) saturates (0.99-1.00) without it, but the
-penalty costs their learning (PCAIL\\D, seed 0: -305 off, -1067 at 1), so
-it stays off there too."""
+PCAIL's and PCAIL\\D's D(policy) saturates (0.99-1.00) without it; 1 and 10
+cost their learning, 0.1 does not (D 0.87; PCAIL\\D -259 +- 28 against
+-429 +- 203, 5 seeds) but is not yet measured for the other methods, so
+Pendulum stays off until it is."""
 
 
 @dataclasses.dataclass(frozen=True)
