@@ -16,7 +16,8 @@ stopped and its ``config.json`` equals the cell's config (the dataset path
 aside, so that moving the peer-demos folder does not void results, and the
 tags aside, so that suites sharing a store share their common cells, and
 the hyper-parameters the method does not read aside: ``comparable``) and,
-where the result records it, its ``inputs_hash`` equals the hash of the
+where the result records it and the dataset is at hand (the runner's
+plan; reports pass no dataset), its ``inputs_hash`` equals the hash of the
 data and labels the cell would train on now (so a changed label rule or
 regenerated dataset stales the cells it touches). A cell
 whose folder holds the same config but no final result was interrupted and
@@ -178,7 +179,8 @@ class SuiteStore:
         if result is None or result.get("stopped", False):
             return "resume"
         recorded = result.get("inputs_hash")  # cells stored before it: trusted
-        if recorded is not None and recorded != current_inputs_hash(config):
+        at_hand = Path(config.dataset).is_file()  # reports pass no dataset
+        if recorded is not None and at_hand and recorded != current_inputs_hash(config):
             return "fresh"
         return "done"
 
