@@ -310,8 +310,9 @@ def test_compare_any_metric_grouped_by_tag_with_a_config_diff(
     chart = page.get_by_role("img", name="disc/loss on Swimmer-v5")
     chart.wait_for()
     assert int(chart.get_attribute("data-points")) > 0
-    legend = page.locator(".u-legend").first.inner_text()
-    assert "lr-high mean (2 runs)" in legend and "lr-low mean (1 run)" in legend
+    legend = page.locator(".u-legend").first  # redrawn once the grouping applies
+    expect(legend).to_contain_text("lr-high mean (2 runs)")
+    expect(legend).to_contain_text("lr-low mean (1 run)")
     diff = page.get_by_role("table", name="Config differences")
     rows = {
         r.locator("th").inner_text(): [c.inner_text() for c in r.locator("td").all()]
