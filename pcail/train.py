@@ -82,29 +82,33 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
     return labels.to_step_labels(dataset)
 
 
-def inputs_hash(dataset: Dataset, labels: np.ndarray) -> str:
+def inputs_hash(data_hash: str, labels: np.ndarray) -> str:
     """SHA-256 over what a run learns from besides its config: the
-    demonstrations' content and the per-step labels it reads (NaN where
-    unlabeled). Two runs of one config with different hashes saw different
-    data or labels, e.g. after the label rule or a generated dataset changed."""
-    digest = hashlib.sha256(dataset.content_hash().encode())
+    demonstrations' ``content_hash`` and the per-step labels it reads (NaN
+    where unlabeled). Two runs of one config with different hashes saw
+    different data or labels, e.g. after the label rule or a generated
+    dataset changed."""
+    digest = hashlib.sha256(data_hash.encode())
     digest.update(np.ascontiguousarray(labels, dtype=np.float32).tobytes())
     return digest.hexdigest()
 
 
 @functools.lru_cache(maxsize=8)
-def _cached_dataset(path: str, env_id: str, mtime_ns: int) -> Dataset:
+def _cached_dataset(path: str, env_id: str, mtime_ns: int) -> tuple[Dataset, str]:
     from pcail.data.loading import load_dataset
 
-    return load_dataset(path, env_id=env_id)
+    dataset = load_dataset(path, env_id=env_id)
+    return dataset, dataset.content_hash()
 
 
 def current_inputs_hash(config: TrainConfig) -> str:
     """:func:`inputs_hash` of the run ``config`` would make now (the dataset
-    is loaded once per file version)."""
+    is loaded and hashed once per file version)."""
     path = Path(config.dataset)
-    dataset = _cached_dataset(str(path), config.env_id, path.stat().st_mtime_ns)
-    return inputs_hash(dataset, step_labels(config, dataset))
+    dataset, data_hash = _cached_dataset(
+        str(path), config.env_id, path.stat().st_mtime_ns
+    )
+    return inputs_hash(data_hash, step_labels(config, dataset))
 
 
 def _file_logger(out_dir: Path) -> logging.Logger:
@@ -199,7 +203,7 @@ def run(
         timesteps=timesteps,
         stopped=stopped,
         wall_s=trainer.wall_s,
-        inputs_hash=inputs_hash(dataset, labels),
+        inputs_hash=inputs_hash(dataset.content_hash(), labels),
     )
     (out_dir / "result.json").write_text(json.dumps(result.to_dict(), indent=2))
     run_log.info(

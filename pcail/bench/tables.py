@@ -166,10 +166,10 @@ def best_method_claim(
         theirs = {m: table[(dataset, m)] for m in rivals if (dataset, m) in table}
         missing = [m for m in rivals if m not in theirs]
         if mine is None or not theirs:
-            absent = candidate if mine is None else "no rival"
-            rows.append(
-                ClaimRow(claim, dataset, "not yet measured", f"{absent}: no runs yet")
+            why = (
+                f"{candidate}: no runs yet" if mine is None else "no rival has runs yet"
             )
+            rows.append(ClaimRow(claim, dataset, "not yet measured", why))
             continue
         best = max(theirs, key=lambda m: theirs[m].mean)
         holds = mine.mean > theirs[best].mean
