@@ -40,7 +40,7 @@ import numpy as np
 from pcail.bench.datasets import dataset_path
 from pcail.bench.store import comparable
 from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
-from pcail.config import PPO_DEFAULTS, PPOParams, TrainConfig
+from pcail.config import PPO_DEFAULTS, AlgoParams, PPOParams, TrainConfig
 
 CURVE_KEYS = (
     "time/timesteps",
@@ -151,9 +151,15 @@ def cells(
 
 
 def train_config(cell: Cell, data: Path) -> TrainConfig:
-    """Our GAIL's config of a cell (the imitation side reads the same fields)."""
+    """Our GAIL's config of a cell (the imitation side reads the same fields).
+
+    On a task with an ``imitation`` side ours runs without a gradient penalty,
+    whatever the task's default (:data:`~pcail.config.DISC_GRAD_PENALTY`):
+    the library's GAIL has none, so both sides run the same method."""
+    beside_library = "imitation" in cell.task.sides
     return TrainConfig(
         algo="gail",
+        params=AlgoParams(disc_grad_penalty=0.0) if beside_library else AlgoParams(),
         env_id=cell.task.dataset.env_id,
         dataset=str(data),
         seed=cell.seed,

@@ -23,9 +23,10 @@ from pcail.bench.peer import (
     run_cells,
     run_score_of,
     stored_record,
+    train_config,
 )
 from pcail.bench.peer_report import side_summary, verdicts, write_report
-from pcail.bench.suites import PENDULUM_PNGAIL
+from pcail.bench.suites import PENDULUM_PNGAIL, pairs_dataset
 from pcail.config import TrainConfig
 
 TINY = PeerTask(PENDULUM_PNGAIL, 2048, ("ours", "ppo"))
@@ -75,6 +76,22 @@ def test_a_gradient_penalty_is_no_peer_job(tmp_path, peer_demos):
     assert config.params.disc_grad_penalty > 0
     with pytest.raises(ValueError, match=r"params\.disc_grad_penalty"):
         imitation_job(config, tmp_path)
+
+
+def test_beside_the_library_ours_runs_without_the_tasks_gradient_penalty(
+    tmp_path, peer_demos
+):
+    """Swimmer's default penalty (10) would make a parity job two methods: on a
+    task with an imitation side ours drops it; alone it keeps the default."""
+    swimmer = pairs_dataset("swimmer", "Swimmer-v5")
+    data = peer_demos / "2iwil/Swimmer-v2_mixture.npy"
+    paired = Cell(PeerTask(swimmer, 2048, ("ours", "imitation")), "ours", 0)
+    alone = Cell(PeerTask(swimmer, 2048, ("ours",)), "ours", 0)
+    assert train_config(paired, data).params.disc_grad_penalty == 0.0
+    assert train_config(alone, data).params.disc_grad_penalty == 10.0
+    assert cell_settings(paired)["grad_penalty"] == 0.0
+    job = imitation_job(train_config(paired, data), tmp_path)
+    assert job["env_id"] == "Swimmer-v5"
 
 
 @pytest.mark.slow
