@@ -140,6 +140,7 @@ keep the scale."""
 
 DISC_GRAD_PENALTY: dict[str, float] = {
     **{env_id: 0.0 for env_id in ENV_IDS},
+    "Pendulum-v1": 0.1,
     "Swimmer-v5": 10.0,
     "HalfCheetah-v5": 10.0,
 }
@@ -147,12 +148,13 @@ DISC_GRAD_PENALTY: dict[str, float] = {
 (docs/benchmarks.md, "Discriminator"): without it the discriminator wins on
 Swimmer (GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second
 half of 1M timesteps) and on HalfCheetah's clean expert episodes (D 1.000,
-4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %);
-elsewhere it stays off, GAIL's D(policy) being 0.57-0.80 there. On Pendulum
-PCAIL's and PCAIL\\D's D(policy) saturates (0.99-1.00) without it; 1 and 10
-cost their learning, 0.1 does not (D 0.87; PCAIL\\D -259 +- 28 against
--429 +- 203, 5 seeds) but is not yet measured for the other methods, so
-Pendulum stays off until it is."""
+4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %). On
+Pendulum (PN-GAIL file, 614k, seeds 0-4) the confidence-weighted methods'
+D(policy) saturates without it (2IWIL, PCAIL, PCAIL\\D: 1.00); 0.1 brings it
+to 0.79-0.87 and GAIL's from 0.65 to 0.51, at no cost: GAIL -681 +- 115
+against -792 +- 139, 2IWIL -369 +- 149 against -479 +- 229, PCAIL -321 +- 74
+against -314 +- 70, PCAIL\\D -259 +- 28 against -429 +- 203 (1 and 10 cost
+PCAIL's learning, seed 0). Elsewhere it stays off, GAIL's D(policy) being 0.57-0.80."""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -243,8 +243,9 @@ def test_cells_stored_under_other_settings_are_stale(tmp_path):
     assert not is_current(ours, stored_record(ours, tmp_path))
     assert not is_current(ppo, stored_record(ppo, tmp_path))
     assert not is_current(Cell(TINY, "ours", 9), None)
-    # Ours stored before the gradient penalty existed ran without one: current.
-    before = Cell(TINY, "ours", 1)
+    # Ours stored before the gradient penalty existed ran without one: current
+    # where the cell runs without one (beside the library, whatever the task's).
+    before = Cell(PeerTask(PENDULUM_PNGAIL, 2048, ("ours", "imitation")), "ours", 1)
     older = {k: v for k, v in cell_settings(before).items() if k != "grad_penalty"}
     older["ppo"] = {k: v for k, v in older["ppo"].items() if k != "norm_reward"}
     _store(tmp_path, before, older)

@@ -11,7 +11,7 @@ from pcail.bench.runner import plan, run_suite
 from pcail.bench.store import KEEP_FILES, SuiteStore, read_run_metrics
 from pcail.bench.suites import SMOKE, uses_labels
 from pcail.cli.main import main
-from pcail.config import ALGORITHMS
+from pcail.config import ALGORITHMS, DISC_GRAD_PENALTY
 
 SECTIONS = (
     "Set-up",
@@ -124,14 +124,17 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     config["total_timesteps"] = 4096
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
-    # A cell stored before the gradient penalty existed ran without one.
-    del config["params"]["disc_grad_penalty"]
-    (folder / "config.json").write_text(json.dumps(config))
-    assert plan(SMOKE, store).jobs == []
-    config["params"]["disc_grad_penalty"] = 1.0
-    (folder / "config.json").write_text(json.dumps(config))
-    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
-    config["params"]["disc_grad_penalty"] = 0.0
+    # A cell stored before the gradient penalty existed ran without one: stale
+    # under Pendulum's default penalty, like one stored with another weight.
+    assert DISC_GRAD_PENALTY["Pendulum-v1"] > 0
+    for stored in (None, 1.0):
+        config["params"].pop("disc_grad_penalty", None)
+        if stored is not None:
+            config["params"]["disc_grad_penalty"] = stored
+        (folder / "config.json").write_text(json.dumps(config))
+        jobs = [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs]
+        assert jobs == [(run_id, False)]
+    config["params"]["disc_grad_penalty"] = DISC_GRAD_PENALTY["Pendulum-v1"]
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
     # ... and one stored before reward scaling could be turned off scaled it.
