@@ -143,12 +143,17 @@ DISC_GRAD_PENALTY: dict[str, float] = {
     "Pendulum-v1": 0.1,
     "Swimmer-v5": 10.0,
     "HalfCheetah-v5": 10.0,
+    "Walker2d-v5": 10.0,
 }
 """Per-task default of ``AlgoParams.disc_grad_penalty``, chosen by measurement
 (docs/benchmarks.md, "Discriminator"): without it the discriminator wins on
 Swimmer (GAIL, 2IWIL pairs: median D on policy samples 0.999 over the second
 half of 1M timesteps) and on HalfCheetah's clean expert episodes (D 1.000,
 4487 = 70 % of the expert at seed 0; with 10: D 0.51, 6429 = 100 %). On
+Walker2d's 2IWIL pairs (GAIL, 1M, seeds 0-4) 10 lifts the score from
+757 +- 380 to 1172 +- 189 (D 0.74 to 0.52; evaluation episodes now last the
+full 1000 steps), and on its clean expert episodes from 10 % of the expert
+to 28 % (seed 0; D 0.90 to 0.54). On
 Pendulum (PN-GAIL file, 614k, seeds 0-4) the confidence-weighted methods'
 D(policy) saturates without it (2IWIL, PCAIL, PCAIL\\D: 1.00); 0.1 brings it
 to 0.79-0.87 and GAIL's from 0.65 to 0.51, at no cost: GAIL -681 +- 115
