@@ -124,16 +124,21 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     config["total_timesteps"] = 4096
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
-    # A cell stored before the gradient penalty existed ran without one: stale
-    # under Pendulum's default penalty, like one stored with another weight.
+    # A cell stored before the gradient penalty existed ran without one: done
+    # where the task's default is none (Hopper), stale under Pendulum's 0.1,
+    # like one stored with another weight.
+    hopper = store.run_dir("hopper-2iwil/gail/nolabels/s0") / "config.json"
+    hopper_config = json.loads(hopper.read_text())
+    assert hopper_config["params"].pop("disc_grad_penalty") == 0.0
+    hopper.write_text(json.dumps(hopper_config))
+    assert plan(SMOKE, store).jobs == []
     assert DISC_GRAD_PENALTY["Pendulum-v1"] > 0
-    for stored in (None, 1.0):
-        config["params"].pop("disc_grad_penalty", None)
-        if stored is not None:
-            config["params"]["disc_grad_penalty"] = stored
-        (folder / "config.json").write_text(json.dumps(config))
-        jobs = [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs]
-        assert jobs == [(run_id, False)]
+    del config["params"]["disc_grad_penalty"]
+    (folder / "config.json").write_text(json.dumps(config))
+    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
+    config["params"]["disc_grad_penalty"] = 1.0
+    (folder / "config.json").write_text(json.dumps(config))
+    assert [(j.run_id, j.resume) for j in plan(SMOKE, store).jobs] == [(run_id, False)]
     config["params"]["disc_grad_penalty"] = DISC_GRAD_PENALTY["Pendulum-v1"]
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
