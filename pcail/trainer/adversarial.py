@@ -88,6 +88,8 @@ class AdversarialTrainer:
         self.reporter, self.device, self.log = reporter, device, log
         ppo = config.ppo_params
         _, act_space = spaces_of(config.env_id)
+        self.act_low = torch.as_tensor(act_space.low, device=device)
+        self.act_high = torch.as_tensor(act_space.high, device=device)
         self.recorder = TransitionRecorder(
             make_vec_env(config.env_id, ppo.n_envs, config.seed),
             device,
@@ -253,10 +255,7 @@ class AdversarialTrainer:
         (``demo_*``; once per evaluation, with its first episode)."""
         obs = torch.as_tensor(recording["obs"], device=self.device)
         acts = torch.as_tensor(recording["acts"], device=self.device)
-        _, act_space = spaces_of(self.config.env_id)
-        low = torch.as_tensor(act_space.low, device=self.device)
-        high = torch.as_tensor(act_space.high, device=self.device)
-        acts = torch.clamp(acts, low, high)
+        acts = torch.clamp(acts, self.act_low, self.act_high)
         dones = torch.zeros(len(acts), device=self.device)
         dones[-1] = float(recording["terminated"])
         out = {"learned_rews": self.method.reward(obs[:-1], acts, obs[1:], dones)}
