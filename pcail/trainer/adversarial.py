@@ -33,7 +33,7 @@ from pcail.trainer.reward_wrapper import (
     TransitionRecorder,
     relabel_rollout,
 )
-from pcail.trainer.setup import make_ppo, make_vec_env, spaces_of
+from pcail.trainer.setup import make_ppo, make_vec_env
 
 DEMO_SCORE_ROWS = 4096
 """At most this many demonstration samples are scored into each recording."""
@@ -87,15 +87,11 @@ class AdversarialTrainer:
         self.config, self.rng, self.out_dir = config, rng, out_dir
         self.reporter, self.device, self.log = reporter, device, log
         ppo = config.ppo_params
-        _, act_space = spaces_of(config.env_id)
-        self.act_low = torch.as_tensor(act_space.low, device=device)
-        self.act_high = torch.as_tensor(act_space.high, device=device)
         self.recorder = TransitionRecorder(
-            make_vec_env(config.env_id, ppo.n_envs, config.seed),
-            device,
-            act_space.low,
-            act_space.high,
+            make_vec_env(config.env_id, ppo.n_envs, config.seed), device
         )
+        self.act_low = torch.as_tensor(self.recorder.action_low, device=device)
+        self.act_high = torch.as_tensor(self.recorder.action_high, device=device)
         self.venv = VecNormalize(
             self.recorder, norm_obs=True, norm_reward=False, gamma=ppo.gamma
         )

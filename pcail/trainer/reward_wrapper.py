@@ -14,6 +14,7 @@ every method, unless ``ppo.norm_reward`` is off.
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 import torch
 from stable_baselines3.common.buffers import RolloutBuffer
@@ -25,16 +26,12 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnvStepReturn
 class TransitionRecorder(VecEnvWrapper):
     """Buffers raw transitions and returns zero rewards (see module docstring)."""
 
-    def __init__(
-        self,
-        venv: VecEnv,
-        device: torch.device,
-        action_low: np.ndarray,
-        action_high: np.ndarray,
-    ) -> None:
+    def __init__(self, venv: VecEnv, device: torch.device) -> None:
         super().__init__(venv)
         self.device = device
-        self.action_low, self.action_high = action_low, action_high
+        assert isinstance(venv.action_space, gym.spaces.Box)
+        self.action_low = venv.action_space.low
+        self.action_high = venv.action_space.high
         self._obs: np.ndarray | None = None
         self._acts: np.ndarray | None = None
         self._clear()
