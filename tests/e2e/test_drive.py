@@ -98,7 +98,9 @@ def test_drive_to_a_collision_and_to_the_target_then_close_mid_episode(
     page.get_by_role("button", name="Connect").click()
 
     page.get_by_role("button", name="Start episode").click()
-    assert drive_episode(page, [layout.target.copy()]) == "Collision"
+    # the banner reads "Collision", then "Collision · stored as trajectory 0"
+    # once the recording is saved: a loaded machine may show either first
+    assert drive_episode(page, [layout.target.copy()]).startswith("Collision")
     page.get_by_role("button", name="Start next episode").click()
     page.wait_for_function(
         "() => !document.querySelector('[aria-label=\"Outcome\"]')", timeout=5000
