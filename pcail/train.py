@@ -151,6 +151,8 @@ def run(
                 target, ignore_errors=True
             ) if target.is_dir() else target.unlink(missing_ok=True)
     run_log = _file_logger(out_dir)
+    if resume and state is None:
+        run_log.info("no checkpoint in %s to resume from; starting over", out_dir)
     device = resolve_device(config.device)
     rng = seed_everything(config.seed)
     dataset = load_dataset(config.dataset, env_id=config.env_id)

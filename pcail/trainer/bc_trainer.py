@@ -121,18 +121,16 @@ class BCTrainer:
         return run_score(self.eval_returns)
 
     def save_checkpoint(self) -> None:
-        folder = ckpt.checkpoint_dir(self.out_dir)
-        folder.mkdir(parents=True, exist_ok=True)
-        torch.save(
-            {
-                "iteration": self.iteration,
-                "eval_returns": self.eval_returns,
-                "wall_s": self.wall_s,
-                "policy": self.policy.state_dict(),
-                "optimizer": self.learner.opt.state_dict(),
-                "rng": ckpt.rng_state(self.rng),
-            },
-            folder / "state.pt",
+        state = {
+            "iteration": self.iteration,
+            "eval_returns": self.eval_returns,
+            "wall_s": self.wall_s,
+            "policy": self.policy.state_dict(),
+            "optimizer": self.learner.opt.state_dict(),
+            "rng": ckpt.rng_state(self.rng),
+        }
+        ckpt.write_checkpoint(
+            self.out_dir, lambda folder: torch.save(state, folder / "state.pt")
         )
 
     def restore(self, state: dict[str, Any]) -> None:

@@ -171,9 +171,33 @@ def test_resume_after_interruption_continues_the_series(peer_demos, tmp_path):
     assert metrics[-1]["schedule/rbar"] != metrics[1]["schedule/rbar"]
 
 
+@pytest.mark.parametrize("killed", ["between the renames", "before the clean-up"])
+def test_resume_survives_a_checkpoint_swap_cut_short(peer_demos, tmp_path, killed):
+    """A kill inside the swap (``latest`` -> ``old``, ``tmp`` -> ``latest``)
+    loses no checkpoint and does not break the next one."""
+    import shutil
+
+    config = pendulum(peer_demos, "gail", total_timesteps=4096, checkpoint_every=1)
+    with pytest.raises(RuntimeError, match="worker died"):
+        run(config, out_dir=tmp_path, reporter=CrashAt(2))
+    latest = tmp_path / "checkpoints" / "latest"
+    if killed == "between the renames":
+        latest.rename(latest.with_name("old"))
+    else:
+        shutil.copytree(latest, latest.with_name("old"))
+    result = run(config, out_dir=tmp_path, resume=True)
+    assert result.timesteps == 4096
+    assert [m["step"] for m in read_metrics(tmp_path / "metrics.jsonl")] == [0, 1, 2, 3]
+    assert "resumed at iteration 2" in (tmp_path / "run.log").read_text()
+    assert not latest.with_name("old").exists()
+
+
 def test_resume_without_checkpoint_starts_fresh(peer_demos, tmp_path):
     result = run(pendulum(peer_demos, "gail"), out_dir=tmp_path, resume=True)
     assert result.iterations == 2
+    log = (tmp_path / "run.log").read_text()
+    assert "no checkpoint" in log and "starting over" in log
+    assert "resumed at" not in log
 
 
 def _comparable(path: Path) -> list[dict]:

@@ -145,6 +145,7 @@ def test_kill9_is_lost_keeps_metrics_and_retry_resumes(
     log = (
         distributed.api.settings.artifacts_root / f"runs/{run['id']}/run.log"
     ).read_text()
+    assert "resumed at iteration " in log, log
     resumed_at = int(log.split("resumed at iteration ")[1].split()[0])
     assert resumed_at >= 1
     kept = [(s, v) for s, v in before if s < resumed_at]
