@@ -10,7 +10,9 @@ For the scores ``x_1..x_n`` of one (dataset, method, label fraction) cell:
 - ``ci``: the 95 % percentile interval of the IQM over ``reps`` bootstrap
   resamples of the seeds (rliable's stratified bootstrap, one stratum).
   A single seed has no interval (``None``): resampling one score can only
-  return that score, which says nothing about how firm it is.
+  return that score, which says nothing about how firm it is. Two seeds
+  have one, but it is just the span of the two scores, so a comparison is
+  called firm (:meth:`CellStats.clearly_above`) only from ``FIRM_SEEDS``.
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ import numpy as np
 
 CI_REPS = 2000
 """Bootstrap resamples per interval."""
+FIRM_SEEDS = 3
+"""Seeds each cell needs before intervals lying apart count as firm."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -37,8 +41,14 @@ class CellStats:
     ci: tuple[float, float] | None
 
     def clearly_above(self, other: CellStats) -> bool:
-        """Whether this IQM interval lies wholly above ``other``'s (both must exist)."""
-        return self.ci is not None and other.ci is not None and self.ci[0] > other.ci[1]
+        """Whether this IQM interval lies wholly above ``other``'s, both cells
+        having at least ``FIRM_SEEDS`` seeds."""
+        return (
+            min(self.n, other.n) >= FIRM_SEEDS
+            and self.ci is not None
+            and other.ci is not None
+            and self.ci[0] > other.ci[1]
+        )
 
 
 def iqm(values: Sequence[float]) -> float:

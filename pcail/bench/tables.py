@@ -22,7 +22,7 @@ from collections.abc import Mapping, Sequence
 from typing import Literal
 
 from pcail.bench.records import RunRecord
-from pcail.bench.stats import CellStats, cell_stats
+from pcail.bench.stats import FIRM_SEEDS, CellStats, cell_stats
 
 Verdict = Literal["reproduced", "not reproduced", "not yet measured"]
 Table = dict[tuple[str, str], CellStats]
@@ -147,6 +147,8 @@ def firmness(a: CellStats, b: CellStats) -> str:
     """How sure a comparison of two cells is, from their IQM intervals."""
     if a.ci is None or b.ci is None:
         return "too few seeds for an interval"
+    if min(a.n, b.n) < FIRM_SEEDS:
+        return "too few seeds to tell: a two-seed interval is the two scores' span"
     if a.clearly_above(b) or b.clearly_above(a):
         return "firm: the IQM intervals are apart"
     return "not resolved: the IQM intervals overlap"

@@ -164,7 +164,8 @@ def test_versus_bc_conf(table):
     assert versus["pcail"].measured == ("hop", "pen")
     assert versus["pcail"].higher == ("hop", "pen")
     assert versus["pcail-s"].higher == versus["pcail-s"].clearly == ("hop",)
-    assert versus["pcail"].clearly == ("pen",)  # on hop its IQM interval overlaps
+    # hop: its IQM interval overlaps; pen: apart, but two seeds are never firm
+    assert versus["pcail"].clearly == ()
     assert versus["gail"].higher == ()
 
 
@@ -178,6 +179,22 @@ def test_one_seed_is_never_clearly_above_bc_conf():
     versus = tables.versus_bc_conf(table, ["d", "e"], ["pcail", "bc-conf"])
     assert versus["pcail"].higher == ("d", "e")
     assert versus["pcail"].clearly == ()
+
+
+def test_two_seeds_are_never_firm():
+    """Two seeds' interval is just their span: intervals apart prove nothing."""
+    two_high, two_low = cell_stats([100.0, 101.0]), cell_stats([0.0, 1.0])
+    assert two_high.ci is not None and two_high.ci[0] > two_low.ci[1]
+    assert not two_high.clearly_above(two_low)
+    table = {("d", "a"): two_high, ("d", "b"): two_low}
+    (row,) = tables.best_method_claim(table, ["d"], "a", ["b"], "c")
+    assert row.verdict == "reproduced"
+    assert row.evidence.endswith(
+        "too few seeds to tell: a two-seed interval is the two scores' span"
+    )
+    three = cell_stats([100.0, 101.0, 102.0])
+    assert not three.clearly_above(two_low)
+    assert three.clearly_above(cell_stats([0.0, 1.0, 2.0]))
 
 
 def test_paper_numbers_only_at_the_paper_budget(table):
