@@ -28,7 +28,7 @@ from pcail.bench.paper import (
 )
 from pcail.bench.records import TASK_METRICS, RunRecord, load_records
 from pcail.bench.signals import signals_section
-from pcail.bench.stats import CellStats
+from pcail.bench.stats import FIRM_SEEDS, CellStats
 from pcail.bench.store import SuiteStore
 from pcail.bench.suites import Suite, TaskSpec, applies, get_suite
 from pcail.envs import USV_ENV_ID
@@ -130,7 +130,9 @@ def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:
     lines = [
         f"Each verdict compares means over the seeds finished (the suite has "
         f"{len(suite.seeds)}) at this suite's budgets; the IQM intervals below "
-        "say how firm it is. A suite far below the paper's budget (1M timesteps) "
+        "say how firm it is (firm: the intervals lie apart, with at least "
+        f"{FIRM_SEEDS} seeds in each cell). A suite far below the paper's budget "
+        "(1M timesteps) "
         "tests the claims at that budget only.",
         "",
     ]
@@ -197,7 +199,14 @@ def _versus(
     methods: Sequence[str],
 ) -> list[str]:
     versus = tables.versus_bc_conf(table, datasets, methods)
-    lines = _header(["method", "measured", "mean above bc-conf", "IQM CI above"])
+    lines = _header(
+        [
+            "method",
+            "measured",
+            "mean above bc-conf",
+            f"IQM CI above ({FIRM_SEEDS}+ seeds)",
+        ]
+    )
     for m, v in versus.items():
         lines.append(
             _row(
