@@ -132,8 +132,7 @@ def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:
         f"{len(suite.seeds)}) at this suite's budgets; the IQM intervals below "
         "say how firm it is (firm: the intervals lie apart, with at least "
         f"{FIRM_SEEDS} seeds in each cell). A suite far below the paper's budget "
-        "(1M timesteps) "
-        "tests the claims at that budget only.",
+        "(1M timesteps) tests the claims at that budget only.",
         "",
     ]
     by_claim: dict[str, list[tables.ClaimRow]] = {}

@@ -176,7 +176,6 @@ def test_resume_after_interruption_continues_the_series(peer_demos, tmp_path):
 def test_resume_survives_a_checkpoint_swap_cut_short(peer_demos, tmp_path, killed):
     """A kill inside the swap (``latest`` -> ``old``, ``tmp`` -> ``latest``)
     loses no checkpoint and does not break the next one."""
-
     config = pendulum(peer_demos, "gail", total_timesteps=4096, checkpoint_every=1)
     with pytest.raises(RuntimeError, match="worker died"):
         run(config, out_dir=tmp_path, reporter=CrashAt(2))
