@@ -255,16 +255,6 @@ def pairs_dataset(task: str, env_id: str) -> DatasetSpec:
     )
 
 
-def progression_dataset(task: str, env_id: str) -> DatasetSpec:
-    return DatasetSpec(
-        f"{task}-progression",
-        env_id,
-        "generated",
-        f"{task}-progression",
-        "project's expert-training progression",
-    )
-
-
 ANT_UID = DatasetSpec(
     "ant-uid",
     "Ant-v5",
@@ -300,35 +290,30 @@ SMOKE = Suite(
     checkpoint_every=1,
 )
 
-_CPU_MUJOCO_STEPS = 300_000
+_CPU_HOPPER_STEPS = 300_000
 _CPU_PENDULUM_STEPS = 200_000
-# Tasks in order of interest: a suite cut short has the Hopper pairs (the
-# paper's figure, issue 4's bc-conf measurement) first. Every task runs at its
-# PPO defaults (2048 transitions per iteration): budgets are never bought by
-# shrinking rollouts, so the suite has 98-147 iterations and PCAIL's
+# What two cores do in an evening: the paper's Hopper figure (and issue 4's
+# bc-conf measurement) and the few-label sweep on the cheapest task. Every task
+# runs at its PPO defaults (2048 transitions per iteration): budgets are never
+# bought by shrinking rollouts, so the suite has 98-147 iterations and PCAIL's
 # phase-aware schedule (window = 100 iterations) barely acts; the schedule's
-# evidence is the paper-scale suites'.
+# evidence is the paper-scale suites'. Its seven-task version came to about
+# 23 CPU-hours here (its first runs: Hopper about 450 s, Pendulum about 200 s
+# each at --jobs 2 on 2 cores); its other pair and USV data are paper-core's.
 CPU = Suite(
     name="cpu",
     description=(
-        "Pendulum, USV at 200k and Hopper, HalfCheetah at 300k timesteps (98-147 "
-        "iterations at the tasks' PPO defaults), every method, 3 seeds: about 4 "
-        "hours on 2 cores"
+        "Hopper pairs at 300k and the PN-GAIL Pendulum file at 200k timesteps "
+        "(147 and 98 iterations at the tasks' PPO defaults; 20/5/1 % labeled on "
+        "Pendulum), every method, 3 seeds: about 4 hours on 2 cores"
     ),
     tasks=(
-        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_MUJOCO_STEPS),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_HOPPER_STEPS),
         TaskSpec(
             PENDULUM_PNGAIL,
             _CPU_PENDULUM_STEPS,
             label_fractions=(0.2, 0.05, 0.01),
         ),
-        TaskSpec(USV_OPERATORS, _CPU_PENDULUM_STEPS),
-        TaskSpec(progression_dataset("hopper", "Hopper-v5"), _CPU_MUJOCO_STEPS),
-        TaskSpec(pairs_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_MUJOCO_STEPS),
-        TaskSpec(
-            progression_dataset("halfcheetah", "HalfCheetah-v5"), _CPU_MUJOCO_STEPS
-        ),
-        TaskSpec(PENDULUM_BUNDLED, _CPU_PENDULUM_STEPS),
     ),
     superseded_by="paper-core",
 )

@@ -110,9 +110,9 @@ def test_cpu_report_says_paper_core_supersedes_it_on_the_shared_data(tmp_path):
 
     cpu = write_report(get_suite("cpu"), tmp_path / "cpu").read_text()
     assert (
-        "**Superseded** on hopper-2iwil, pendulum-pngail, usv-operators, "
-        "halfcheetah-2iwil by suite `paper-core`: the same data at the paper's "
-        "budgets with 5 seeds (`docs/results/paper-core/report.md`)"
+        "**Superseded** on hopper-2iwil, pendulum-pngail by suite `paper-core`: "
+        "the same data at the paper's budgets with 5 seeds "
+        "(`docs/results/paper-core/report.md`)"
     ) in cpu
     core = write_report(get_suite("paper-core"), tmp_path / "core").read_text()
     assert "Superseded" not in core
