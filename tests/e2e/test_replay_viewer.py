@@ -255,7 +255,10 @@ def test_a_hopper_replay_plays_scrubs_loops_and_draws(service, hopper, page) -> 
     ready(page)
     assert page.evaluate("viewer.frames") == 61
     page.evaluate("viewer.setLoop(false); viewer.setSpeed(0.25); viewer.seek(0)")
-    page.wait_for_function("viewer.playing && viewer.frame > 3", timeout=45000)
+    # 61 frames last 2 s at 0.25x: a loaded browser that stalls that long
+    # plays them to the end (and stops, loop off), so wait on the clock having
+    # moved, not on catching it while it moves
+    page.wait_for_function("viewer.frame > 3", timeout=45000)
     page.evaluate("viewer.pause(); viewer.seek(12)")
     dt = frame_period("Hopper-v5")
     assert page.evaluate("viewer.frame") == 12
