@@ -297,9 +297,8 @@ _CPU_PENDULUM_STEPS = 200_000
 # runs at its PPO defaults (2048 transitions per iteration): budgets are never
 # bought by shrinking rollouts, so the suite has 98-147 iterations and PCAIL's
 # phase-aware schedule (window = 100 iterations) barely acts; the schedule's
-# evidence is the paper-scale suites'. Its seven-task version came to about
-# 23 CPU-hours here (its first runs: Hopper about 450 s, Pendulum about 200 s
-# each at --jobs 2 on 2 cores); its other pair and USV data are paper-core's.
+# evidence is the paper-scale suites'. Why two tasks, measured: "The suites"
+# in docs/benchmarks.md.
 CPU = Suite(
     name="cpu",
     description=(
