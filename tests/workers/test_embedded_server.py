@@ -199,9 +199,16 @@ def test_dead_worker_is_restarted_and_sigterm_stops_everything(tmp_path) -> None
         wait_health(200, 120)
         workers = _children_running(server.pid, b"celery")
         assert len(workers) == 1, workers
-        os.kill(workers[0], signal.SIGKILL)
+        # A hung worker first: stopped, it stays alive to the supervisor but
+        # stops beating, so /health must degrade. (Killed outright, it is
+        # restarted in about 2 s, which on a fast machine beats the 3 s
+        # heartbeat timeout and leaves no 503 to see.) Then a dead one: the
+        # supervisor must restart it.
+        os.kill(workers[0], signal.SIGSTOP)
         degraded = wait_health(503, 30)
         assert not any(w["alive"] for w in degraded["workers"])
+        assert _children_running(server.pid, b"celery") == workers
+        os.kill(workers[0], signal.SIGKILL)
         wait_health(200, 120)
         restarted = _children_running(server.pid, b"celery")
         assert len(restarted) == 1 and restarted != workers
