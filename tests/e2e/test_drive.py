@@ -137,6 +137,11 @@ def test_drive_to_a_collision_and_to_the_target_then_close_mid_episode(
         ]
 
         page.get_by_role("button", name="Start next episode").click()
+        # until the server's new episode arrives the HUD still shows the last
+        # one (step 109, "Target reached"): closing then would race the start
+        page.wait_for_function(
+            "() => !document.querySelector('[aria-label=\"Outcome\"]')", timeout=5000
+        )
         page.keyboard.down("KeyW")
         page.wait_for_function(
             "() => Number(document.querySelector('output[aria-label=\"Step\"]')"
