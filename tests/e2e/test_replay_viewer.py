@@ -186,6 +186,17 @@ def client_position(page: Any, node: str) -> np.ndarray:
     )
 
 
+def assert_client_at(page: Any, node: str, position: Any, timeout: float = 10) -> None:
+    """The node reaches ``position`` within ``timeout`` s (the frame counter moves
+    first; viser's client applies the scene update a moment later)."""
+    deadline = time.monotonic() + timeout
+    while not np.allclose(client_position(page, node), position, rtol=0, atol=1e-5):
+        if time.monotonic() > deadline:
+            break
+        time.sleep(0.05)
+    np.testing.assert_allclose(client_position(page, node), position, atol=1e-5)
+
+
 # -- the service's replay routes ------------------------------------------------
 def test_replay_routes_need_the_api_token(service, hopper) -> None:
     path = f"/runs/{hopper['run'].id}/rollouts/{hopper['id']}/replay"
@@ -265,7 +276,7 @@ def test_a_hopper_replay_plays_scrubs_loops_and_draws(service, hopper, page) -> 
     time_field = page.frame_locator("iframe").locator("input.mantine-NumberInput-input")
     assert float(time_field.input_value()) == pytest.approx(12.5 * dt, abs=0.06)
     for name, (position, _) in frame_poses(hopper["recording"], 12).items():
-        np.testing.assert_allclose(client_position(page, name), position, atol=1e-5)
+        assert_client_at(page, name, position)
     assert page.locator(".pcail-replay-values td[data-key=return]").text_content() == (
         f"{float(np.sum(hopper['recording']['rews'][:12])):.3f}"
     )
@@ -273,7 +284,7 @@ def test_a_hopper_replay_plays_scrubs_loops_and_draws(service, hopper, page) -> 
     page.keyboard.press("End")
     page.wait_for_function("viewer.frame === 60", timeout=30000)
     for name, (position, _) in frame_poses(hopper["recording"], 60).items():
-        np.testing.assert_allclose(client_position(page, name), position, atol=1e-5)
+        assert_client_at(page, name, position)
     page.select_option(".pcail-replay-speed", "4")
     assert page.evaluate("viewer.speed") == 4
     page.evaluate("viewer.seek(50); viewer.play()")  # loop is off: stops at the end
