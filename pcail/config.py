@@ -162,6 +162,11 @@ against -314 +- 70, PCAIL\\D -259 +- 28 against -429 +- 203 (1 and 10 cost
 PCAIL's learning, seed 0). Elsewhere it stays off, GAIL's D(policy) being 0.57-0.80."""
 
 
+DISC_POLICY_CAP: dict[str, float] = {env_id: 1.0 for env_id in ENV_IDS}
+"""Per-task default of ``AlgoParams.disc_policy_cap``; 1 (off) on every task
+until measurement chooses otherwise (docs/benchmarks.md, "Discriminator")."""
+
+
 @dataclasses.dataclass(frozen=True)
 class AlgoParams:
     """Method hyper-parameters. Each method reads only the ones `pcail algos` lists."""
@@ -176,6 +181,11 @@ class AlgoParams:
     """Weight of the gradient penalty E||d logit / d z||^2 on points between
     policy and demonstration samples, z the normalised (s, a); 0: off; empty
     (None): the task's default, DISC_GRAD_PENALTY."""
+    disc_policy_cap: float | None = None
+    """Skip an iteration's discriminator steps when the median D on its fresh
+    policy samples (``disc/policy_median``) exceeds this cap: the discriminator
+    has won, and the generator catches up against a frozen reward first. In
+    (0, 1]; 1: off; empty (None): the task's default, DISC_POLICY_CAP."""
     lambda_cons: float = 1.0
     """PCAIL: weight of the confidence consistency term (Eq. 5)."""
     assess_pretrain_steps: int = 2000
@@ -236,7 +246,13 @@ class AlgoParams:
     """BC: gradient steps between evaluations."""
 
 
-_DISC = ("disc_lr", "disc_updates", "disc_batch_size", "disc_grad_penalty")
+_DISC = (
+    "disc_lr",
+    "disc_updates",
+    "disc_batch_size",
+    "disc_grad_penalty",
+    "disc_policy_cap",
+)
 _ASSESSOR = (*_DISC, "lambda_cons", "assess_pretrain_steps", "assess_updates")
 _PROMISE = (
     *_ASSESSOR,
@@ -351,9 +367,15 @@ class TrainConfig:
             raise ConfigError("checkpoint_every", "must be >= 0")
         if self.ppo is None:
             object.__setattr__(self, "ppo", PPO_DEFAULTS[self.env_id])
-        if self.params.disc_grad_penalty is None:
-            penalty = DISC_GRAD_PENALTY[self.env_id]
-            params = dataclasses.replace(self.params, disc_grad_penalty=penalty)
+        task_defaults = {
+            "disc_grad_penalty": DISC_GRAD_PENALTY[self.env_id],
+            "disc_policy_cap": DISC_POLICY_CAP[self.env_id],
+        }
+        unset = {
+            k: v for k, v in task_defaults.items() if getattr(self.params, k) is None
+        }
+        if unset:
+            params = dataclasses.replace(self.params, **unset)
             object.__setattr__(self, "params", params)
         _check_positive(self.ppo, "ppo")
         _check_positive(self.params, "params")
@@ -443,6 +465,7 @@ UPPER_BOUNDS: dict[str, float] = {
     "disc_updates": 1000,
     "disc_batch_size": 65_536,
     "disc_grad_penalty": 1000.0,
+    "disc_policy_cap": 1.0,
     "lambda_cons": 1000.0,
     "assess_pretrain_steps": 1_000_000,
     "assess_updates": 1000,

@@ -165,19 +165,25 @@ class AdversarialMethod(nn.Module):
     def update(self, batch: PolicyBatch, progress: float | None) -> dict[str, float]:
         """One iteration: the method's scores, then ``disc_updates`` D steps,
         each on the method's loss plus ``disc_grad_penalty`` times
-        :meth:`gradient_penalty` when that weight is positive.
+        :meth:`gradient_penalty` when that weight is positive; none when the
+        median D on this batch exceeds ``disc_policy_cap`` (``disc/steps``
+        logs which).
 
         Args:
             batch: this iteration's policy samples.
             progress: ``R_k``, this iteration's progress signal (PCAIL's
                 scheduler); None until a training episode has ended.
         """
-        metrics = {"disc/policy_median": self.policy_median(batch)}
+        median = self.policy_median(batch)
+        metrics = {"disc/policy_median": median}
         metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
         weight = self.params.disc_grad_penalty or 0.0
+        cap = self.params.disc_policy_cap
+        steps = 0 if cap is not None and median > cap else self.params.disc_updates
+        metrics["disc/steps"] = float(steps)
         losses, exp_d, pol_d, acc, penalties = [], [], [], [], []
-        for _ in range(self.params.disc_updates):
+        for _ in range(steps):
             pol_idx = torch.as_tensor(
                 self.ctx.rng.integers(0, len(batch), size=n), device=batch.obs.device
             )
@@ -209,14 +215,15 @@ class AdversarialMethod(nn.Module):
                     ).item()
                 )
         self.iteration += 1
-        metrics.update(
-            {
-                "disc/loss": float(np.mean(losses)),
-                "disc/expert_mean": float(np.mean(exp_d)),
-                "disc/policy_mean": float(np.mean(pol_d)),
-                "disc/accuracy": float(np.mean(acc)),
-            }
-        )
+        if steps:
+            metrics.update(
+                {
+                    "disc/loss": float(np.mean(losses)),
+                    "disc/expert_mean": float(np.mean(exp_d)),
+                    "disc/policy_mean": float(np.mean(pol_d)),
+                    "disc/accuracy": float(np.mean(acc)),
+                }
+            )
         if penalties:
             metrics["disc/grad_penalty"] = float(np.mean(penalties))
         return metrics

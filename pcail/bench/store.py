@@ -50,6 +50,7 @@ REPORT_KEYS = (
     "gen/std",
     "disc/policy_median",
     "disc/accuracy",
+    "disc/steps",
     "schedule/alpha",
     "schedule/rho",
     "schedule/rbar",
@@ -113,7 +114,7 @@ def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
 
 ADDED_FIELDS: dict[str, dict[str, Any]] = {
     "config": {"stratified_labels": False},
-    "params": {"disc_grad_penalty": 0.0},
+    "params": {"disc_grad_penalty": 0.0, "disc_policy_cap": 1.0},
     "ppo": {"norm_reward": True},
 }
 """Fields added to a config group (``config``: the top level) after cells were

@@ -187,14 +187,18 @@ def client_position(page: Any, node: str) -> np.ndarray:
 
 
 def assert_client_at(page: Any, node: str, position: Any, timeout: float = 10) -> None:
-    """The node reaches ``position`` within ``timeout`` s (the frame counter moves
-    first; viser's client applies the scene update a moment later)."""
+    """The node's leading ``len(position)`` coordinates reach ``position`` within
+    ``timeout`` s (the frame counter moves first; viser's client applies the
+    scene update a moment later)."""
+    position = np.asarray(position, dtype=float)
     deadline = time.monotonic() + timeout
-    while not np.allclose(client_position(page, node), position, rtol=0, atol=1e-5):
+    while True:
+        shown = client_position(page, node)[: len(position)]
+        if np.allclose(shown, position, rtol=0, atol=1e-5):
+            return
         if time.monotonic() > deadline:
-            break
+            np.testing.assert_allclose(shown, position, rtol=0, atol=1e-5)
         time.sleep(0.05)
-    np.testing.assert_allclose(client_position(page, node), position, atol=1e-5)
 
 
 # -- the service's replay routes ------------------------------------------------
@@ -306,9 +310,7 @@ def test_a_usv_demonstration_replay(service, demos, page) -> None:
     ready(page)
     page.evaluate("viewer.pause(); viewer.seek(300)")
     x, y, _ = demos["data"].qpos[int(demos["data"].episode_starts[1]) + 300]
-    np.testing.assert_allclose(
-        client_position(page, "/main/boat")[:2], [x, y], atol=1e-5
-    )
+    assert_client_at(page, "/main/boat", [x, y])
     not_blank(stage_shot(page))
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "replay_usv.png"))

@@ -14,6 +14,7 @@ from pcail.algorithms.base import MethodError
 from pcail.config import (
     ALGORITHMS,
     DISC_GRAD_PENALTY,
+    DISC_POLICY_CAP,
     PPO_DEFAULTS,
     AlgoParams,
     ConfigError,
@@ -274,6 +275,18 @@ def test_same_config_and_seed_give_the_same_metrics(peer_demos, tmp_path, algo):
             "params.disc_grad_penalty",
             ">= 0",
         ),
+        (
+            {"algo": "gail", "env_id": "Ant-v5", "dataset": "x"}
+            | {"params": {"disc_policy_cap": 0.0}},
+            "params.disc_policy_cap",
+            "> 0",
+        ),
+        (
+            {"algo": "gail", "env_id": "Ant-v5", "dataset": "x"}
+            | {"params": {"disc_policy_cap": 1.5}},
+            "params.disc_policy_cap",
+            "<= 1",
+        ),
         ({"algo": "gail", "env_id": "Hopper-v5"}, "dataset", "missing"),
     ],
 )
@@ -306,6 +319,18 @@ def test_gradient_penalty_takes_the_tasks_default_unless_given():
     assert penalty("Swimmer-v5", disc_grad_penalty=0.0) == 0.0
     assert penalty("Hopper-v5", disc_grad_penalty=2.5) == 2.5
     assert penalty("Swimmer-v5", disc_lr=1e-4) == DISC_GRAD_PENALTY["Swimmer-v5"]
+
+
+def test_the_policy_cap_takes_the_tasks_default_unless_given():
+    def cap(env_id: str, **params: float) -> float | None:
+        config = TrainConfig.from_dict(
+            {"algo": "gail", "env_id": env_id, "dataset": "d", "params": params}
+        )
+        return config.params.disc_policy_cap
+
+    for env_id in DISC_POLICY_CAP:
+        assert cap(env_id) == DISC_POLICY_CAP[env_id]
+    assert cap("Ant-v5", disc_policy_cap=0.9) == 0.9
 
 
 def test_hopper_and_walker2d_feed_ppo_the_learned_reward_unscaled_by_default():
