@@ -162,6 +162,11 @@ against -314 +- 70, PCAIL\\D -259 +- 28 against -429 +- 203 (1 and 10 cost
 PCAIL's learning, seed 0). Elsewhere it stays off, GAIL's D(policy) being 0.57-0.80."""
 
 
+DISC_ENTROPY_BONUS: dict[str, float] = {env_id: 0.0 for env_id in ENV_IDS}
+"""Per-task default of ``AlgoParams.disc_entropy_bonus``; 0 (off) on every task
+until measurement chooses otherwise (docs/benchmarks.md, "Discriminator")."""
+
+
 DISC_POLICY_CAP: dict[str, float] = {env_id: 1.0 for env_id in ENV_IDS}
 """Per-task default of ``AlgoParams.disc_policy_cap``; 1 (off) on every task
 until measurement chooses otherwise (docs/benchmarks.md, "Discriminator")."""
@@ -181,6 +186,11 @@ class AlgoParams:
     """Weight of the gradient penalty E||d logit / d z||^2 on points between
     policy and demonstration samples, z the normalised (s, a); 0: off; empty
     (None): the task's default, DISC_GRAD_PENALTY."""
+    disc_entropy_bonus: float | None = None
+    """Weight beta of the bonus on the entropy H of D's output: the loss gains
+    ``-beta (E_pi H(D) + E_demo H(D))``, which holds D on samples it tells
+    apart perfectly where ``beta z D = 1``, z its logit (beta 0.5: D at most
+    about 0.9); 0: off; empty (None): the task's default, DISC_ENTROPY_BONUS."""
     disc_policy_cap: float | None = None
     """Skip an iteration's discriminator steps when the median D on its fresh
     policy samples (``disc/policy_median``) exceeds this cap: the discriminator
@@ -251,6 +261,7 @@ _DISC = (
     "disc_updates",
     "disc_batch_size",
     "disc_grad_penalty",
+    "disc_entropy_bonus",
     "disc_policy_cap",
 )
 _ASSESSOR = (*_DISC, "lambda_cons", "assess_pretrain_steps", "assess_updates")
@@ -369,6 +380,7 @@ class TrainConfig:
             object.__setattr__(self, "ppo", PPO_DEFAULTS[self.env_id])
         task_defaults = {
             "disc_grad_penalty": DISC_GRAD_PENALTY[self.env_id],
+            "disc_entropy_bonus": DISC_ENTROPY_BONUS[self.env_id],
             "disc_policy_cap": DISC_POLICY_CAP[self.env_id],
         }
         unset = {
@@ -427,6 +439,7 @@ _PROBABILITIES = {
 _SIGNED = {"sde_sample_freq"}
 _MAY_BE_ZERO = {
     "disc_grad_penalty",
+    "disc_entropy_bonus",
     "ent_coef",
     "eps",
     "lambda_cons",
@@ -466,6 +479,7 @@ UPPER_BOUNDS: dict[str, float] = {
     "disc_batch_size": 65_536,
     "disc_grad_penalty": 1000.0,
     "disc_policy_cap": 1.0,
+    "disc_entropy_bonus": 100.0,
     "lambda_cons": 1000.0,
     "assess_pretrain_steps": 1_000_000,
     "assess_updates": 1000,

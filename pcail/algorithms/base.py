@@ -69,6 +69,12 @@ def reward_from_logits(logits: torch.Tensor) -> torch.Tensor:
     return -torch.log(d)
 
 
+def output_entropy(logits: torch.Tensor) -> torch.Tensor:
+    """``H(D) = -D log D - (1 - D) log(1 - D)`` of ``D = sigmoid(z)``, computed
+    stably as ``softplus(z) - z sigmoid(z)``."""
+    return F.softplus(logits) - logits * torch.sigmoid(logits)
+
+
 class AdversarialMethod(nn.Module):
     """Base of every adversarial method (see the module docstring).
 
@@ -165,9 +171,11 @@ class AdversarialMethod(nn.Module):
     def update(self, batch: PolicyBatch, progress: float | None) -> dict[str, float]:
         """One iteration: the method's scores, then ``disc_updates`` D steps,
         each on the method's loss plus ``disc_grad_penalty`` times
-        :meth:`gradient_penalty` when that weight is positive; none when the
-        median D on this batch exceeds ``disc_policy_cap`` (``disc/steps``
-        logs which).
+        :meth:`gradient_penalty` and minus ``disc_entropy_bonus`` times the
+        entropy of D's output (:func:`output_entropy`; its mean over each
+        minibatch, summed like the two classes' losses) when those weights
+        are positive; none when the median D on this batch exceeds
+        ``disc_policy_cap`` (``disc/steps`` logs which).
 
         Args:
             batch: this iteration's policy samples.
@@ -179,10 +187,11 @@ class AdversarialMethod(nn.Module):
         metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
         weight = self.params.disc_grad_penalty or 0.0
+        bonus = self.params.disc_entropy_bonus or 0.0
         cap = self.params.disc_policy_cap
         steps = 0 if cap is not None and median > cap else self.params.disc_updates
         metrics["disc/steps"] = float(steps)
-        losses, exp_d, pol_d, acc, penalties = [], [], [], [], []
+        losses, exp_d, pol_d, acc, penalties, entropies = [], [], [], [], [], []
         for _ in range(steps):
             pol_idx = torch.as_tensor(
                 self.ctx.rng.integers(0, len(batch), size=n), device=batch.obs.device
@@ -196,6 +205,11 @@ class AdversarialMethod(nn.Module):
             )
             exp_logits = self.expert_logits(exp_idx)
             loss = self.disc_loss(pol_logits, exp_logits, exp_idx)
+            if bonus > 0:
+                entropy = output_entropy(pol_logits).mean()
+                entropy = entropy + output_entropy(exp_logits).mean()
+                entropies.append(0.5 * entropy.item())
+                loss = loss - bonus * entropy
             if weight > 0:
                 penalty = self.gradient_penalty(batch, pol_idx, exp_idx)
                 penalties.append(penalty.item())
@@ -226,6 +240,8 @@ class AdversarialMethod(nn.Module):
             )
         if penalties:
             metrics["disc/grad_penalty"] = float(np.mean(penalties))
+        if entropies:
+            metrics["disc/entropy"] = float(np.mean(entropies))
         return metrics
 
     def gradient_penalty(

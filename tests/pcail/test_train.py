@@ -13,6 +13,7 @@ import pytest
 from pcail.algorithms.base import MethodError
 from pcail.config import (
     ALGORITHMS,
+    DISC_ENTROPY_BONUS,
     DISC_GRAD_PENALTY,
     DISC_POLICY_CAP,
     PPO_DEFAULTS,
@@ -287,6 +288,12 @@ def test_same_config_and_seed_give_the_same_metrics(peer_demos, tmp_path, algo):
             "params.disc_policy_cap",
             "<= 1",
         ),
+        (
+            {"algo": "pngail", "env_id": "Ant-v5", "dataset": "x"}
+            | {"params": {"disc_entropy_bonus": -0.5}},
+            "params.disc_entropy_bonus",
+            ">= 0",
+        ),
         ({"algo": "gail", "env_id": "Hopper-v5"}, "dataset", "missing"),
     ],
 )
@@ -321,16 +328,25 @@ def test_gradient_penalty_takes_the_tasks_default_unless_given():
     assert penalty("Swimmer-v5", disc_lr=1e-4) == DISC_GRAD_PENALTY["Swimmer-v5"]
 
 
-def test_the_policy_cap_takes_the_tasks_default_unless_given():
-    def cap(env_id: str, **params: float) -> float | None:
+@pytest.mark.parametrize(
+    ("field", "defaults", "given"),
+    [
+        ("disc_policy_cap", DISC_POLICY_CAP, 0.9),
+        ("disc_entropy_bonus", DISC_ENTROPY_BONUS, 2.0),
+    ],
+)
+def test_discriminator_options_take_the_tasks_default_unless_given(
+    field, defaults, given
+):
+    def value(env_id: str, **params: float) -> float | None:
         config = TrainConfig.from_dict(
             {"algo": "gail", "env_id": env_id, "dataset": "d", "params": params}
         )
-        return config.params.disc_policy_cap
+        return getattr(config.params, field)
 
-    for env_id in DISC_POLICY_CAP:
-        assert cap(env_id) == DISC_POLICY_CAP[env_id]
-    assert cap("Ant-v5", disc_policy_cap=0.9) == 0.9
+    for env_id in defaults:
+        assert value(env_id) == defaults[env_id]
+        assert value(env_id, **{field: given}) == given
 
 
 def test_hopper_and_walker2d_feed_ppo_the_learned_reward_unscaled_by_default():

@@ -12,6 +12,7 @@ import torch
 from torch import nn
 
 from pcail.algorithms import METHODS, MethodContext
+from pcail.algorithms.base import output_entropy
 from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.config import AlgoParams
 
@@ -47,12 +48,15 @@ def _batch(gen: torch.Generator) -> PolicyBatch:
     )
 
 
-def _method(algo: str, penalty: float, seed: int = 0, cap: float = 1.0):
+def _method(
+    algo: str, penalty: float, seed: int = 0, cap: float = 1.0, bonus: float = 0.0
+):
     gen = torch.Generator().manual_seed(seed)
     params = dataclasses.replace(
         AlgoParams(),
         disc_grad_penalty=penalty,
         disc_policy_cap=cap,
+        disc_entropy_bonus=bonus,
         disc_updates=5,
         classifier_steps=20,
         assess_pretrain_steps=5,
@@ -122,3 +126,24 @@ def test_the_cap_freezes_a_discriminator_that_has_won(algo):
         else:
             assert metrics["disc/steps"] == 5 and np.isfinite(metrics["disc/loss"])
     assert skipped > 0 and steps[0] == 5
+
+
+def test_entropy_is_the_binary_entropy_of_d():
+    logits = torch.tensor([-30.0, -2.0, 0.0, 1.5, 30.0])
+    d = torch.sigmoid(logits.double())
+    expected = -(d * d.log() + (1 - d) * (-logits.double()).sigmoid().log())
+    expected[[0, -1]] = 0.0
+    assert torch.allclose(output_entropy(logits).double(), expected, atol=1e-6)
+
+
+@pytest.mark.parametrize("algo", sorted(METHODS))
+def test_the_entropy_bonus_keeps_d_on_policy_samples_from_saturating(algo):
+    def medians(bonus: float) -> tuple[list[float], dict[str, float]]:
+        method, batch = _method(algo, 0.0, bonus=bonus)
+        rows = [method.update(batch, 0.5) for _ in range(40)]
+        return [r["disc/policy_median"] for r in rows], rows[-1]
+
+    free, free_last = medians(0.0)
+    held, held_last = medians(0.5)
+    assert "disc/entropy" not in free_last and 0 < held_last["disc/entropy"] < 0.7
+    assert max(held) < min(0.92, max(free))  # beta z D = 1: D near 0.9 at most
