@@ -167,11 +167,6 @@ DISC_ENTROPY_BONUS: dict[str, float] = {env_id: 0.0 for env_id in ENV_IDS}
 until measurement chooses otherwise (docs/benchmarks.md, "Discriminator")."""
 
 
-DISC_POLICY_CAP: dict[str, float] = {env_id: 1.0 for env_id in ENV_IDS}
-"""Per-task default of ``AlgoParams.disc_policy_cap``; 1 (off) on every task
-until measurement chooses otherwise (docs/benchmarks.md, "Discriminator")."""
-
-
 @dataclasses.dataclass(frozen=True)
 class AlgoParams:
     """Method hyper-parameters. Each method reads only the ones `pcail algos` lists."""
@@ -191,11 +186,6 @@ class AlgoParams:
     ``-beta (E_pi H(D) + E_demo H(D))``, which holds D on samples it tells
     apart perfectly where ``beta z D = 1``, z its logit (beta 0.5: D at most
     about 0.9); 0: off; empty (None): the task's default, DISC_ENTROPY_BONUS."""
-    disc_policy_cap: float | None = None
-    """Skip an iteration's discriminator steps when the median D on its fresh
-    policy samples (``disc/policy_median``) exceeds this cap: the discriminator
-    has won, and the generator catches up against a frozen reward first. In
-    (0, 1]; 1: off; empty (None): the task's default, DISC_POLICY_CAP."""
     lambda_cons: float = 1.0
     """PCAIL: weight of the confidence consistency term (Eq. 5)."""
     assess_pretrain_steps: int = 2000
@@ -262,7 +252,6 @@ _DISC = (
     "disc_batch_size",
     "disc_grad_penalty",
     "disc_entropy_bonus",
-    "disc_policy_cap",
 )
 _ASSESSOR = (*_DISC, "lambda_cons", "assess_pretrain_steps", "assess_updates")
 _PROMISE = (
@@ -381,7 +370,6 @@ class TrainConfig:
         task_defaults = {
             "disc_grad_penalty": DISC_GRAD_PENALTY[self.env_id],
             "disc_entropy_bonus": DISC_ENTROPY_BONUS[self.env_id],
-            "disc_policy_cap": DISC_POLICY_CAP[self.env_id],
         }
         unset = {
             k: v for k, v in task_defaults.items() if getattr(self.params, k) is None
@@ -478,7 +466,6 @@ UPPER_BOUNDS: dict[str, float] = {
     "disc_updates": 1000,
     "disc_batch_size": 65_536,
     "disc_grad_penalty": 1000.0,
-    "disc_policy_cap": 1.0,
     "disc_entropy_bonus": 100.0,
     "lambda_cons": 1000.0,
     "assess_pretrain_steps": 1_000_000,

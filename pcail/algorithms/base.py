@@ -174,25 +174,20 @@ class AdversarialMethod(nn.Module):
         :meth:`gradient_penalty` and minus ``disc_entropy_bonus`` times the
         entropy of D's output (:func:`output_entropy`; its mean over each
         minibatch, summed like the two classes' losses) when those weights
-        are positive; none when the median D on this batch exceeds
-        ``disc_policy_cap`` (``disc/steps`` logs which).
+        are positive.
 
         Args:
             batch: this iteration's policy samples.
             progress: ``R_k``, this iteration's progress signal (PCAIL's
                 scheduler); None until a training episode has ended.
         """
-        median = self.policy_median(batch)
-        metrics = {"disc/policy_median": median}
+        metrics = {"disc/policy_median": self.policy_median(batch)}
         metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
         weight = self.params.disc_grad_penalty or 0.0
         bonus = self.params.disc_entropy_bonus or 0.0
-        cap = self.params.disc_policy_cap
-        steps = 0 if cap is not None and median > cap else self.params.disc_updates
-        metrics["disc/steps"] = float(steps)
         losses, exp_d, pol_d, acc, penalties, entropies = [], [], [], [], [], []
-        for _ in range(steps):
+        for _ in range(self.params.disc_updates):
             pol_idx = torch.as_tensor(
                 self.ctx.rng.integers(0, len(batch), size=n), device=batch.obs.device
             )
@@ -229,15 +224,14 @@ class AdversarialMethod(nn.Module):
                     ).item()
                 )
         self.iteration += 1
-        if steps:
-            metrics.update(
-                {
-                    "disc/loss": float(np.mean(losses)),
-                    "disc/expert_mean": float(np.mean(exp_d)),
-                    "disc/policy_mean": float(np.mean(pol_d)),
-                    "disc/accuracy": float(np.mean(acc)),
-                }
-            )
+        metrics.update(
+            {
+                "disc/loss": float(np.mean(losses)),
+                "disc/expert_mean": float(np.mean(exp_d)),
+                "disc/policy_mean": float(np.mean(pol_d)),
+                "disc/accuracy": float(np.mean(acc)),
+            }
+        )
         if penalties:
             metrics["disc/grad_penalty"] = float(np.mean(penalties))
         if entropies:

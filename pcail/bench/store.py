@@ -50,7 +50,6 @@ REPORT_KEYS = (
     "gen/std",
     "disc/policy_median",
     "disc/accuracy",
-    "disc/steps",
     "schedule/alpha",
     "schedule/rho",
     "schedule/rbar",
@@ -117,7 +116,6 @@ ADDED_FIELDS: dict[str, dict[str, Any]] = {
     "params": {
         "disc_grad_penalty": 0.0,
         "disc_entropy_bonus": 0.0,
-        "disc_policy_cap": 1.0,
     },
     "ppo": {"norm_reward": True},
 }

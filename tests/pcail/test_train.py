@@ -15,7 +15,6 @@ from pcail.config import (
     ALGORITHMS,
     DISC_ENTROPY_BONUS,
     DISC_GRAD_PENALTY,
-    DISC_POLICY_CAP,
     PPO_DEFAULTS,
     AlgoParams,
     ConfigError,
@@ -277,18 +276,6 @@ def test_same_config_and_seed_give_the_same_metrics(peer_demos, tmp_path, algo):
             ">= 0",
         ),
         (
-            {"algo": "gail", "env_id": "Ant-v5", "dataset": "x"}
-            | {"params": {"disc_policy_cap": 0.0}},
-            "params.disc_policy_cap",
-            "> 0",
-        ),
-        (
-            {"algo": "gail", "env_id": "Ant-v5", "dataset": "x"}
-            | {"params": {"disc_policy_cap": 1.5}},
-            "params.disc_policy_cap",
-            "<= 1",
-        ),
-        (
             {"algo": "pngail", "env_id": "Ant-v5", "dataset": "x"}
             | {"params": {"disc_entropy_bonus": -0.5}},
             "params.disc_entropy_bonus",
@@ -328,25 +315,16 @@ def test_gradient_penalty_takes_the_tasks_default_unless_given():
     assert penalty("Swimmer-v5", disc_lr=1e-4) == DISC_GRAD_PENALTY["Swimmer-v5"]
 
 
-@pytest.mark.parametrize(
-    ("field", "defaults", "given"),
-    [
-        ("disc_policy_cap", DISC_POLICY_CAP, 0.9),
-        ("disc_entropy_bonus", DISC_ENTROPY_BONUS, 2.0),
-    ],
-)
-def test_discriminator_options_take_the_tasks_default_unless_given(
-    field, defaults, given
-):
-    def value(env_id: str, **params: float) -> float | None:
+def test_the_entropy_bonus_takes_the_tasks_default_unless_given():
+    def bonus(env_id: str, **params: float) -> float | None:
         config = TrainConfig.from_dict(
             {"algo": "gail", "env_id": env_id, "dataset": "d", "params": params}
         )
-        return getattr(config.params, field)
+        return config.params.disc_entropy_bonus
 
-    for env_id in defaults:
-        assert value(env_id) == defaults[env_id]
-        assert value(env_id, **{field: given}) == given
+    for env_id in DISC_ENTROPY_BONUS:
+        assert bonus(env_id) == DISC_ENTROPY_BONUS[env_id]
+        assert bonus(env_id, disc_entropy_bonus=0.5) == 0.5
 
 
 def test_hopper_and_walker2d_feed_ppo_the_learned_reward_unscaled_by_default():

@@ -1,6 +1,6 @@
 """The discriminator's regularisers: the gradient penalty
-(``params.disc_grad_penalty``) and the cap on its median output on policy
-samples (``params.disc_policy_cap``)."""
+(``params.disc_grad_penalty``) and the entropy bonus
+(``params.disc_entropy_bonus``)."""
 
 from __future__ import annotations
 
@@ -48,14 +48,11 @@ def _batch(gen: torch.Generator) -> PolicyBatch:
     )
 
 
-def _method(
-    algo: str, penalty: float, seed: int = 0, cap: float = 1.0, bonus: float = 0.0
-):
+def _method(algo: str, penalty: float, seed: int = 0, bonus: float = 0.0):
     gen = torch.Generator().manual_seed(seed)
     params = dataclasses.replace(
         AlgoParams(),
         disc_grad_penalty=penalty,
-        disc_policy_cap=cap,
         disc_entropy_bonus=bonus,
         disc_updates=5,
         classifier_steps=20,
@@ -100,32 +97,6 @@ def test_every_method_reports_the_penalty_and_it_flattens_the_logit(algo):
     assert "disc/grad_penalty" not in free_metrics
     assert np.isfinite(held_metrics["disc/grad_penalty"])
     assert held < 0.5 * free
-
-
-def _disc_weights(method) -> list[torch.Tensor]:
-    groups = method.disc_opt.param_groups
-    return [p.detach().clone() for g in groups for p in g["params"]]
-
-
-@pytest.mark.parametrize("algo", sorted(METHODS))
-def test_the_cap_freezes_a_discriminator_that_has_won(algo):
-    free, batch = _method(algo, 0.0)
-    medians = [free.update(batch, 0.5)["disc/policy_median"] for _ in range(30)]
-    assert max(medians) > 0.8  # the two sets are easy to tell apart
-    capped, batch = _method(algo, 0.0, cap=0.6)
-    steps, skipped = [], 0
-    for _ in range(30):
-        before = _disc_weights(capped)
-        metrics = capped.update(batch, 0.5)
-        steps.append(metrics["disc/steps"])
-        if metrics["disc/policy_median"] > 0.6:
-            skipped += 1
-            assert metrics["disc/steps"] == 0 and "disc/loss" not in metrics
-            for old, new in zip(before, _disc_weights(capped), strict=True):
-                assert torch.equal(old, new)
-        else:
-            assert metrics["disc/steps"] == 5 and np.isfinite(metrics["disc/loss"])
-    assert skipped > 0 and steps[0] == 5
 
 
 def test_entropy_is_the_binary_entropy_of_d():
