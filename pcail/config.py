@@ -184,8 +184,10 @@ class AlgoParams:
     disc_entropy_bonus: float | None = None
     """Weight beta of the bonus on the entropy H of D's output: the loss gains
     ``-beta (E_pi H(D) + E_demo H(D))``, which holds D on samples it tells
-    apart perfectly where ``beta z D = 1``, z its logit (beta 0.5: D at most
-    about 0.9); 0: off; empty (None): the task's default, DISC_ENTROPY_BONUS."""
+    apart perfectly where ``beta z D = 1`` for the BCE losses (z its logit;
+    beta 0.5: D about 0.9) and ``beta z = 2 (1 - D)`` for PCAIL's least
+    squares (0.74); 0: off; empty (None): the task's default,
+    DISC_ENTROPY_BONUS."""
     lambda_cons: float = 1.0
     """PCAIL: weight of the confidence consistency term (Eq. 5)."""
     assess_pretrain_steps: int = 2000

@@ -113,10 +113,7 @@ def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
 
 ADDED_FIELDS: dict[str, dict[str, Any]] = {
     "config": {"stratified_labels": False},
-    "params": {
-        "disc_grad_penalty": 0.0,
-        "disc_entropy_bonus": 0.0,
-    },
+    "params": {"disc_grad_penalty": 0.0, "disc_entropy_bonus": 0.0},
     "ppo": {"norm_reward": True},
 }
 """Fields added to a config group (``config``: the top level) after cells were

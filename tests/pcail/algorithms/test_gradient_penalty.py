@@ -100,11 +100,11 @@ def test_every_method_reports_the_penalty_and_it_flattens_the_logit(algo):
 
 
 def test_entropy_is_the_binary_entropy_of_d():
-    logits = torch.tensor([-30.0, -2.0, 0.0, 1.5, 30.0])
-    d = torch.sigmoid(logits.double())
-    expected = -(d * d.log() + (1 - d) * (-logits.double()).sigmoid().log())
-    expected[[0, -1]] = 0.0
+    logits = torch.tensor([-30.0, -2.0, 0.0, 1.5, 30.0])  # float32: +-30 saturate
+    d, not_d = torch.sigmoid(logits.double()), torch.sigmoid(-logits.double())
+    expected = -(d * d.log() + not_d * not_d.log())
     assert torch.allclose(output_entropy(logits).double(), expected, atol=1e-6)
+    assert output_entropy(torch.zeros(1)).item() == pytest.approx(np.log(2))
 
 
 @pytest.mark.parametrize("algo", sorted(METHODS))
