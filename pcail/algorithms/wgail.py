@@ -13,6 +13,10 @@ recomputation all weights are 1 (plain GAIL). Loss::
 From the authors' public code: the weight formula with beta = 1 and the
 recompute-then-freeze schedule. Differences: PPO, the shared 3 x 64 networks,
 and the mean-1 normalisation done as ``N softmax(log w)`` for stability.
+
+``assess/weight_ess`` is Kish's effective sample size of the weights as a
+share of the demonstrations, ``(sum w)^2 / (N sum w^2)``: 1 while every
+weight is 1, small when the expert side has narrowed to a few rows.
 """
 
 from __future__ import annotations
@@ -21,6 +25,12 @@ import torch
 
 from pcail.algorithms.base import AdversarialMethod, bce
 from pcail.algorithms.demos import PolicyBatch
+
+
+def effective_share(weight: torch.Tensor) -> float:
+    """Kish's effective sample size over ``N``: ``(sum w)^2 / (N sum w^2)``."""
+    w = weight.double()
+    return float(w.sum() ** 2 / (len(w) * (w**2).sum()))
 
 
 class WGAIL(AdversarialMethod):
@@ -53,7 +63,10 @@ class WGAIL(AdversarialMethod):
         k, p = self.iteration, self.params
         if 0 < k <= p.wgail_until and k % p.wgail_every == 0:
             self.weight = self.compute_weights()
-        return {"assess/weight_max": float(self.weight.max())}
+        return {
+            "assess/weight_max": float(self.weight.max()),
+            "assess/weight_ess": effective_share(self.weight),
+        }
 
     def disc_loss(
         self, pol_logits: torch.Tensor, exp_logits: torch.Tensor, exp_idx: torch.Tensor
