@@ -181,7 +181,10 @@ class AdversarialMethod(nn.Module):
             progress: ``R_k``, this iteration's progress signal (PCAIL's
                 scheduler); None until a training episode has ended.
         """
-        metrics = {"disc/policy_median": self.policy_median(batch)}
+        metrics = {
+            "disc/policy_median": self.policy_median(batch),
+            **self.labeled_medians(),
+        }
         metrics.update(self.before_disc_update(batch, progress))
         n = self.params.disc_batch_size
         weight = self.params.disc_grad_penalty or 0.0
@@ -279,6 +282,29 @@ class AdversarialMethod(nn.Module):
         the learned reward ``-log D`` vanishes (the discriminator has won)."""
         logits = self.disc_logits(batch.obs, batch.acts, batch.next_obs, batch.dones)
         return float(torch.sigmoid(logits).median())
+
+    @torch.no_grad()
+    def labeled_medians(self, most: int = 4096) -> dict[str, float]:
+        """Median ``D`` on the labeled demonstrations, optimal (label >= 0.5)
+        and sub-optimal apart, on at most ``most`` evenly spaced rows of each.
+
+        Beside ``disc/policy_median`` they say where the policy sits: a method
+        that puts sub-optimal demonstrations on the policy's side (PN-GAIL,
+        PCAIL) rates those demonstrators near 1 too, so a policy that acts like
+        them is told apart by design, not by a discriminator that has won.
+        """
+        d, out = self.demos, {}
+        lab = d.labeled
+        for name, mask in (
+            ("optimal", d.labels[lab] >= 0.5),
+            ("suboptimal", d.labels[lab] < 0.5),
+        ):
+            idx = lab[mask]
+            if len(idx):
+                idx = idx[:: (len(idx) + most - 1) // most]
+                d_lab = torch.sigmoid(self.expert_logits(idx))
+                out[f"disc/labeled_{name}_median"] = float(d_lab.median())
+        return out
 
     def expert_logits(self, idx: torch.Tensor) -> torch.Tensor:
         d = self.demos

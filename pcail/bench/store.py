@@ -49,6 +49,8 @@ REPORT_KEYS = (
     "gen/approx_kl",
     "gen/std",
     "disc/policy_median",
+    "disc/labeled_optimal_median",
+    "disc/labeled_suboptimal_median",
     "disc/accuracy",
     "schedule/alpha",
     "schedule/rho",
@@ -58,6 +60,7 @@ REPORT_KEYS = (
     "assess/promise_mean",
     "assess/conf_mean",
     "assess/target_mean",
+    "assess/weight_ess",
 )
 """Per-iteration keys a compacted run keeps (with every ``eval/*`` key and the
 per-label-group ``assess/target_mean_*`` and ``assess/conf_mean_*``)."""

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from pcail.algorithms import METHODS
 from pcail.algorithms.base import MethodError
 from pcail.config import (
     ALGORITHMS,
@@ -93,6 +94,10 @@ def expected_keys(algo: str, structured: bool) -> set[str]:
         keys |= PROMISE | {"schedule/alpha"}
     if algo == "pcail":
         keys |= SCHEDULE
+    if algo == "wgail":
+        keys |= {"assess/weight_max", "assess/weight_ess"}
+    if METHODS[algo].needs_labels:
+        keys |= {"disc/labeled_optimal_median", "disc/labeled_suboptimal_median"}
     return keys
 
 

@@ -60,6 +60,22 @@ const SPECS: Spec[] = [
     ],
   },
   {
+    title: "Median D: policy beside the labeled demonstrations",
+    keys: [
+      { key: "disc/policy_median", label: "policy samples" },
+      { key: "disc/labeled_optimal_median", label: "labeled optimal" },
+      { key: "disc/labeled_suboptimal_median", label: "labeled sub-optimal" },
+    ],
+  },
+  {
+    title: "Demonstration weights (WGAIL)",
+    keys: [
+      { key: "assess/weight_ess", label: "effective share" },
+      { key: "assess/weight_max", label: "largest weight", scale: "wmax" },
+    ],
+    extraAxes: [{ scale: "wmax", side: 1, label: "largest", grid: { show: false } }],
+  },
+  {
     title: "Generator trust region and exploration",
     keys: [
       { key: "gen/approx_kl", label: "approx KL" },
