@@ -3,8 +3,10 @@
 Per dataset and method, over the seeds finished, the median of each run's
 second-half median of ``gen/approx_kl`` (the generator's trust region: at
 most 0.05) and of ``disc/policy_median`` (median D on policy samples: at most
-0.95, else the learned reward has vanished), and the policy's final
-``gen/std`` (exploration left). Cells over a limit are marked.
+0.95, else the learned reward has vanished, or, for the methods that move
+the demonstrations they rate low to the policy's side, the policy acts
+like those), and the policy's final ``gen/std`` (exploration left). Cells
+over a limit are marked.
 """
 
 from __future__ import annotations
@@ -40,7 +42,9 @@ def diagnostics_section(suite: Suite, store: SuiteStore) -> list[str]:
         "Medians over seeds of each run's second-half median. approx_kl over "
         f"{KL_LIMIT} means the generator left its trust region; D(policy) over "
         f"{POLICY_MEDIAN_LIMIT} that the discriminator has won and the learned "
-        "reward vanished; std is the policy's final action std.",
+        "reward vanished, except under pngail and pcail-d, whose loss puts "
+        "the demonstrations they rate sub-optimal there too (compare "
+        "`disc/labeled_suboptimal_median`); std is the policy's final action std.",
         "",
         "| dataset | method | runs | approx_kl | D(policy) | final std |",
         "|---|---|---|---|---|---|",
