@@ -290,8 +290,9 @@ class AdversarialMethod(nn.Module):
 
         Beside ``disc/policy_median`` they say where the policy sits: a method
         that puts sub-optimal demonstrations on the policy's side (PN-GAIL,
-        PCAIL) rates those demonstrators near 1 too, so a policy that acts like
-        them is told apart by design, not by a discriminator that has won.
+        the PCAIL family) rates those demonstrators near 1 too, so a policy
+        that acts like them is told apart by design, not by a discriminator
+        that has won.
         """
         d, out = self.demos, {}
         lab = d.labeled
