@@ -69,6 +69,22 @@ def reward_from_logits(logits: torch.Tensor) -> torch.Tensor:
     return -torch.log(d)
 
 
+def label_groups(demos: DemoTensors, most: int = 4096) -> dict[str, torch.Tensor]:
+    """Indices of the labeled demonstrations, ``optimal`` (label >= 0.5) and
+    ``suboptimal`` apart, at most ``most`` evenly spaced rows of each; a class
+    without labels is left out."""
+    lab = demos.labeled
+    groups = {
+        "optimal": lab[demos.labels[lab] >= 0.5],
+        "suboptimal": lab[demos.labels[lab] < 0.5],
+    }
+    return {
+        name: idx[:: (len(idx) + most - 1) // most]
+        for name, idx in groups.items()
+        if len(idx)
+    }
+
+
 def output_entropy(logits: torch.Tensor) -> torch.Tensor:
     """``H(D) = -D log D - (1 - D) log(1 - D)`` of ``D = sigmoid(z)``, computed
     stably as ``softplus(z) - z sigmoid(z)``."""
@@ -109,6 +125,7 @@ class AdversarialMethod(nn.Module):
         self.input_norm = FixedNormalizer(torch.cat([demos.obs, demos.acts], 1))
         self.build_discriminator(demos.obs.shape[1], demos.acts.shape[1])
         self.disc_opt = torch.optim.Adam(self.disc_parameters(), lr=self.params.disc_lr)
+        self.label_groups = label_groups(demos)
         self.iteration = 0
 
     # -- discriminator -------------------------------------------------------
@@ -284,9 +301,8 @@ class AdversarialMethod(nn.Module):
         return float(torch.sigmoid(logits).median())
 
     @torch.no_grad()
-    def labeled_medians(self, most: int = 4096) -> dict[str, float]:
-        """Median ``D`` on the labeled demonstrations, optimal (label >= 0.5)
-        and sub-optimal apart, on at most ``most`` evenly spaced rows of each.
+    def labeled_medians(self) -> dict[str, float]:
+        """Median ``D`` on each of :func:`label_groups` (``disc/labeled_*``).
 
         Beside ``disc/policy_median`` they say where the policy sits: a method
         that puts sub-optimal demonstrations on the policy's side (PN-GAIL,
@@ -294,18 +310,12 @@ class AdversarialMethod(nn.Module):
         that acts like them is told apart by design, not by a discriminator
         that has won.
         """
-        d, out = self.demos, {}
-        lab = d.labeled
-        for name, mask in (
-            ("optimal", d.labels[lab] >= 0.5),
-            ("suboptimal", d.labels[lab] < 0.5),
-        ):
-            idx = lab[mask]
-            if len(idx):
-                idx = idx[:: (len(idx) + most - 1) // most]
-                d_lab = torch.sigmoid(self.expert_logits(idx))
-                out[f"disc/labeled_{name}_median"] = float(d_lab.median())
-        return out
+        return {
+            f"disc/labeled_{name}_median": float(
+                torch.sigmoid(self.expert_logits(idx)).median()
+            )
+            for name, idx in self.label_groups.items()
+        }
 
     def expert_logits(self, idx: torch.Tensor) -> torch.Tensor:
         d = self.demos
