@@ -11,10 +11,11 @@ import pytest
 import torch
 from torch import nn
 
-from pcail.algorithms import METHODS, MethodContext
+from pcail.algorithms import METHODS
 from pcail.algorithms.base import output_entropy
 from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.config import AlgoParams
+from tests.pcail.algorithms.toy import prepared
 
 N, OBS, ACT = 512, 3, 1
 
@@ -58,19 +59,7 @@ def _method(algo: str, penalty: float, seed: int = 0, bonus: float = 0.0):
         classifier_steps=20,
         assess_pretrain_steps=5,
     )
-    ctx = MethodContext(
-        params=params,
-        label_fraction=200 / N,
-        gamma=0.99,
-        policy_log_prob=lambda obs, acts: -0.5 * acts.pow(2).sum(1),
-        rng=np.random.default_rng(seed),
-        log=lambda line: None,
-        return_range=(0.0, 1.0),
-    )
-    torch.manual_seed(seed)
-    method = METHODS[algo](_demos(gen), ctx)
-    method.prepare()
-    return method, _batch(gen)
+    return prepared(algo, _demos(gen), params, seed=seed), _batch(gen)
 
 
 def test_penalty_is_the_squared_slope_in_normalised_units():
