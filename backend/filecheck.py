@@ -5,8 +5,10 @@ shape) is read without decompressing its data, only the project's array
 names are allowed, every dtype must be numeric or boolean, ``meta`` must be
 a small string, and the declared sizes must add up to at most the cap.
 ``.npy`` files (and their ``_conf.npy`` beside them) get the same header
-check; for HDF5 files the datasets' declared shapes are summed. Only then
-does :func:`pcail.data.load_dataset` read the file.
+check; for HDF5 files the datasets' declared shapes are summed, and anything
+that would read outside the file (external links or storage, virtual
+datasets, filter plugins) is refused. Only then does
+:func:`pcail.data.load_dataset` read the file.
 """
 
 from __future__ import annotations
@@ -108,22 +110,64 @@ def check_npy(path: Path, cap: int, label: str) -> None:
         )
 
 
+BUILTIN_FILTERS = frozenset({1, 2, 3, 4, 5, 6, 32000})
+"""HDF5 filters built into the library or h5py (deflate, shuffle, fletcher32,
+szip, n-bit, scale-offset, LZF); any other id would load a plugin from the
+server's disk."""
+
+
+def _outside_reads(name: str, obj: object) -> str | None:
+    """Why reading dataset ``name`` would read outside its file, or None."""
+    import h5py
+
+    if not isinstance(obj, h5py.Dataset):
+        return None
+    if obj.external:
+        return f"dataset {name!r} uses external storage (its data lies in other files)"
+    if obj.is_virtual:
+        return f"dataset {name!r} is a virtual dataset (it maps other files)"
+    plist = obj.id.get_create_plist()
+    for i in range(plist.get_nfilters()):
+        code = plist.get_filter(i)[0]
+        if code not in BUILTIN_FILTERS:
+            return f"dataset {name!r} needs filter {code}, which is not built in"
+    return None
+
+
 def check_h5(path: Path, cap: int, label: str) -> None:
-    """Refuse an HDF5 file whose datasets declare more than ``cap`` bytes."""
+    """Refuse an HDF5 file that reads outside itself or declares over ``cap`` bytes.
+
+    External links, external storage, virtual datasets and filters that are not
+    built in (plugins) would make the server read other files; each is refused.
+    """
     import h5py
 
     total = 0
+    problems: list[str] = []
 
-    def visit(_: str, obj: object) -> None:
+    def visit_link(name: str, link: object) -> None:
+        if isinstance(link, h5py.ExternalLink):
+            problems.append(f"{name!r} is an external link (to another file)")
+        elif not isinstance(link, h5py.HardLink | h5py.SoftLink):
+            problems.append(f"{name!r} is a user-defined link")
+
+    def visit(name: str, obj: object) -> None:
         nonlocal total
         if isinstance(obj, h5py.Dataset):
             total += _nbytes(tuple(obj.shape or ()), obj.dtype)
+            problems.extend(filter(None, [_outside_reads(name, obj)]))
 
     try:
         with h5py.File(path, "r") as h5:
-            h5.visititems(visit)
+            h5.visititems_links(visit_link)
+            if not problems:
+                h5.visititems(visit)
     except (OSError, ValueError) as exc:
         raise DatasetError(f"{label}: not an HDF5 file") from exc
+    if problems:
+        raise DatasetError(
+            f"{label}: {problems[0]}; files that read outside themselves are refused"
+        )
     if total > cap:
         raise DatasetError(
             f"{label}: its datasets expand to more than {cap // 2**20} MiB, "
