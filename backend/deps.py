@@ -7,6 +7,7 @@ from collections.abc import Callable, Iterator, Mapping
 from datetime import UTC, datetime
 from http.cookies import CookieError, SimpleCookie
 from typing import Annotated
+from urllib.parse import urlsplit
 
 from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.security import OAuth2PasswordBearer
@@ -118,6 +119,35 @@ def request_token(request: Request, bearer: str | None) -> str | None:
                 "missing or wrong X-CSRF-Token header for a cookie-signed request",
             )
     return token
+
+
+CROSS_SITE = "a sign-in from a page of another site is refused"
+
+
+def same_origin_sign_in(request: Request, settings: SettingsDep) -> None:
+    """Refuse a sign-in posted by a page of another site (login CSRF).
+
+    Browsers say where a request comes from: ``Sec-Fetch-Site`` must be
+    ``same-origin`` or ``none`` (typed address) when sent, and ``Origin``,
+    when sent, must be this service (its ``Host``) or one of
+    ``PCAIL_CORS_ORIGINS``. Scripts send neither and are let through.
+
+    Raises:
+        HTTPException: 403 naming the rule.
+    """
+    site = request.headers.get("sec-fetch-site")
+    origin = request.headers.get("origin")
+    allowed = origin is not None and origin in settings.cors_origins
+    if site is not None and site not in ("same-origin", "none") and not allowed:
+        raise HTTPException(status.HTTP_403_FORBIDDEN, CROSS_SITE)
+    if origin is not None and not allowed:
+        host = request.headers.get("host", "")
+        if origin == "null" or urlsplit(origin).netloc.lower() != host.lower():
+            raise HTTPException(status.HTTP_403_FORBIDDEN, CROSS_SITE)
+
+
+SameOriginSignIn = Depends(same_origin_sign_in)
+"""For the sign-in routes (every other write is guarded by the CSRF token)."""
 
 
 def get_current_user(

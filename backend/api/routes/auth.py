@@ -17,6 +17,7 @@ from backend.deps import (
     SESSION_COOKIE,
     CurrentUser,
     Id,
+    SameOriginSignIn,
     SessionDep,
     SettingsDep,
     csrf_of,
@@ -116,8 +117,12 @@ def _session_expiry(settings: Settings) -> datetime:
 
 @router.post(
     "/login",
+    dependencies=[SameOriginSignIn],
     response_model=LoginToken,
-    responses={429: {"description": "Too many attempts; see Retry-After."}},
+    responses={
+        403: {"description": "Posted by a page of another site (login CSRF)."},
+        429: {"description": "Too many attempts; see Retry-After."},
+    },
 )
 async def login(
     request: Request, session: SessionDep, settings: SettingsDep, form: LoginForm
@@ -161,8 +166,12 @@ def set_session_cookies(
 
 @router.post(
     "/session",
+    dependencies=[SameOriginSignIn],
     response_model=SessionPublic,
-    responses={429: {"description": "Too many attempts; see Retry-After."}},
+    responses={
+        403: {"description": "Posted by a page of another site (login CSRF)."},
+        429: {"description": "Too many attempts; see Retry-After."},
+    },
 )
 async def open_session(
     request: Request,
