@@ -21,10 +21,11 @@ import time
 from pathlib import Path
 
 from pcail.config import TrainConfig
+from pcail.data.fetch import peer_demos_root
 from pcail.train import run
 
 ROOT = Path(__file__).resolve().parents[1]
-DATASET = ROOT.parent / "shared/data/peer-demos/2iwil/Hopper-v2_mixture.npy"
+DATASET = peer_demos_root() / "2iwil/Hopper-v2_mixture.npy"  # pcail data fetch
 
 
 def measure(algo: str, timesteps: int, seed: int) -> tuple[float, float]:

@@ -23,8 +23,10 @@ from pathlib import Path
 
 import numpy as np
 
+from pcail.data.fetch import peer_demos_root
+
 ROOT = Path(__file__).resolve().parents[1]
-DATASET = ROOT.parent / "shared/data/peer-demos/pn-gail/Pendulum-v1_mixture.npy"
+DATASET = peer_demos_root() / "pn-gail/Pendulum-v1_mixture.npy"  # pcail data fetch
 VARIANTS: dict[str, tuple[str, bool]] = {
     "gail": ("gail", False),
     "2iwil": ("2iwil", False),

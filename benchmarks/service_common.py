@@ -16,8 +16,10 @@ from pathlib import Path
 
 import httpx
 
+from pcail.data.fetch import peer_demos_root
+
 ROOT = Path(__file__).resolve().parents[1]
-PENDULUM = ROOT.parent / "shared/data/peer-demos/pn-gail/Pendulum-v1_mixture.npy"
+PENDULUM = peer_demos_root() / "pn-gail/Pendulum-v1_mixture.npy"  # pcail data fetch
 PG_ADMIN = os.environ.get(
     "PCAIL_TEST_PG_URL", "postgresql://postgres@127.0.0.1:5432/test"
 )

@@ -1,8 +1,8 @@
 """Where a suite's datasets come from, resolved to files.
 
-- ``peer``: a public file under the peer-demos folder, taken from the
-  ``PCAIL_PEER_DEMOS`` variable (default ``../shared/data/peer-demos`` from
-  the repository root); read in place, never copied;
+- ``peer``: a public file under the peer-demos folder
+  (:func:`pcail.data.fetch.peer_demos_root`: ``$PCAIL_PEER_DEMOS``, else
+  where ``pcail data fetch`` puts them); read in place, never copied;
 - ``peer-progression``: UID's D1 files of one task under that folder, joined
   in training order with confidence from each file's mean return
   (:func:`pcail.data.importers.uid.load_progression`) and cached like a
@@ -20,28 +20,20 @@ marks its runs unavailable and the report says they are not yet measured.
 
 from __future__ import annotations
 
-import os
 import uuid
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 from pcail.bench.suites import DatasetSpec
+from pcail.data.fetch import FETCH_COMMAND, peer_demos_root
 
 if TYPE_CHECKING:
     from pcail.data.dataset import Dataset
 
-REPO_ROOT = Path(__file__).resolve().parents[2]
-
 
 class DatasetUnavailable(RuntimeError):
     """A suite dataset that cannot be read or made here; the message says why."""
-
-
-def peer_demos_root() -> Path:
-    """The peer-demos folder: ``$PCAIL_PEER_DEMOS`` or ``../shared/data/peer-demos``."""
-    default = REPO_ROOT.parent / "shared" / "data" / "peer-demos"
-    return Path(os.environ.get("PCAIL_PEER_DEMOS", default))
 
 
 def dataset_path(spec: DatasetSpec, suite_dir: Path) -> Path:
@@ -54,8 +46,8 @@ def dataset_path(spec: DatasetSpec, suite_dir: Path) -> Path:
         path = peer_demos_root() / spec.ref
         if not path.is_file():
             raise DatasetUnavailable(
-                f"{spec.key}: {path} not found; set PCAIL_PEER_DEMOS to the "
-                "peer-demos folder"
+                f"{spec.key}: {path} not found; run `{FETCH_COMMAND}` or set "
+                "PCAIL_PEER_DEMOS to a copy of the public files"
             )
         return path
     if spec.source == "peer-progression":
@@ -80,8 +72,8 @@ def _uid_progression(spec: DatasetSpec) -> Dataset:
     files = sorted(folder.glob("*_t[0-9]*.h5"))
     if not files:
         raise FileNotFoundError(
-            f"no UID files *_t<N>.h5 in {folder}; set PCAIL_PEER_DEMOS to the "
-            "peer-demos folder"
+            f"no UID files *_t<N>.h5 in {folder}; run `{FETCH_COMMAND}` or set "
+            "PCAIL_PEER_DEMOS to a copy of the public files"
         )
     return load_progression(files, spec.env_id)
 

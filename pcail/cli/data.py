@@ -1,4 +1,4 @@
-"""``pcail data``: import, export, generate, inspect and label datasets.
+"""``pcail data``: import, export, generate, inspect, label and fetch datasets.
 
 Subcommands::
 
@@ -10,6 +10,8 @@ Subcommands::
     pcail data label PATH --out LABELS.json [--fraction F] [--seed N]
                           [--segment-length L] [--threshold T | --soft]
                           [--no-stratified] [--env-id ID]
+    pcail data fetch [--only GROUP ...] [--dest DIR] [--mirror URL] [--force]
+    pcail data fetch --list
 
 The main CLI calls :func:`register`; ``python -m pcail.cli.data`` runs
 :func:`main` alone. Input errors print one line naming the file or flag and
@@ -21,8 +23,10 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import os
 import sys
 from collections.abc import Mapping, Sequence
+from pathlib import Path
 from typing import Any
 
 from pcail.data.dataset import DatasetError
@@ -153,6 +157,31 @@ def _label(args: argparse.Namespace) -> int:
     return 0
 
 
+def _fetch(args: argparse.Namespace) -> int:
+    from pcail.data import fetch
+
+    files = fetch.public_files(args.only)
+    dest = args.dest or fetch.fetch_dir()
+    if args.list:
+        missing = set(fetch.missing_files(dest, files))
+        for item in files:
+            state = "missing" if item.path in missing else "present"
+            print(f"{state:8s} {item.size:>9d}  {item.path}  {item.url}")
+        return 0
+    print(f"fetching {len(files)} public files into {dest}")
+    fetch.fetch(
+        files,
+        dest,
+        mirror=args.mirror,
+        force=args.force,
+        on_file=lambda done: print(f"{done.status:10s} {done.path}"),
+    )
+    print(f"all {len(files)} files present with their recorded SHA-256 in {dest}")
+    if os.environ.get("PCAIL_PEER_DEMOS"):
+        print(f"note: PCAIL_PEER_DEMOS is set; tests read {fetch.peer_demos_root()}")
+    return 0
+
+
 def register(
     subparsers: argparse._SubParsersAction,
     generators: Mapping[str, GeneratorEntry] | None = None,
@@ -168,7 +197,7 @@ def register(
         The ``data`` parser. Every subcommand sets ``func(args) -> int``.
     """
     data = subparsers.add_parser(
-        "data", help="import, export, generate, inspect and label datasets"
+        "data", help="import, export, generate, inspect, label and fetch datasets"
     )
     sub = data.add_subparsers(dest="data_command", required=True)
 
@@ -236,6 +265,37 @@ def register(
     )
     label.add_argument("--env-id", help="the task (checked against the file's)")
     label.set_defaults(func=_label)
+
+    fetch = sub.add_parser(
+        "fetch",
+        help="download the public datasets (2IWIL, PN-GAIL, UID, WGAIL), "
+        "SHA-256 checked",
+    )
+    fetch.add_argument(
+        "--only",
+        nargs="+",
+        default=[],
+        metavar="GROUP",
+        help="only these publishers' files (2iwil, pn-gail, uid, wgail)",
+    )
+    fetch.add_argument(
+        "--dest",
+        type=Path,
+        help="folder to fill (default $PCAIL_DATA_HOME/peer-demos, "
+        "PCAIL_DATA_HOME defaulting to ~/.cache/pcail)",
+    )
+    fetch.add_argument(
+        "--mirror",
+        help="base URL of a copy of the same tree (file:///... or http://...), "
+        "read instead of the original URLs",
+    )
+    fetch.add_argument(
+        "--force", action="store_true", help="download even intact files"
+    )
+    fetch.add_argument(
+        "--list", action="store_true", help="list the files, present or missing"
+    )
+    fetch.set_defaults(func=_fetch)
     return data
 
 

@@ -95,7 +95,7 @@ def test_beside_the_library_ours_runs_without_the_tasks_gradient_penalty(
 
 
 @pytest.mark.slow
-def test_cells_are_stored_once_with_their_curves(tmp_path):
+def test_cells_are_stored_once_with_their_curves(tmp_path, peer_demos):
     root, runs = tmp_path / "store", tmp_path / "runs"
     todo = cells((TINY,), ("ours", "ppo"), (0,))
     assert run_cells(todo, root, jobs=1, run_root=runs, log=lambda _: None) == {}
