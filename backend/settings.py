@@ -57,6 +57,9 @@ class Settings(BaseSettings):
     """Longest lifetime an API token may be given (at most 365 days)."""
     api_tokens_max: int = 50
     """Live API tokens a user may hold at once."""
+    api_tokens_outlive_creator: bool = False
+    """Let a token make API tokens that outlive it without the caller's password
+    (off: a 12-hour session makes a 90-day token only with the password)."""
     login_failures_per_account: int = 5
     """Wrong logins of one email within 15 minutes before it is locked."""
     login_failures_per_client: int = 20

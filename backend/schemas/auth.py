@@ -5,7 +5,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Annotated
 
-from pydantic import AfterValidator, BaseModel, ConfigDict, Field
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field, field_validator
 
 from backend import passwords
 from backend.models import Role
@@ -100,10 +100,33 @@ class ApiTokenBase(BaseModel):
     name: str = Field(min_length=1, max_length=100)
 
 
+SESSION_TOKEN_NAMES = frozenset({"login", "browser"})
+"""Names of the tokens sign-ins make; an API token may not take them."""
+
+
 class ApiTokenCreate(ApiTokenBase):
-    """A token to make, valid this many days."""
+    """A token to make, valid this many days.
+
+    It may not outlive the token that makes it unless ``current_password``
+    is sent (or the operator allows it, ``PCAIL_API_TOKENS_OUTLIVE_CREATOR``).
+    """
 
     expires_in_days: int = Field(default=90, ge=1, le=API_TOKEN_DAYS_MAX)
+    current_password: str | None = Field(
+        default=None,
+        max_length=passwords.MAX_LENGTH,
+        description="The caller's password: needed for a token that outlives "
+        "the one making it (a 12-hour session, say).",
+    )
+
+    @field_validator("name")
+    @classmethod
+    def _not_a_session_name(cls, value: str) -> str:
+        if value.strip().lower() in SESSION_TOKEN_NAMES:
+            raise ValueError(
+                f"{value.strip()!r} is reserved for sign-in sessions; pick another name"
+            )
+        return value
 
 
 class ApiTokenPublic(ApiTokenBase):

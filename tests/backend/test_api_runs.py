@@ -81,7 +81,11 @@ def test_roles_and_tokens(api, pendulum_file) -> None:
     assert api.call("GET", "/users", "researcher").status_code == 403
     assert _runs(api) == 0
 
-    made = api.call("POST", "/auth/tokens", json={"name": "ci", "expires_in_days": 1})
+    made = api.call(
+        "POST",
+        "/auth/tokens",
+        json={"name": "ci", "expires_in_days": 1, "current_password": "password-1"},
+    )
     assert made.status_code == 201
     token = made.json()["token"]
     headers = {"Authorization": f"Bearer {token}"}

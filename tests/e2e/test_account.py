@@ -76,6 +76,7 @@ def test_account_page_changes_the_password_and_manages_tokens(
     days.fill("400")
     assert days.evaluate("e => e.validity.rangeOverflow")
     days.fill("30")
+    page.get_by_label("Your password").fill(PASSWORD)
     page.get_by_role("button", name="Create token").click()
     secret = page.get_by_label("New token").inner_text()
     assert secret.startswith("pcail_")

@@ -21,10 +21,12 @@ from backend.deps import (
     SessionDep,
     SettingsDep,
     csrf_of,
+    token_of_headers,
 )
 from backend.models import ApiToken, User
 from backend.ratelimit import LoginLimiter
 from backend.schemas.auth import (
+    SESSION_TOKEN_NAMES,
     ApiTokenCreate,
     ApiTokenPublic,
     ApiTokenSecret,
@@ -271,35 +273,101 @@ async def change_password(
     return response
 
 
+def _maker_expiry(session: Session, request: Request) -> datetime | None:
+    """When the token that signed ``request`` expires (None: not found)."""
+    token = token_of_headers(dict(request.scope.get("headers", [])))
+    if token is None:
+        return None
+    expires = session.scalar(
+        select(ApiToken.expires_at).where(ApiToken.token_hash == token_hash(token))
+    )
+    if expires is not None and expires.tzinfo is None:
+        expires = expires.replace(tzinfo=UTC)  # SQLite keeps no zone
+    return expires
+
+
+async def _may_outlive_maker(
+    request: Request, settings: Settings, user: User, password: str | None
+) -> bool:
+    """Whether the new token may outlive its maker: the operator allows it, or
+    the caller typed their password (throttled like a sign-in; 403 if wrong)."""
+    if settings.api_tokens_outlive_creator:
+        return True
+    if password is None:
+        return False
+    limiter = _limiter(request)
+    client = request.client.host if request.client else "?"
+    wait = limiter.retry_after(user.email, client)
+    if wait:
+        raise _too_many(wait)
+    if not await passwords.verify(password, user.password_hash):
+        limiter.failed(user.email, client)
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN, "current_password: that is not your password"
+        )
+    return True
+
+
 @router.post(
-    "/tokens", response_model=ApiTokenSecret, status_code=status.HTTP_201_CREATED
+    "/tokens",
+    response_model=ApiTokenSecret,
+    status_code=status.HTTP_201_CREATED,
+    responses={
+        403: {"description": "current_password is wrong."},
+        409: {"description": "The caller holds PCAIL_API_TOKENS_MAX live tokens."},
+    },
 )
-def create_token(
-    body: ApiTokenCreate, session: SessionDep, settings: SettingsDep, user: CurrentUser
+async def create_token(
+    body: ApiTokenCreate,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    user: CurrentUser,
 ) -> ApiTokenSecret:
-    """Make a named API token; its secret is shown only in this answer."""
+    """Make a named API token; its secret is shown only in this answer.
+
+    Every live token the caller made counts against ``PCAIL_API_TOKENS_MAX``
+    (the names ``login`` and ``browser`` belong to sign-ins). The token may
+    not outlive the one that makes it (422) unless ``current_password`` is
+    sent or ``PCAIL_API_TOKENS_OUTLIVE_CREATOR`` is set.
+    """
     if body.expires_in_days > settings.api_token_days_max:
         raise HTTPException(
             status.HTTP_422_UNPROCESSABLE_CONTENT,
             f"expires_in_days: at most {settings.api_token_days_max}",
         )
-    live = session.scalar(
-        select(func.count())
-        .select_from(ApiToken)
-        .where(
-            ApiToken.user_id == user.id,
-            ApiToken.revoked_at.is_(None),
-            ApiToken.expires_at > datetime.now(UTC),
-            ApiToken.name.not_in(("login", "browser")),
-        )
-    )
-    if (live or 0) >= settings.api_tokens_max:
-        raise HTTPException(
-            status.HTTP_409_CONFLICT,
-            f"you have {live} live API tokens, the most allowed; revoke one first",
-        )
     expires = datetime.now(UTC) + timedelta(days=body.expires_in_days)
-    row, secret = _issue(session, user, body.name, expires)
+    maker_ends = await run_in_threadpool(_maker_expiry, session, request)
+    longer = maker_ends is None or expires > maker_ends
+    if longer and not await _may_outlive_maker(
+        request, settings, user, body.current_password
+    ):
+        ends = f"{maker_ends:%Y-%m-%d %H:%M} UTC" if maker_ends else "unknown"
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"expires_in_days: the token would outlive the one making it (which "
+            f"ends {ends}); send current_password to make a longer one",
+        )
+
+    def issue() -> tuple:
+        live = session.scalar(
+            select(func.count())
+            .select_from(ApiToken)
+            .where(
+                ApiToken.user_id == user.id,
+                ApiToken.revoked_at.is_(None),
+                ApiToken.expires_at > datetime.now(UTC),
+                ApiToken.name.not_in(tuple(SESSION_TOKEN_NAMES)),
+            )
+        )
+        if (live or 0) >= settings.api_tokens_max:
+            raise HTTPException(
+                status.HTTP_409_CONFLICT,
+                f"you have {live} live API tokens, the most allowed; revoke one first",
+            )
+        return _issue(session, user, body.name, expires)
+
+    row, secret = await run_in_threadpool(issue)
     return ApiTokenSecret(
         **ApiTokenPublic.model_validate(row).model_dump(), token=secret
     )

@@ -137,6 +137,11 @@ export interface paths {
         /**
          * Create Token
          * @description Make a named API token; its secret is shown only in this answer.
+         *
+         *     Every live token the caller made counts against ``PCAIL_API_TOKENS_MAX``
+         *     (the names ``login`` and ``browser`` belong to sign-ins). The token may
+         *     not outlive the one that makes it (422) unless ``current_password`` is
+         *     sent or ``PCAIL_API_TOKENS_OUTLIVE_CREATOR`` is set.
          */
         post: operations["create_token_api_v1_auth_tokens_post"];
         delete?: never;
@@ -1158,6 +1163,9 @@ export interface components {
         /**
          * ApiTokenCreate
          * @description A token to make, valid this many days.
+         *
+         *     It may not outlive the token that makes it unless ``current_password``
+         *     is sent (or the operator allows it, ``PCAIL_API_TOKENS_OUTLIVE_CREATOR``).
          */
         ApiTokenCreate: {
             /** Name */
@@ -1167,6 +1175,11 @@ export interface components {
              * @default 90
              */
             expires_in_days: number;
+            /**
+             * Current Password
+             * @description The caller's password: needed for a token that outlives the one making it (a 12-hour session, say).
+             */
+            current_password?: string | null;
         };
         /**
          * ApiTokenPublic
@@ -2369,6 +2382,13 @@ export interface operations {
                     "application/json": components["schemas"]["LoginToken"];
                 };
             };
+            /** @description Posted by a page of another site (login CSRF). */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
             /** @description Validation Error */
             422: {
                 headers: {
@@ -2408,6 +2428,13 @@ export interface operations {
                 content: {
                     "application/json": components["schemas"]["SessionPublic"];
                 };
+            };
+            /** @description Posted by a page of another site (login CSRF). */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Validation Error */
             422: {
@@ -2537,6 +2564,20 @@ export interface operations {
                 content: {
                     "application/json": components["schemas"]["ApiTokenSecret"];
                 };
+            };
+            /** @description current_password is wrong. */
+            403: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description The caller holds PCAIL_API_TOKENS_MAX live tokens. */
+            409: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Validation Error */
             422: {

@@ -113,7 +113,9 @@ def test_password_change_and_deactivation_revoke_tokens(api) -> None:
     users = {u["email"]: u for u in api.call("GET", "/users", "admin").json()["data"]}
     old = api.tokens["researcher"]
     script = api.call(
-        "POST", "/auth/tokens", json={"name": "script", "expires_in_days": 30}
+        "POST",
+        "/auth/tokens",
+        json={"name": "script", "expires_in_days": 30, "current_password": "password-1"},
     ).json()["token"]
     r = api.call(
         "PATCH",
@@ -220,7 +222,11 @@ def test_browser_session_cookie_with_csrf(tmp_path, sqlite_url) -> None:
         assert "HttpOnly" in session and "SameSite=strict" in session
         csrf = r.json()["csrf_token"]
         assert client.get("/api/v1/auth/me").json()["email"] == "researcher@x.org"
-        body = {"name": "cookie-token", "expires_in_days": 1}
+        body = {
+            "name": "cookie-token",
+            "expires_in_days": 1,
+            "current_password": "password-1",
+        }
         r = client.post("/api/v1/auth/tokens", json=body)
         assert r.status_code == 403 and "CSRF" in r.json()["detail"]
         r = client.post("/api/v1/auth/tokens", json=body, headers={"X-CSRF-Token": "x"})

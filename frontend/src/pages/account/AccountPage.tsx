@@ -2,7 +2,8 @@
  * The signed-in user's account: change the password, and create, list and
  * revoke API tokens for scripts (docs/api.md). The limits are the server's:
  * a password of at least 10 characters that is not a common one, tokens of
- * 1 to 365 days.
+ * 1 to 365 days (made with the password: a token may not outlive this
+ * sign-in's without it).
  */
 import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
 import { useState, type FormEvent } from "react";
@@ -113,15 +114,17 @@ function TokenForm({ onMade }: { onMade: (secret: string) => void }) {
   const client = useQueryClient();
   const [name, setName] = useState("");
   const [days, setDays] = useState("90");
+  const [password, setPassword] = useState("");
   const make = useMutation({
     mutationFn: () =>
       unwrap(
         api.POST("/api/v1/auth/tokens", {
-          body: { name, expires_in_days: Number(days) },
+          body: { name, expires_in_days: Number(days), current_password: password },
         }),
       ),
     onSuccess: (made) => {
       setName("");
+      setPassword("");
       onMade(made.token);
       void client.invalidateQueries({ queryKey: ["tokens"] });
     },
@@ -148,6 +151,16 @@ function TokenForm({ onMade }: { onMade: (secret: string) => void }) {
           required
           value={days}
           onChange={(e) => setDays(e.target.value)}
+        />
+      </label>
+      <label>
+        Your password
+        <input
+          type="password"
+          autoComplete="current-password"
+          required
+          value={password}
+          onChange={(e) => setPassword(e.target.value)}
         />
       </label>
       <button type="submit" disabled={make.isPending}>
@@ -180,7 +193,8 @@ function Tokens() {
       <h2 id="tokens-title">API tokens</h2>
       <p className="hint">
         Scripts send a token as <code>Authorization: Bearer &lt;token&gt;</code> (docs/api.md).
-        Tokens last 1 to {TOKEN_DAYS_MAX} days.
+        Tokens last 1 to {TOKEN_DAYS_MAX} days; making one asks for your password, since it
+        outlives this sign-in.
       </p>
       <TokenForm onMade={setSecret} />
       {secret && (
