@@ -206,6 +206,9 @@ class LabelSet(Base):
     )
     frozen: Mapped[bool] = mapped_column(Boolean, default=False)
     target_fraction: Mapped[float] = mapped_column(Float, default=0.2)
+    provenance: Mapped[dict[str, Any]] = mapped_column(default=dict)
+    """Where the labels came from: a frozen campaign's rule and labelers, an
+    imported file's format ({} for hand-made sets)."""
     created_by_id: Mapped[int | None] = mapped_column(
         ForeignKey("users.id", ondelete="SET NULL")
     )
@@ -255,6 +258,99 @@ class LabelSegment(Base):
     def author(self) -> str | None:
         """The e-mail of the user who made this row (None once they are deleted)."""
         return self.creator.email if self.creator else None
+
+
+class CampaignRule(enum.StrEnum):
+    """How the answers to an overlapped item resolve (``pcail.data.agreement``)."""
+
+    majority = "majority"
+    unanimous = "unanimous"
+
+
+class Campaign(Base):
+    """A labeling campaign: items of a dataset assigned to labelers, with overlap.
+
+    Frozen, it made the label set ``label_set_id`` and takes no more answers.
+    """
+
+    __tablename__ = "label_campaigns"
+    __table_args__ = (
+        UniqueConstraint("dataset_id", "name"),
+        CheckConstraint(f"rule IN ({_in(CampaignRule)})", name="rule"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    dataset_id: Mapped[int] = mapped_column(
+        ForeignKey("datasets.id", ondelete="CASCADE")
+    )
+    name: Mapped[str] = mapped_column(String(200))
+    fraction: Mapped[float] = mapped_column(Float)
+    segment_length: Mapped[int]
+    overlap: Mapped[float] = mapped_column(Float)
+    raters: Mapped[int]
+    """Labelers per overlapped item."""
+    rule: Mapped[str] = mapped_column(String(16))
+    use_suggestion: Mapped[bool] = mapped_column(Boolean, default=True)
+    seed: Mapped[int] = mapped_column(default=0)
+    frozen_at: Mapped[datetime | None]
+    label_set_id: Mapped[int | None] = mapped_column(
+        ForeignKey("label_sets.id", ondelete="SET NULL")
+    )
+    created_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    created_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class CampaignItem(Base):
+    """One segment ``[t0, t1)`` of a campaign; gold items carry ground truth."""
+
+    __tablename__ = "campaign_items"
+    __table_args__ = (
+        CheckConstraint("t1 > t0", name="span"),
+        Index("ix_campaign_items_campaign", "campaign_id", "position"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    campaign_id: Mapped[int] = mapped_column(
+        ForeignKey("label_campaigns.id", ondelete="CASCADE")
+    )
+    position: Mapped[int]
+    """Queue order without the suggestion (a seeded shuffle)."""
+    trajectory: Mapped[int]
+    t0: Mapped[int]
+    t1: Mapped[int]
+    gold: Mapped[float | None] = mapped_column(Float)
+    """Ground-truth label of a hidden gold item; never sent to labelers."""
+    resolution: Mapped[float | None] = mapped_column(Float)
+    """A reviewer's decision, which overrides the rule."""
+    resolved_by_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    resolved_at: Mapped[datetime | None]
+
+
+class CampaignAnswer(Base):
+    """An assignment of an item to a labeler, and their answer once given."""
+
+    __tablename__ = "campaign_answers"
+    __table_args__ = (
+        UniqueConstraint("item_id", "labeler"),
+        CheckConstraint("label IS NULL OR label IN (0, 1)", name="label"),
+        Index("ix_campaign_answers_user", "user_id", "label"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    item_id: Mapped[int] = mapped_column(
+        ForeignKey("campaign_items.id", ondelete="CASCADE")
+    )
+    user_id: Mapped[int | None] = mapped_column(
+        ForeignKey("users.id", ondelete="SET NULL")
+    )
+    labeler: Mapped[str] = mapped_column(String(255))
+    """The labeler's e-mail (or an imported file's name for them)."""
+    label: Mapped[float | None] = mapped_column(Float)
+    answered_at: Mapped[datetime | None]
 
 
 class Sweep(Base):

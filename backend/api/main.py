@@ -5,6 +5,7 @@ from fastapi import APIRouter
 from backend.api.routes import (
     algorithms,
     auth,
+    campaigns,
     dataset_deletes,
     datasets,
     drive,
@@ -27,6 +28,7 @@ for module in (
     datasets,
     dataset_deletes,
     labels,
+    campaigns,
     runs,
     run_files,
     sweeps,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from datetime import datetime
+from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -33,6 +34,10 @@ class LabelSetPublic(LabelSetBase):
     version: int
     parent_id: int | None
     frozen: bool
+    provenance: dict[str, Any] = Field(
+        default={},
+        description="A frozen campaign's rule and labelers, or an imported file.",
+    )
     created_by_id: int | None
     created_at: datetime
 

@@ -9,14 +9,25 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, HTTPException, Query, Request, status
+from fastapi import (
+    APIRouter,
+    Form,
+    HTTPException,
+    Query,
+    Request,
+    UploadFile,
+    status,
+)
+from fastapi.responses import Response
 from pydantic import ValidationError
 from sqlalchemy import select
 
 from backend import labels as service
 from backend import suggest
+from backend.api.routes.campaigns import check_spans
 from backend.api.routes.datasets import read_dataset_file
-from backend.deps import Id, Labeler, QueryId, SessionDep, SettingsDep
+from backend.deps import Id, Labeler, QueryId, Researcher, SessionDep, SettingsDep
+from backend.label_files import MEDIA, read_upload
 from backend.models import Dataset, LabelSegment, LabelSet, Role, Trajectory, User
 from backend.schemas.labels import (
     Coverage,
@@ -28,6 +39,9 @@ from backend.schemas.labels import (
     Suggestion,
     TrajectoryUncertainty,
 )
+from pcail.data.label_formats import Format, read_label_set, write_label_set
+from pcail.data.labels import LabelError
+from pcail.data.labels import LabelSet as LabelFile
 
 router = APIRouter(prefix="/labels", tags=["labels"])
 
@@ -100,6 +114,87 @@ def create_set(body: LabelSetCreate, session: SessionDep, user: Labeler) -> Labe
     session.add(row)
     session.commit()
     return row
+
+
+@router.post(
+    "/sets/import", response_model=LabelSetPublic, status_code=status.HTTP_201_CREATED
+)
+async def import_set(
+    session: SessionDep,
+    user: Researcher,
+    file: UploadFile,
+    dataset_id: Annotated[int, Form(ge=1, le=2**31 - 1)],
+    name: Annotated[str, Form(min_length=1, max_length=200)],
+    format: Annotated[Format, Form()] = "json",
+) -> LabelSet:
+    """A new label set (version 1) from a file in the project's JSON, CSV or
+    Label Studio's JSON export (``pcail.data.label_formats``)."""
+    text = await read_upload(file)
+    dataset = session.get(Dataset, dataset_id)
+    if dataset is None:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"dataset_id: no dataset {dataset_id}",
+        )
+    where = file.filename or "file"
+    try:
+        labels = read_label_set(text, format)
+    except LabelError as exc:
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT, f"{where}: {exc}"
+        ) from exc
+    if labels.dataset_hash not in (None, dataset.content_hash):
+        raise HTTPException(
+            status.HTTP_422_UNPROCESSABLE_CONTENT,
+            f"{where}: dataset_hash: the file labels dataset "
+            f"{labels.dataset_hash[:12]}, not {dataset.name!r} "
+            f"({dataset.content_hash[:12]})",
+        )
+    check_spans(session, dataset_id, [(s.traj, s.t0, s.t1) for s in labels.segments])
+    create_set(LabelSetCreate(dataset_id=dataset_id, name=name), session, user)
+    row = session.scalars(
+        select(LabelSet).where(LabelSet.dataset_id == dataset_id, LabelSet.name == name)
+    ).one()
+    row.provenance = {
+        "imported": format,
+        "file": where[:200],
+        "labelers": sorted({s.labeler for s in labels.segments}),
+    }
+    for seg in labels.segments:
+        session.add(
+            LabelSegment(
+                label_set_id=row.id,
+                trajectory=seg.traj,
+                t0=seg.t0,
+                t1=seg.t1,
+                label=seg.value,
+                created_by_id=user.id,
+            )
+        )
+    session.commit()
+    return row
+
+
+@router.get("/sets/{label_set_id}/export")
+def export_set(
+    label_set_id: Id,
+    session: SessionDep,
+    _: Labeler,
+    format: Annotated[Format, Query(description="json, csv or labelstudio")] = "json",
+) -> Response:
+    """The live segments as a file (each segment names its labeler)."""
+    row = _set(session, label_set_id)
+    text = write_label_set(LabelFile.from_dict(service.export(session, row)), format)
+    suffix = "csv" if format == "csv" else "json"
+    return Response(
+        text,
+        media_type=MEDIA[format],
+        headers={
+            "Content-Disposition": (
+                f'attachment; filename="labels-{row.id}-v{row.version}.{suffix}"'
+            )
+        },
+    )
 
 
 @router.get("/sets", response_model=list[LabelSetPublic])

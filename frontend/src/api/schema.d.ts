@@ -380,6 +380,47 @@ export interface paths {
         patch?: never;
         trace?: never;
     };
+    "/api/v1/labels/sets/import": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Import Set
+         * @description A new label set (version 1) from a file in the project's JSON, CSV or
+         *     Label Studio's JSON export (``pcail.data.label_formats``).
+         */
+        post: operations["import_set_api_v1_labels_sets_import_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/labels/sets/{label_set_id}/export": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Export Set
+         * @description The live segments as a file (each segment names its labeler).
+         */
+        get: operations["export_set_api_v1_labels_sets__label_set_id__export_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/labels/sets/{label_set_id}": {
         parameters: {
             query?: never;
@@ -506,6 +547,253 @@ export interface paths {
         get: operations["get_suggestion_api_v1_labels_sets__label_set_id__suggestion_get"];
         put?: never;
         post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/labelers": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Labelers
+         * @description Active labelers and researchers a campaign can be assigned to.
+         */
+        get: operations["list_labelers_api_v1_campaigns_labelers_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Campaigns
+         * @description Campaigns (a labeler: those they are assigned to), newest first.
+         */
+        get: operations["list_campaigns_api_v1_campaigns_get"];
+        put?: never;
+        /**
+         * Create Campaign
+         * @description Open a campaign: plan its items and assign them with overlap.
+         */
+        post: operations["create_campaign_api_v1_campaigns_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Get Campaign
+         * @description One campaign and progress (a labeler: their own).
+         */
+        get: operations["get_campaign_api_v1_campaigns__campaign_id__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/next": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Next Item
+         * @description Your next unanswered item (None: your queue is done), ordered by the
+         *     uncertainty suggestion when the campaign uses it.
+         */
+        get: operations["next_item_api_v1_campaigns__campaign_id__next_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/items": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Items
+         * @description Items (a labeler: their own), optionally of one status (researchers).
+         */
+        get: operations["list_items_api_v1_campaigns__campaign_id__items_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/items/{item_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Get Item
+         * @description One item (others' answers once you answered it).
+         */
+        get: operations["get_item_api_v1_campaigns__campaign_id__items__item_id__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/items/{item_id}/answer": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Answer Item
+         * @description Answer an item assigned to you (again: change your answer).
+         */
+        post: operations["answer_item_api_v1_campaigns__campaign_id__items__item_id__answer_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/items/{item_id}/resolve": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Resolve Item
+         * @description A reviewer's decision on an item (overrides the rule).
+         */
+        post: operations["resolve_item_api_v1_campaigns__campaign_id__items__item_id__resolve_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/agreement": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Get Agreement
+         * @description Cohen's kappa per pair, Krippendorff's alpha, agreement with the
+         *     consensus, confusion matrices and accuracy on gold items.
+         */
+        get: operations["get_agreement_api_v1_campaigns__campaign_id__agreement_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/freeze": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Freeze Campaign
+         * @description Write the consensus into a new frozen label-set version (runs train on it).
+         */
+        post: operations["freeze_campaign_api_v1_campaigns__campaign_id__freeze_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/{campaign_id}/export": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Export Campaign
+         * @description Every item with every answer, gold label and decision, as a file.
+         */
+        get: operations["export_campaign_api_v1_campaigns__campaign_id__export_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/campaigns/import": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Import Campaign
+         * @description A campaign from a file (its answers kept; labelers matched to users by
+         *     e-mail, so they can go on labeling).
+         */
+        post: operations["import_campaign_api_v1_campaigns_import_post"];
         delete?: never;
         options?: never;
         head?: never;
@@ -1151,6 +1439,30 @@ export type webhooks = Record<string, never>;
 export interface components {
     schemas: {
         /**
+         * AgreementPublic
+         * @description A campaign's agreement figures (``pcail.data.agreement``).
+         */
+        AgreementPublic: {
+            /** Labelers */
+            labelers: string[];
+            /** Items */
+            items: number;
+            /** Overlapped */
+            overlapped: number;
+            /** Pairs */
+            pairs: components["schemas"]["PairKappaPublic"][];
+            /** Krippendorff Alpha */
+            krippendorff_alpha: number | null;
+            /** Per Labeler */
+            per_labeler: components["schemas"]["LabelerAgreementPublic"][];
+            /** Status */
+            status: {
+                [key: string]: number;
+            };
+            /** Method */
+            method: string;
+        };
+        /**
          * AlgorithmPublic
          * @description A training method and the config fields its form sets (its own params only).
          */
@@ -1159,6 +1471,29 @@ export interface components {
             name: string;
             /** Fields */
             fields: components["schemas"]["ConfigField"][];
+        };
+        /**
+         * Answer
+         * @description One labeler's answer to an item.
+         */
+        Answer: {
+            /** Labeler */
+            labeler: string;
+            /** Label */
+            label: number | null;
+            /** Answered At */
+            answered_at: string | null;
+        };
+        /**
+         * AnswerCreate
+         * @description An answer: 1 optimal, 0 sub-optimal.
+         */
+        AnswerCreate: {
+            /**
+             * Label
+             * @enum {integer}
+             */
+            label: 0 | 1;
         };
         /**
          * ApiTokenCreate
@@ -1231,6 +1566,44 @@ export interface components {
             /** Token */
             token: string;
         };
+        /** Body_import_campaign_api_v1_campaigns_import_post */
+        Body_import_campaign_api_v1_campaigns_import_post: {
+            /**
+             * File
+             * Format: binary
+             */
+            file: string;
+            /** Dataset Id */
+            dataset_id: number;
+            /** Name */
+            name: string;
+            /**
+             * Format
+             * @default json
+             * @enum {string}
+             */
+            format: "json" | "csv" | "labelstudio";
+            /** @default majority */
+            rule: components["schemas"]["CampaignRule"];
+        };
+        /** Body_import_set_api_v1_labels_sets_import_post */
+        Body_import_set_api_v1_labels_sets_import_post: {
+            /**
+             * File
+             * Format: binary
+             */
+            file: string;
+            /** Dataset Id */
+            dataset_id: number;
+            /** Name */
+            name: string;
+            /**
+             * Format
+             * @default json
+             * @enum {string}
+             */
+            format: "json" | "csv" | "labelstudio";
+        };
         /** Body_login_api_v1_auth_login_post */
         Body_login_api_v1_auth_login_post: {
             /** Grant Type */
@@ -1291,6 +1664,150 @@ export interface components {
             /** Env Id */
             env_id?: string | null;
         };
+        /**
+         * CampaignCreate
+         * @description A new campaign on a dataset, its labelers and its hidden gold items.
+         */
+        CampaignCreate: {
+            /** Name */
+            name: string;
+            /**
+             * Fraction
+             * @description Share of transitions to label.
+             * @default 0.2
+             */
+            fraction: number;
+            /**
+             * Segment Length
+             * @default 20
+             */
+            segment_length: number;
+            /**
+             * Overlap
+             * @description Share of items that `raters` labelers label (the rest: one).
+             * @default 0.2
+             */
+            overlap: number;
+            /**
+             * Raters
+             * @description Labelers per overlapped item.
+             * @default 2
+             */
+            raters: number;
+            /** @default majority */
+            rule: components["schemas"]["CampaignRule"];
+            /**
+             * Use Suggestion
+             * @description Order each queue by the uncertainty suggestion (backend.suggest).
+             * @default true
+             */
+            use_suggestion: boolean;
+            /**
+             * Seed
+             * @default 0
+             */
+            seed: number;
+            /** Dataset Id */
+            dataset_id: number;
+            /**
+             * Labelers
+             * @description User ids.
+             */
+            labelers: number[];
+            /**
+             * Gold Items
+             * @description Hidden gold items, labeled by every labeler, scored against the dataset's ground truth (researchers see the scores, labelers never).
+             * @default 0
+             */
+            gold_items: number;
+        };
+        /**
+         * CampaignPublic
+         * @description A campaign as its labelers and researchers see it.
+         */
+        CampaignPublic: {
+            /** Name */
+            name: string;
+            /**
+             * Fraction
+             * @description Share of transitions to label.
+             * @default 0.2
+             */
+            fraction: number;
+            /**
+             * Segment Length
+             * @default 20
+             */
+            segment_length: number;
+            /**
+             * Overlap
+             * @description Share of items that `raters` labelers label (the rest: one).
+             * @default 0.2
+             */
+            overlap: number;
+            /**
+             * Raters
+             * @description Labelers per overlapped item.
+             * @default 2
+             */
+            raters: number;
+            /** @default majority */
+            rule: components["schemas"]["CampaignRule"];
+            /**
+             * Use Suggestion
+             * @description Order each queue by the uncertainty suggestion (backend.suggest).
+             * @default true
+             */
+            use_suggestion: boolean;
+            /**
+             * Seed
+             * @default 0
+             */
+            seed: number;
+            /** Id */
+            id: number;
+            /** Dataset Id */
+            dataset_id: number;
+            /**
+             * Created At
+             * Format: date-time
+             */
+            created_at: string;
+            /** Frozen At */
+            frozen_at: string | null;
+            /** Label Set Id */
+            label_set_id: number | null;
+            /**
+             * Items
+             * @default 0
+             */
+            items: number;
+            /**
+             * Labelers
+             * @default []
+             */
+            labelers: string[];
+            /**
+             * Progress
+             * @description Your own row for a labeler; every labeler's else.
+             * @default []
+             */
+            progress: components["schemas"]["Progress"][];
+            /**
+             * Status
+             * @description Items per status (researchers only).
+             * @default {}
+             */
+            status: {
+                [key: string]: number;
+            };
+        };
+        /**
+         * CampaignRule
+         * @description How the answers to an overlapped item resolve (``pcail.data.agreement``).
+         * @enum {string}
+         */
+        CampaignRule: "majority" | "unanimous";
         /**
          * ConfigField
          * @description One field of the training config, for generated forms.
@@ -1553,6 +2070,42 @@ export interface components {
             workers: components["schemas"]["WorkerPublic"][];
         };
         /**
+         * ItemPublic
+         * @description An item: a labeler sees the others' answers only once they answered it
+         *     and never its gold label; researchers see everything.
+         */
+        ItemPublic: {
+            /** Id */
+            id: number;
+            /** Trajectory */
+            trajectory: number;
+            /** T0 */
+            t0: number;
+            /** T1 */
+            t1: number;
+            /** Your Label */
+            your_label?: number | null;
+            /**
+             * Others
+             * @description Other labelers' answers; None until you answer.
+             */
+            others?: components["schemas"]["Answer"][] | null;
+            /**
+             * Status
+             * @description Researchers only (labelers: None).
+             */
+            status?: ("pending" | "agreed" | "review" | "resolved") | null;
+            /** Consensus */
+            consensus?: number | null;
+            /**
+             * Gold
+             * @description Researchers only.
+             */
+            gold?: number | null;
+            /** Resolution */
+            resolution?: number | null;
+        };
+        /**
          * LabelSetCreate
          * @description A new, empty label set of a dataset.
          */
@@ -1589,6 +2142,14 @@ export interface components {
             parent_id: number | null;
             /** Frozen */
             frozen: boolean;
+            /**
+             * Provenance
+             * @description A frozen campaign's rule and labelers, or an imported file.
+             * @default {}
+             */
+            provenance: {
+                [key: string]: unknown;
+            };
             /** Created By Id */
             created_by_id: number | null;
             /**
@@ -1596,6 +2157,26 @@ export interface components {
              * Format: date-time
              */
             created_at: string;
+        };
+        /** LabelerAgreementPublic */
+        LabelerAgreementPublic: {
+            /** Labeler */
+            labeler: string;
+            /** Answered */
+            answered: number;
+            /** Overlapped */
+            overlapped: number;
+            /** With Consensus */
+            with_consensus: number | null;
+            /**
+             * Confusion
+             * @description Rows: consensus 0, 1; columns: the labeler's answer 0, 1.
+             */
+            confusion: number[][];
+            /** Gold Items */
+            gold_items: number;
+            /** Gold Accuracy */
+            gold_accuracy: number | null;
         };
         /**
          * LabelerCoverage
@@ -1608,6 +2189,18 @@ export interface components {
             segments: number;
             /** Labeled */
             labeled: number;
+        };
+        /**
+         * LabelerOption
+         * @description A user a campaign can be assigned to.
+         */
+        LabelerOption: {
+            /** Id */
+            id: number;
+            /** Email */
+            email: string;
+            /** Role */
+            role: string;
         };
         /**
          * LoginToken
@@ -1687,6 +2280,19 @@ export interface components {
             data: components["schemas"]["UserPublic"][];
             /** Count */
             count: number;
+        };
+        /** PairKappaPublic */
+        PairKappaPublic: {
+            /** A */
+            a: string;
+            /** B */
+            b: string;
+            /** Items */
+            items: number;
+            /** Kappa */
+            kappa: number | null;
+            /** Observed */
+            observed: number | null;
         };
         /**
          * PasswordChange
@@ -1783,6 +2389,18 @@ export interface components {
             explanation: string;
         };
         /**
+         * Progress
+         * @description One labeler's assigned and answered items.
+         */
+        Progress: {
+            /** Labeler */
+            labeler: string;
+            /** Assigned */
+            assigned: number;
+            /** Answered */
+            answered: number;
+        };
+        /**
          * RecordingDatasetCreate
          * @description A new, empty dataset that driven episodes are recorded into.
          */
@@ -1791,6 +2409,17 @@ export interface components {
             name: string;
             /** Env Id */
             env_id: string;
+        };
+        /**
+         * Resolution
+         * @description A reviewer's decision on an item.
+         */
+        Resolution: {
+            /**
+             * Label
+             * @enum {integer}
+             */
+            label: 0 | 1;
         };
         /**
          * Role
@@ -3084,6 +3713,74 @@ export interface operations {
             };
         };
     };
+    import_set_api_v1_labels_sets_import_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "multipart/form-data": components["schemas"]["Body_import_set_api_v1_labels_sets_import_post"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["LabelSetPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    export_set_api_v1_labels_sets__label_set_id__export_get: {
+        parameters: {
+            query?: {
+                /** @description json, csv or labelstudio */
+                format?: "json" | "csv" | "labelstudio";
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                label_set_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": unknown;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
     get_set_api_v1_labels_sets__label_set_id__get: {
         parameters: {
             query?: never;
@@ -3338,6 +4035,430 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["Suggestion"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    list_labelers_api_v1_campaigns_labelers_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["LabelerOption"][];
+                };
+            };
+        };
+    };
+    list_campaigns_api_v1_campaigns_get: {
+        parameters: {
+            query?: {
+                dataset_id?: number | null;
+            };
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CampaignPublic"][];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    create_campaign_api_v1_campaigns_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["CampaignCreate"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CampaignPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    get_campaign_api_v1_campaigns__campaign_id__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CampaignPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    next_item_api_v1_campaigns__campaign_id__next_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ItemPublic"] | null;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    list_items_api_v1_campaigns__campaign_id__items_get: {
+        parameters: {
+            query?: {
+                status?: string | null;
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ItemPublic"][];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    get_item_api_v1_campaigns__campaign_id__items__item_id__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+                /** @description A row id. */
+                item_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ItemPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    answer_item_api_v1_campaigns__campaign_id__items__item_id__answer_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+                /** @description A row id. */
+                item_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["AnswerCreate"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ItemPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    resolve_item_api_v1_campaigns__campaign_id__items__item_id__resolve_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+                /** @description A row id. */
+                item_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["Resolution"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["ItemPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    get_agreement_api_v1_campaigns__campaign_id__agreement_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["AgreementPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    freeze_campaign_api_v1_campaigns__campaign_id__freeze_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["LabelSetPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    export_campaign_api_v1_campaigns__campaign_id__export_get: {
+        parameters: {
+            query?: {
+                /** @description json, csv or labelstudio */
+                format?: "json" | "csv" | "labelstudio";
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                campaign_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": unknown;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    import_campaign_api_v1_campaigns_import_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "multipart/form-data": components["schemas"]["Body_import_campaign_api_v1_campaigns_import_post"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            201: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["CampaignPublic"];
                 };
             };
             /** @description Validation Error */
