@@ -125,6 +125,31 @@ def _label_set(
     return label_set
 
 
+MAX_TAGS = 50
+"""Most tags a run may have."""
+MAX_TAG_LENGTH = 100
+"""Longest tag (the ``run_tags.tag`` column)."""
+
+
+def check_tags(tags: Any) -> None:
+    """Refuse more than :data:`MAX_TAGS` tags or one over :data:`MAX_TAG_LENGTH`.
+
+    Raises:
+        ConfigError: On ``tags``.
+    """
+    if not isinstance(tags, list | tuple):
+        raise ConfigError("tags", "must be a list of text tags")
+    if len(tags) > MAX_TAGS:
+        raise ConfigError("tags", f"at most {MAX_TAGS} tags, got {len(tags)}")
+    for tag in tags:
+        if not isinstance(tag, str) or not 1 <= len(tag) <= MAX_TAG_LENGTH:
+            raise ConfigError(
+                "tags",
+                f"each tag is text of 1 to {MAX_TAG_LENGTH} characters; one is "
+                f"{len(tag) if isinstance(tag, str) else type(tag).__name__} long",
+            )
+
+
 def new_run(
     session: Session,
     config_data: Mapping[str, Any],
@@ -145,6 +170,7 @@ def new_run(
         ConfigError: Naming the field at fault; nothing is added then.
     """
     data = dict(config_data)
+    check_tags(data.get("tags") or ())
     if data.get("label_file") is not None:
         raise ConfigError(
             "label_file",
