@@ -19,6 +19,7 @@ function later<M>(load: () => Promise<M>, name: keyof M) {
 const DrivePage = later(() => import("./pages/drive/DrivePage"), "DrivePage");
 const DatasetsPage = later(() => import("./pages/datasets/DatasetsPage"), "DatasetsPage");
 const LabelingPage = later(() => import("./pages/labeling/LabelingPage"), "LabelingPage");
+const CampaignsPage = later(() => import("./pages/campaigns/CampaignsPage"), "CampaignsPage");
 const ComparePage = later(() => import("./pages/compare/ComparePage"), "ComparePage");
 const LaunchPage = later(() => import("./pages/launch/LaunchPage"), "LaunchPage");
 const RunPage = later(() => import("./pages/run/RunPage"), "RunPage");
@@ -44,6 +45,7 @@ export const routes: PageEntry[] = [
   { path: "/compare", label: "Compare", roles: everyone, element: <ComparePage /> },
   { path: "/datasets", label: "Datasets", roles: everyone, element: <DatasetsPage /> },
   { path: "/labeling", label: "Labeling", roles: everyone, element: <LabelingPage /> },
+  { path: "/campaigns", label: "Campaigns", roles: everyone, element: <CampaignsPage /> },
   { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },
   { path: "/account", label: "Account", roles: everyone, element: <AccountPage /> },
 ];
