@@ -5,4 +5,4 @@ are imported by the submodules that need them. The training entry point is
 :func:`pcail.train.run`.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

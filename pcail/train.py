@@ -3,9 +3,10 @@
 ``run(config, out_dir=..., reporter=...)`` loads and checks the dataset,
 derives the labeled subset, builds the method and its trainer, trains, and
 writes to ``out_dir``: ``config.json``, ``metrics.jsonl`` (one line per
-iteration, keys of ALGORITHMS.md), ``rollouts/`` (recorded evaluation
-episodes), ``checkpoints/latest`` (for ``resume=True``), the final policy
-and ``result.json`` with the score (mean of the last 5 evaluations).
+iteration, keys of docs/algorithms.md), ``rollouts/`` (recorded evaluation
+episodes), ``checkpoints/latest`` (for ``resume=True``), the final policy,
+``result.json`` with the score (mean of the last 5 evaluations), and
+``versions.json`` (the code that made the run, also in ``result.json``).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 
 from pcail.config import ConfigError, TrainConfig
 from pcail.data.dataset import Dataset
+from pcail.provenance import describe, write_versions
 from pcail.reporting import LogReporter, MultiReporter, Reporter, RunDirReporter
 
 log = logging.getLogger("pcail.train")
@@ -39,6 +41,8 @@ class RunResult:
     stopped: bool
     wall_s: float
     inputs_hash: str
+    versions: dict[str, object] = dataclasses.field(default_factory=dict)
+    """The code that made it (:func:`pcail.provenance.versions`)."""
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -51,6 +55,7 @@ class RunResult:
             "env_id": self.config.env_id,
             "seed": self.config.seed,
             "inputs_hash": self.inputs_hash,
+            "versions": self.versions,
         }
 
 
@@ -155,6 +160,8 @@ def run(
         run_log.info("no checkpoint in %s to resume from; starting over", out_dir)
     device = resolve_device(config.device)
     rng = seed_everything(config.seed)
+    versions = write_versions(out_dir)
+    run_log.info("code: %s", describe(versions))
     dataset = load_dataset(config.dataset, env_id=config.env_id)
     obs_space, act_space = spaces_of(config.env_id)
     validate_for_env(dataset, obs_space, act_space)
@@ -206,6 +213,7 @@ def run(
         stopped=stopped,
         wall_s=trainer.wall_s,
         inputs_hash=inputs_hash(dataset.content_hash(), labels),
+        versions=versions,
     )
     (out_dir / "result.json").write_text(json.dumps(result.to_dict(), indent=2))
     run_log.info(

@@ -14,6 +14,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from pcail.cli.config_flags import add_config_flags, config_from_args
 from pcail.config import ALGORITHMS, PARAMS_USED, AlgoParams, ConfigError, field_docs
@@ -48,8 +49,14 @@ def _train(args: argparse.Namespace) -> int:
 
 def _eval(args: argparse.Namespace) -> int:
     from pcail.evaluate_run import evaluate_run
+    from pcail.provenance import describe, read_versions, versions
 
-    metrics = evaluate_run(Path(args.run_dir), episodes=args.episodes, seed=args.seed)
+    run_dir = Path(args.run_dir)
+    metrics = evaluate_run(run_dir, episodes=args.episodes, seed=args.seed)
+    recorded = read_versions(run_dir)
+    made_by = describe(recorded) if recorded else "not recorded (made before 0.2.0)"
+    print(f"{'trained with':24s} {made_by}")
+    print(f"{'evaluated with':24s} {describe(versions())}")
     for key, value in metrics.items():
         print(f"{key:24s} {value:.4f}")
     if args.json:
@@ -103,8 +110,26 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
+class _VersionAction(argparse.Action):
+    """``pcail --version``: :func:`pcail.provenance.describe` of this install."""
+
+    def __init__(self, option_strings: Sequence[str], dest: str, **kwargs: Any):
+        super().__init__(option_strings, dest, nargs=0, **kwargs)
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: Any) -> None:
+        from pcail.provenance import describe, versions
+
+        print(describe(versions()))
+        parser.exit()
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="pcail", description=__doc__.splitlines()[0])
+    parser.add_argument(
+        "--version",
+        action=_VersionAction,
+        help="print the version, the git commit and the key packages' versions",
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     train = sub.add_parser("train", help="train one method on one task")

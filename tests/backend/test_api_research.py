@@ -96,6 +96,21 @@ def test_downloads_of_config_metrics_policy_and_checkpoint(api) -> None:
     assert api.call("GET", f"/runs/{run_id}/files/secrets").status_code == 422
 
 
+def test_versions_download_is_the_runs_versions_json(api) -> None:
+    run_id = _run(api)
+    missing = api.call("GET", f"/runs/{run_id}/files/versions", "labeler")
+    assert missing.status_code == 404
+    assert "no recorded versions yet" in missing.json()["detail"]
+    out = api.settings.artifacts_root / f"runs/{run_id}"
+    out.mkdir(parents=True, exist_ok=True)
+    recorded = {"pcail": "0.2.0", "git_commit": None, "torch": "2.13.0"}
+    (out / "versions.json").write_text(json.dumps(recorded))
+    answer = api.call("GET", f"/runs/{run_id}/files/versions", "labeler")
+    assert answer.status_code == 200
+    assert json.loads(answer.content) == recorded
+    assert f"run-{run_id}-versions.json" in answer.headers["content-disposition"]
+
+
 def test_notes_are_written_by_the_owner_or_an_admin(api) -> None:
     run_id = _run(api, owner=_me(api, "researcher"))
     answer = api.call(

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import time
 
 import pytest
+
+import pcail
 
 TINY_PCAIL = {
     "algo": "pcail",
@@ -188,6 +191,10 @@ def test_s3_artifacts_uploaded_dataset_outputs_and_recordings(
     ]
     run_id = done["id"]
     assert f"pcail/runs/{run_id}/result.json" in keys
+    versions = stack.api.call("GET", f"/runs/{run_id}/files/versions")
+    assert versions.status_code == 200, versions.text
+    assert versions.json()["pcail"] == pcail.__version__
+    assert versions.json()["torch"] == importlib.metadata.version("torch")
     assert any(k.startswith(f"pcail/runs/{run_id}/checkpoints/") for k in keys)
     rollouts = stack.api.call("GET", f"/runs/{run_id}/rollouts").json()
     recording = stack.api.call(

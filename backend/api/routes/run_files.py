@@ -1,5 +1,5 @@
-"""A run's downloads (final policy, latest checkpoint, config, metrics as CSV)
-and its note.
+"""A run's downloads (final policy, latest checkpoint, config, metrics as CSV,
+the versions of the code that made it) and its note.
 
 Downloads are reads: whoever may read the run may download its files (the
 same ``Labeler`` rule as ``GET /runs/{id}``). The note is a change: only the
@@ -45,7 +45,7 @@ CHECKPOINT_FILES = (
 )
 """Files of ``checkpoints/latest`` looked for (whichever the method wrote)."""
 
-FileName = Literal["policy", "checkpoint", "config", "metrics.csv"]
+FileName = Literal["policy", "checkpoint", "config", "metrics.csv", "versions"]
 
 
 def _run(session: SessionDep, run_id: int) -> Run:
@@ -125,7 +125,9 @@ def download(
     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
     its normalisation and config); ``checkpoint``: the latest checkpoint as a
     zip (what ``resume`` reads); ``config``: the run's config as JSON;
-    ``metrics.csv``: every metric point, a row per step and a column per key.
+    ``metrics.csv``: every metric point, a row per step and a column per key;
+    ``versions``: the run's ``versions.json`` (the project's version and git
+    commit, the torch, stable-baselines3, gymnasium and mujoco versions).
     """
     run = _run(session, run_id)
     if name == "config":
@@ -136,6 +138,16 @@ def download(
         return _attachment(body, "text/csv", f"run-{run.id}-metrics.csv")
     store: ArtifactStore = request.app.state.artifacts
     prefix = run.out_prefix or f"runs/{run.id}"
+    if name == "versions":
+        try:
+            body = store.get_bytes(f"{prefix}/versions.json")
+        except FileNotFoundError:
+            raise HTTPException(
+                status.HTTP_404_NOT_FOUND,
+                f"Run {run.id} has no recorded versions yet: the worker stores "
+                "them with the run's outputs when it ends.",
+            ) from None
+        return _attachment(body, "application/json", f"run-{run.id}-versions.json")
     if name == "policy":
         body_or_none = _zip_of(store, prefix, POLICY_FILES, "")
         missing = (

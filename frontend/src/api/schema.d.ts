@@ -1074,7 +1074,9 @@ export interface paths {
          *     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
          *     its normalisation and config); ``checkpoint``: the latest checkpoint as a
          *     zip (what ``resume`` reads); ``config``: the run's config as JSON;
-         *     ``metrics.csv``: every metric point, a row per step and a column per key.
+         *     ``metrics.csv``: every metric point, a row per step and a column per key;
+         *     ``versions``: the run's ``versions.json`` (the project's version and git
+         *     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
          */
         get: operations["download_api_v1_runs__run_id__files__name__get"];
         put?: never;
@@ -4968,7 +4970,7 @@ export interface operations {
             path: {
                 run_id: number;
                 /** @description Which file. */
-                name: "policy" | "checkpoint" | "config" | "metrics.csv";
+                name: "policy" | "checkpoint" | "config" | "metrics.csv" | "versions";
             };
             cookie?: never;
         };

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 
+import pcail
 from pcail.bench.runner import plan, run_suite
 from pcail.bench.store import KEEP_FILES, SuiteStore, read_run_metrics
 from pcail.bench.suites import SMOKE, uses_labels
@@ -85,6 +86,7 @@ def test_every_run_is_stored_and_indexed(suite_dir):
     for spec in SMOKE.runs():
         result = json.loads((store.run_dir(spec.run_id) / "result.json").read_text())
         assert result["algo"] == spec.method and result["iterations"] == 2
+        assert result["versions"]["pcail"] == pcail.__version__  # survives compaction
 
 
 def test_done_runs_are_compacted_to_what_reports_read(suite_dir):

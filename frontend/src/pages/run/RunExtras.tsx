@@ -1,10 +1,12 @@
-/** The run page's progress line, label set, downloads and note. */
+/** The run page's progress line, label set, downloads, code versions and note. */
 import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
 import { useEffect, useState } from "react";
 import { Link } from "react-router-dom";
 import { api, unwrap, type RunPublic } from "../../api/client";
 import { byKey, type Series } from "../../lib/series";
 import { progressText, runProgress, speedText } from "../../lib/progress";
+import { ACTIVE } from "./useRunData";
+import { versionRows } from "./versions";
 
 function last(s: Series | undefined): number | null {
   return s && s.values.length ? s.values[s.values.length - 1] : null;
@@ -59,6 +61,7 @@ const FILES = [
   { name: "checkpoint", label: "Latest checkpoint (.zip)" },
   { name: "config", label: "Config (.json)" },
   { name: "metrics.csv", label: "Metrics (.csv)" },
+  { name: "versions", label: "Versions (.json)" },
 ] as const;
 
 export function RunDownloads({ run }: { run: RunPublic }) {
@@ -97,6 +100,41 @@ export function RunDownloads({ run }: { run: RunPublic }) {
       </div>
       {problem && <p role="alert" className="error">{problem}</p>}
     </div>
+  );
+}
+
+/** The code the run was made with: the worker stores `versions.json` when the run ends. */
+export function RunVersions({ run }: { run: RunPublic }) {
+  const ended = !ACTIVE.has(run.status);
+  const versions = useQuery({
+    queryKey: ["run-versions", run.id, run.status],
+    enabled: ended,
+    staleTime: 60_000,
+    retry: false,
+    queryFn: async () => {
+      const answer = await api.GET("/api/v1/runs/{run_id}/files/{name}", {
+        params: { path: { run_id: run.id, name: "versions" } },
+        parseAs: "json",
+      });
+      return answer.response.ok ? versionRows(answer.data) : [];
+    },
+  });
+  const rows = versions.data ?? [];
+  if (!rows.length) {
+    return (
+      <p className="muted" data-testid="run-versions">
+        {ended ? "Not recorded for this run." : "Recorded when the run ends."}
+      </p>
+    );
+  }
+  return (
+    <dl className="summary" data-testid="run-versions">
+      {rows.map(([label, value]) => (
+        <div key={label}>
+          <dt>{label}</dt> <dd>{value}</dd>
+        </div>
+      ))}
+    </dl>
   );
 }
 

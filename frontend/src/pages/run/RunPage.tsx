@@ -11,7 +11,7 @@ import { formatNumber } from "../../lib/format";
 import type { XAxis } from "../../lib/series";
 import { actionsFor } from "../runs/RunsTable";
 import { Rollouts } from "./Rollouts";
-import { LabelSetName, RunDownloads, RunNotes, RunProgress } from "./RunExtras";
+import { LabelSetName, RunDownloads, RunNotes, RunProgress, RunVersions } from "./RunExtras";
 import { RunCharts } from "./RunCharts";
 import { ACTIVE, useRun, useRunMetrics } from "./useRunData";
 import { Valuation } from "./Valuation";
@@ -176,6 +176,11 @@ function RunView({ runId }: { runId: number }) {
       <section aria-labelledby="config-title">
         <h2 id="config-title">Config</h2>
         <pre className="log" aria-label="Run config">{JSON.stringify(r.config, null, 2)}</pre>
+      </section>
+
+      <section aria-labelledby="versions-title">
+        <h2 id="versions-title">Code versions</h2>
+        <RunVersions run={r} />
       </section>
 
       <section aria-labelledby="log-title">
