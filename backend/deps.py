@@ -18,6 +18,7 @@ from backend.db import session_factory
 from backend.models import ApiToken, Role, User
 from backend.security import token_hash
 from backend.settings import Settings
+from backend.streams import StreamCaller
 
 oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
 
@@ -177,9 +178,9 @@ PASSWORD_ROUTES = frozenset(
 CurrentUser = Annotated[User, Depends(get_current_user)]
 
 
-def get_stream_user(
+def get_stream_caller(
     request: Request,
-    session: SessionDep,
+    settings: SettingsDep,
     token: Annotated[str | None, Depends(oauth2)],
     access_token: Annotated[
         str | None,
@@ -188,12 +189,19 @@ def get_stream_user(
             "(browsers use the session cookie). Never written to the access log."
         ),
     ] = None,
-) -> User:
-    """Like :func:`get_current_user`, also taking the token from the query."""
-    return _user_of(session, request_token(request, token) or access_token)
+) -> StreamCaller:
+    """The caller of an event stream, looked up in a session closed at once.
+
+    The token may also come as ``?access_token=``; the stream keeps it to
+    re-check at every poll. No database session outlives this call.
+    """
+    secret = request_token(request, token) or access_token
+    with session_factory(settings.sqlalchemy_url)() as session:
+        user = _user_of(session, secret)
+        return StreamCaller(user_id=user.id, token=str(secret))
 
 
-StreamUser = Annotated[User, Depends(get_stream_user)]
+StreamCallerDep = Annotated[StreamCaller, Depends(get_stream_caller)]
 """Any role may read a stream; the token may come as ``?access_token=``."""
 
 _GRANTS: dict[Role, frozenset[Role]] = {

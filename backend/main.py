@@ -30,6 +30,7 @@ from backend.queue import RunQueue
 from backend.ratelimit import LoginLimiter
 from backend.runs import TooManyActive
 from backend.settings import Settings, get_settings
+from backend.streams import StreamSlots
 from pcail.config import ConfigError
 from pcail.data import DatasetError
 
@@ -79,6 +80,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.queue = RunQueue(settings)
     app.state.artifacts = make_store(settings)
+    app.state.stream_slots = StreamSlots(settings.sse_streams_per_user)
     app.state.login_limiter = LoginLimiter(
         account_failures=settings.login_failures_per_account,
         client_failures=settings.login_failures_per_client,

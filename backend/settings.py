@@ -78,6 +78,8 @@ class Settings(BaseSettings):
     this many wait."""
     sse_poll_s: float = 0.5
     """How often a server-sent-events stream looks for new metrics."""
+    sse_streams_per_user: int = Field(default=8, ge=1)
+    """Event streams one user may have open at once (more are answered 429)."""
 
     dataset_roots: list[Path] = Field(default_factory=list)
     """Folders that datasets registered by server path must lie in (JSON list);

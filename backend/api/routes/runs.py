@@ -35,8 +35,9 @@ from backend.deps import (
     Researcher,
     SessionDep,
     SettingsDep,
-    StreamUser,
+    StreamCallerDep,
     check_owner,
+    lookup_user,
 )
 from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag, User
 from backend.schemas.common import Page
@@ -49,6 +50,7 @@ from backend.schemas.runs import (
     RunPublic,
 )
 from backend.settings import Settings
+from backend.streams import StreamCaller, StreamSlots
 
 router = APIRouter(prefix="/runs", tags=["runs"])
 MaxPoints = Annotated[int, Query(ge=2, le=100_000, description="Points per series.")]
@@ -367,24 +369,43 @@ def rollout_recording(
     return json.loads(gzip.decompress(raw))
 
 
-def _existing_run_id(run_id: Id, session: SessionDep, _: StreamUser) -> int:
-    """A run id the caller may stream (checked before the stream starts)."""
-    return _get(session, run_id).id
+async def _stream_slot(
+    request: Request, caller: StreamCallerDep
+) -> AsyncIterator[StreamCaller]:
+    """One of the caller's stream slots, held until the stream ends (429 if none)."""
+    slots: StreamSlots = request.app.state.stream_slots
+    with slots.hold(caller.user_id):
+        yield caller
 
 
-@router.get("/{run_id}/events", response_class=EventSourceResponse)
+def _existing_run_id(run_id: Id, settings: SettingsDep, _: StreamCallerDep) -> int:
+    """A run id the caller may stream (checked in a short session, after the
+    token, before the stream starts)."""
+    with session_factory(settings.sqlalchemy_url)() as session:
+        return _get(session, run_id).id
+
+
+@router.get(
+    "/{run_id}/events",
+    response_class=EventSourceResponse,
+    responses={429: {"description": "The caller has too many streams open."}},
+)
 async def run_events(
     run_id: Annotated[int, Depends(_existing_run_id)],
+    caller: Annotated[StreamCaller, Depends(_stream_slot)],
     request: Request,
     settings: SettingsDep,
     since: Since = None,
 ) -> AsyncIterator[ServerSentEvent]:
     """Server-sent events: ``status`` on each change, ``metrics`` with new points.
 
-    The stream ends after the run reaches a final status. Browsers pass the
-    token as ``?access_token=`` (EventSource sends no headers).
+    The stream ends after the run reaches a final status, and as soon as its
+    token stops being valid (revoked, signed out, user deactivated). Browsers
+    pass the token as ``?access_token=`` (EventSource sends no headers) or
+    use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
+    streams open (429 beyond). No database connection is held between polls.
     """
-    poll = _Poller(settings, run_id, since)
+    poll = _Poller(settings, run_id, since, caller.token)
     while not await request.is_disconnected():
         run, batch = await run_in_threadpool(poll.step)
         if run is not None:
@@ -399,8 +420,11 @@ async def run_events(
 class _Poller:
     """What an event stream has sent so far, and the next things to send."""
 
-    def __init__(self, settings: Settings, run_id: int, since: int | None) -> None:
+    def __init__(
+        self, settings: Settings, run_id: int, since: int | None, token: str
+    ) -> None:
         self.factory = session_factory(settings.sqlalchemy_url)
+        self.token = token
         self.run_id = run_id
         self.since = since
         self.cursors: dict[str, int] = {}
@@ -410,7 +434,7 @@ class _Poller:
     def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
         with self.factory() as session:
             run = session.get(Run, self.run_id)
-            if run is None:
+            if run is None or lookup_user(session, self.token) is None:
                 self.finished = True
                 return None, None
             changed = run.status != self.status

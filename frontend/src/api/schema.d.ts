@@ -1048,8 +1048,11 @@ export interface paths {
          * Run Events
          * @description Server-sent events: ``status`` on each change, ``metrics`` with new points.
          *
-         *     The stream ends after the run reaches a final status. Browsers pass the
-         *     token as ``?access_token=`` (EventSource sends no headers).
+         *     The stream ends after the run reaches a final status, and as soon as its
+         *     token stops being valid (revoked, signed out, user deactivated). Browsers
+         *     pass the token as ``?access_token=`` (EventSource sends no headers) or
+         *     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
+         *     streams open (429 beyond). No database connection is held between polls.
          */
         get: operations["run_events_api_v1_runs__run_id__events_get"];
         put?: never;
@@ -4960,6 +4963,13 @@ export interface operations {
                 content: {
                     "application/json": components["schemas"]["HTTPValidationError"];
                 };
+            };
+            /** @description The caller has too many streams open. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
         };
     };
