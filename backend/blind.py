@@ -1,6 +1,6 @@
 """What labelers may not see: the ground-truth quality of demonstrations.
 
-Labelers label blind (ARCHITECTURE.md, Trust boundaries). Every route that
+Labelers label blind (docs/architecture.md, Trust boundaries). Every route that
 shows a dataset, a trajectory or a demonstration's replay to a labeler
 passes it through these functions; researchers and admins see everything.
 """

@@ -85,7 +85,7 @@ class Role(enum.StrEnum):
 
 
 class RunStatus(enum.StrEnum):
-    """The run lifecycle (ARCHITECTURE.md, Run lifecycle)."""
+    """The run lifecycle (docs/architecture.md, a run's life)."""
 
     pending = "pending"
     running = "running"

@@ -1,7 +1,7 @@
 """The Celery application both sides share, and the queue client of the API.
 
 The API only *sends* tasks by name (:data:`TRAIN_TASK`); the task body lives
-in ``workers`` and is never imported here. Settings follow ARCHITECTURE.md
+in ``workers`` and is never imported here. Settings follow docs/architecture.md
 for long jobs: late acks, requeue when a worker process dies, one message
 prefetched per process, JSON only, no result backend, and a visibility
 timeout (Redis) longer than the longest run.

@@ -1,6 +1,6 @@
 """The run lifecycle on the API side: validate, commit, then enqueue.
 
-Rules (ARCHITECTURE.md, Run lifecycle): a run row is committed ``pending``
+Rules (docs/architecture.md, a run's life): a run row is committed ``pending``
 before its id is sent to the queue; a cancel of a pending run ends it at
 once, of a running one sets the flag the worker's ``should_stop`` reads;
 retry starts a new attempt of the same row, resuming from the checkpoint

@@ -1,7 +1,7 @@
 """How a training run talks to the outside: the reporter protocol.
 
 :func:`pcail.train.run` calls ``on_metrics`` once per iteration (and per
-evaluation) with metric keys from ALGORITHMS.md, ``on_progress`` with
+evaluation) with metric keys from docs/algorithms.md, ``on_progress`` with
 timesteps done, ``on_rollout`` with each recorded evaluation episode, and asks
 ``should_stop`` once per iteration; a True answer ends the run cleanly, with
 everything reported so far kept. The CLI's reporter draws a progress bar,

@@ -1,4 +1,4 @@
-"""The package boundaries of ARCHITECTURE.md, checked by import-linter."""
+"""The package boundaries of docs/architecture.md, checked by import-linter."""
 
 from __future__ import annotations
 

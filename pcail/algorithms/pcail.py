@@ -220,7 +220,7 @@ class PCAIL(AdversarialMethod):
         return self.reward(obs, acts, obs, zeros)
 
     def progress_value(self, ret: float) -> float:
-        """``R_k`` on the scheduler's scale (``progress_scale``, ALGORITHMS.md)."""
+        """``R_k`` on the scheduler's scale (``progress_scale``, docs/algorithms.md)."""
         p, span = self.params, self.ctx.return_range
         if p.progress_scale == "raw" or p.progress_signal != "true_return" or not span:
             return ret

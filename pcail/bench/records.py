@@ -21,7 +21,7 @@ from pcail.bench.suites import Suite
 TASK_METRICS = ("success_rate", "path_efficiency", "safety_rate")
 """USV metrics (``eval/<name>``) carried by a record."""
 LAST_EVALS = 5
-"""Evaluations averaged into a run's score (ALGORITHMS.md)."""
+"""Evaluations averaged into a run's score (docs/algorithms.md)."""
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Evaluation protocol shared by every method (ALGORITHMS.md).
+"""Evaluation protocol shared by every method (docs/algorithms.md).
 
 ``eval_episodes`` episodes on separate env instances, episode ``i`` seeded
 ``seed + 100_000 + i`` (the same episodes at every evaluation, different from

@@ -2606,7 +2606,7 @@ export interface components {
         };
         /**
          * RunStatus
-         * @description The run lifecycle (ARCHITECTURE.md, Run lifecycle).
+         * @description The run lifecycle (docs/architecture.md, a run's life).
          * @enum {string}
          */
         RunStatus: "pending" | "running" | "succeeded" | "failed" | "errored" | "cancelled" | "lost";
