@@ -137,6 +137,15 @@ recipe): GAIL on their 2IWIL pairs at 1M, seeds 0-4, scored 2389 +- 1074
 757 +- 380 without (docs/benchmarks.md, "Reward scaling"); the other tasks
 keep the scale."""
 
+GENERIC_PPO = PPOParams(n_envs=4, n_steps=512, batch_size=256, target_kl=0.02)
+"""PPO defaults of every task not in :data:`PPO_DEFAULTS` (a user's own or
+another gymnasium task): the tuned tasks' shape of an iteration (2048
+transitions from several envs, minibatches of 256) and their trust-region
+guard, with SB3's defaults for the rest (lr 3e-4, gamma 0.99, GAE 0.95, no
+entropy bonus, no gSDE) and the learned reward's running scale on, since
+nothing is known of the task's reward scale. A run records them in its
+config.json and ``task.json`` says ``"ppo_defaults": "generic"``."""
+
 
 DISC_GRAD_PENALTY: dict[str, float] = {
     **{env_id: 0.0 for env_id in ENV_IDS},
@@ -292,7 +301,8 @@ class TrainConfig:
     algo: str
     """Method: one of ALGORITHMS (pcail algos lists them)."""
     env_id: str
-    """Task: one of ENV_IDS (the paper's seven, MuJoCo at v5)."""
+    """Task: a gymnasium id with Box spaces (the paper's seven are ENV_IDS) or
+    module:EnvId for one a user's module registers (pcail.tasks)."""
     dataset: str
     """Demonstrations: a pcail .npz dataset or a raw public file."""
     label_fraction: float = 0.2
@@ -341,12 +351,9 @@ class TrainConfig:
                 "algo",
                 f"unknown algorithm {self.algo!r}; choose from {', '.join(ALGORITHMS)}",
             )
-        if self.env_id not in ENV_IDS:
-            raise ConfigError(
-                "env_id",
-                f"unknown environment {self.env_id!r}; "
-                f"choose from {', '.join(ENV_IDS)}",
-            )
+        from pcail.tasks import check_env_id
+
+        check_env_id(self.env_id)
         if not self.dataset:
             raise ConfigError("dataset", "a dataset path is required")
         if not 0.0 <= self.label_fraction <= 1.0:
@@ -368,10 +375,10 @@ class TrainConfig:
         if self.checkpoint_every < 0:
             raise ConfigError("checkpoint_every", "must be >= 0")
         if self.ppo is None:
-            object.__setattr__(self, "ppo", PPO_DEFAULTS[self.env_id])
+            object.__setattr__(self, "ppo", PPO_DEFAULTS.get(self.env_id, GENERIC_PPO))
         task_defaults = {
-            "disc_grad_penalty": DISC_GRAD_PENALTY[self.env_id],
-            "disc_entropy_bonus": DISC_ENTROPY_BONUS[self.env_id],
+            "disc_grad_penalty": DISC_GRAD_PENALTY.get(self.env_id, 0.0),
+            "disc_entropy_bonus": DISC_ENTROPY_BONUS.get(self.env_id, 0.0),
         }
         unset = {
             k: v for k, v in task_defaults.items() if getattr(self.params, k) is None
