@@ -17,11 +17,14 @@ import hashlib
 import json
 import logging
 import shutil
+import sys
+import types
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from pcail.config import ConfigError, TrainConfig
+from pcail.config import GENERIC_PPO, ConfigError, TrainConfig
 from pcail.data.dataset import Dataset
 from pcail.provenance import describe, write_versions
 from pcail.reporting import LogReporter, MultiReporter, Reporter, RunDirReporter
@@ -60,12 +63,15 @@ class RunResult:
 
 
 def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
-    """Per-step labels in [0, 1] (NaN unlabeled) from the label file or simulation."""
+    """Per-step labels in [0, 1] (NaN unlabeled): the label file's, else the
+    dataset's own (a user's ``labels`` field), else simulated."""
     from pcail.data.labels import LabelSet, simulate_labels
     from pcail.trainer.setup import needs_labels
 
     if config.label_file:
         return LabelSet.load(config.label_file).to_step_labels(dataset)
+    if dataset.labels is not None:
+        return np.asarray(dataset.labels, dtype=np.float32)
     uses_labels = needs_labels(config) or config.algo == "bc-conf"
     if config.label_fraction == 0 or not uses_labels:
         return np.full(len(dataset), np.nan, dtype=np.float32)
@@ -135,6 +141,8 @@ def run(
 ) -> RunResult:
     """Train ``config`` into ``out_dir``; ``resume`` continues from its checkpoint."""
     from pcail.data.loading import load_dataset, validate_for_env
+    from pcail.reward_model import save_reward
+    from pcail.tasks import describe_task
     from pcail.trainer import checkpoint as ckpt
     from pcail.trainer.adversarial import AdversarialTrainer
     from pcail.trainer.bc_trainer import BCTrainer, ConfidenceBCTrainer
@@ -162,11 +170,15 @@ def run(
     rng = seed_everything(config.seed)
     versions = write_versions(out_dir)
     run_log.info("code: %s", describe(versions))
+    task = describe_task(config.env_id)
+    (out_dir / "task.json").write_text(json.dumps(task.to_dict(), indent=2))
     dataset = load_dataset(config.dataset, env_id=config.env_id)
     obs_space, act_space = spaces_of(config.env_id)
     validate_for_env(dataset, obs_space, act_space)
     labels = step_labels(config, dataset)
     (out_dir / "config.json").write_text(config.to_json())
+    if task.ppo_defaults == "generic" and config.ppo == GENERIC_PPO:
+        run_log.info("%s has no tuned PPO defaults; generic ones", config.env_id)
     run_log.info(
         "dataset %s: %d transitions, %d trajectories, %.1f %% labeled",
         config.dataset,
@@ -203,6 +215,11 @@ def run(
     stopped = trainer.train()
     trainer.save_checkpoint()
     trainer.save_final()
+    if isinstance(trainer, AdversarialTrainer):
+        absorbing = bool(getattr(trainer, "absorbing", False))
+        save_reward(
+            trainer.method, out_dir, dataset.obs_dim, dataset.act_dim, absorbing
+        )
     timesteps = int(getattr(getattr(trainer, "model", None), "num_timesteps", 0))
     result = RunResult(
         config=config,
@@ -223,3 +240,16 @@ def run(
         result.iterations,
     )
     return result
+
+
+class _CallableModule(types.ModuleType):
+    """Makes ``pcail.train(config, ...)`` the public :func:`pcail.api.train`
+    while ``pcail.train.run`` stays this module's entry point."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> Any:
+        from pcail.api import train
+
+        return train(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule

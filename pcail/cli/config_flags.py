@@ -3,7 +3,9 @@
 Every field of :class:`~pcail.config.TrainConfig`, :class:`~pcail.config.PPOParams`
 and :class:`~pcail.config.AlgoParams` becomes a ``--kebab-case`` flag with the
 field's docstring as help. PPO flags override the environment's defaults
-field by field; ``--env`` is accepted for ``--env-id``.
+field by field; ``--env`` is accepted for ``--env-id``. ``--config FILE``
+(YAML, TOML or JSON, :mod:`pcail.config_files`) gives the fields first; the
+flags override it.
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ import argparse
 import dataclasses
 from typing import Any, Literal, get_args, get_origin, get_type_hints
 
-from pcail.config import PPO_DEFAULTS, AlgoParams, PPOParams, TrainConfig, field_docs
+from pcail.config import AlgoParams, PPOParams, TrainConfig, field_docs
 
 _NESTED = {"ppo": PPOParams, "params": AlgoParams}
 
@@ -21,9 +23,7 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def _add_fields(
-    group: argparse._ArgumentGroup, cls: type, required: tuple[str, ...] = ()
-) -> None:
+def _add_fields(group: argparse._ArgumentGroup, cls: type) -> None:
     docs = field_docs(cls)
     hints = get_type_hints(cls)
     for field in dataclasses.fields(cls):
@@ -51,17 +51,17 @@ def _add_fields(
         names = [_flag(field.name)]
         if field.name == "env_id":
             names.append("--env")
-        if field.name in required:
-            kwargs["required"] = True
         group.add_argument(*names, help=help_text, **kwargs)
 
 
 def add_config_flags(parser: argparse.ArgumentParser) -> None:
-    _add_fields(
-        parser.add_argument_group("run"),
-        TrainConfig,
-        required=("algo", "env_id", "dataset"),
+    run = parser.add_argument_group("run (algo, env and dataset: flags or --config)")
+    run.add_argument(
+        "--config",
+        dest="config_file",
+        help="a YAML, TOML or JSON file of TrainConfig fields; flags override it",
     )
+    _add_fields(run, TrainConfig)
     _add_fields(parser.add_argument_group("PPO (defaults per environment)"), PPOParams)
     _add_fields(
         parser.add_argument_group("method hyper-parameters (see `pcail algos`)"),
@@ -80,11 +80,13 @@ def config_from_args(args: argparse.Namespace) -> TrainConfig:
             if f.name not in _NESTED and values.get(f.name) is not None
         }
 
-    top = given(TrainConfig)
+    from pcail.config_files import complete_ppo, merge, read_config_file
+
+    path = values.get("config_file")
+    top = merge(read_config_file(path) if path else {}, given(TrainConfig))
     ppo_over, algo_over = given(PPOParams), given(AlgoParams)
     if ppo_over:
-        base = PPO_DEFAULTS.get(top.get("env_id", ""), PPOParams())
-        top["ppo"] = dataclasses.asdict(dataclasses.replace(base, **ppo_over))
+        top = merge(top, {"ppo": ppo_over})
     if algo_over:
-        top["params"] = algo_over
-    return TrainConfig.from_dict(top)
+        top = merge(top, {"params": algo_over})
+    return TrainConfig.from_dict(complete_ppo(top))

@@ -1,6 +1,8 @@
 """``pcail``: train, evaluate and inspect methods from the command line.
 
-Commands: ``train`` (every TrainConfig field as a flag), ``eval`` (a saved
+Commands: ``train`` (every TrainConfig field as a flag, or ``--config``
+FILE), ``config`` (a method's defaults as a file), ``tune`` (an Optuna
+search), ``eval`` (a saved
 run's policy), ``algos`` (methods and their hyper-parameters), ``demo`` (a
 short PCAIL run on the bundled Pendulum set), ``data`` (datasets), ``bench``
 (benchmark suites and reports) and ``remote`` (the run service over HTTP).
@@ -26,19 +28,24 @@ NON_ADVERSARIAL = {
 
 
 def _train(args: argparse.Namespace) -> int:
+    from pcail.api import train
     from pcail.cli.progress import ProgressBarReporter
-    from pcail.train import run
+    from pcail.config_files import file_format, write_resolved
+    from pcail.trackers import parse_trackers
 
     config = config_from_args(args)
-    out = Path(
-        args.out
-        or f"runs/{config.env_id.replace('/', '_')}-{config.algo}-s{config.seed}"
-    )
+    trackers = parse_trackers(args.log)
+    env_name = config.env_id.replace("/", "_").replace(":", "_")
+    out = Path(args.out or f"runs/{env_name}-{config.algo}-s{config.seed}")
     bar = ProgressBarReporter(f"{config.algo} {config.env_id}")
     try:
-        result = run(config, out_dir=out, reporter=bar, resume=args.resume)
+        result = train(
+            config, out_dir=out, reporter=bar, resume=args.resume, log=trackers
+        )
     finally:
         bar.close()
+    if args.config_file:
+        write_resolved(result.config, out, file_format(args.config_file))
     print(
         f"score {result.score:.2f} after {result.iterations} iterations, "
         f"{result.timesteps} timesteps, {result.wall_s:.0f} s"
@@ -140,7 +147,18 @@ def build_parser() -> argparse.ArgumentParser:
     train.add_argument(
         "--resume", action="store_true", help="continue from the checkpoint in --out"
     )
+    train.add_argument(
+        "--log",
+        default="",
+        help="trackers that also receive every metric, comma-separated: "
+        "tensorboard, mlflow, wandb (optional extras; docs/python-api.md)",
+    )
     train.set_defaults(func=_train)
+
+    from pcail.cli import config_cmd, tune_cmd
+
+    config_cmd.register(sub)
+    tune_cmd.register(sub)
 
     ev = sub.add_parser("eval", help="evaluate a saved run's policy")
     ev.add_argument("run_dir", help="a run's output folder")

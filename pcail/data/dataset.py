@@ -10,7 +10,9 @@ Optional per-step arrays: ``next_obs`` (NaN rows where unknown, e.g. the last
 step of an in-order file), ``rews``, ``terminals`` (true terminations, not
 truncations), ``confidence`` (ground truth in [0, 1]; used only to simulate
 labels and score estimators, never read by a training method), ``qpos`` and
-``qvel`` (MuJoCo state for replay). ``traj_meta`` holds one dict per trajectory
+``qvel`` (MuJoCo state for replay), ``labels`` (a user's own per-step labels
+in [0, 1], NaN unlabeled; a run reads them unless it is given a label file).
+``traj_meta`` holds one dict per trajectory
 (operator, episode index, skill, source file...), ``provenance`` one dict for
 the whole set (source, env id, generator and parameters).
 
@@ -28,7 +30,15 @@ from typing import Any
 
 import numpy as np
 
-OPTIONAL_ARRAYS = ("next_obs", "rews", "terminals", "confidence", "qpos", "qvel")
+OPTIONAL_ARRAYS = (
+    "next_obs",
+    "rews",
+    "terminals",
+    "confidence",
+    "qpos",
+    "qvel",
+    "labels",
+)
 FORMAT_VERSION = 1
 
 
@@ -51,6 +61,7 @@ class Dataset:
     confidence: np.ndarray | None = None
     qpos: np.ndarray | None = None
     qvel: np.ndarray | None = None
+    labels: np.ndarray | None = None
     traj_meta: tuple[dict[str, Any], ...] = ()
     provenance: dict[str, Any] = dataclasses.field(default_factory=dict)
 

@@ -6,7 +6,11 @@
 - ``*_mixture.npy``: PN-GAIL's Pendulum file when the task is Pendulum,
   otherwise a 2IWIL mixture of bare state-action pairs;
 - ``*_stage<k>.npy``: a WGAIL stage file;
-- ``*.h5`` / ``*.hdf5``: a UID trajectory file.
+- ``*.h5`` / ``*.hdf5``: a UID trajectory file;
+- ``*.npz`` / ``*.h5`` with top-level ``obs`` (or ``observations``) arrays:
+  the user schema (:mod:`pcail.data.schema`);
+- a folder: a local Minari dataset, or ``imitation``'s saved trajectories
+  (:mod:`pcail.data.imitation_io`).
 
 A confidence file ``X_conf.npy`` beside ``X.npy`` is read with it.
 """
@@ -28,6 +32,8 @@ FORMATS = (
     "a 2IWIL or PN-GAIL mixture (*_mixture.npy)",
     "a WGAIL stage file (*_stage1.npy, *_stage2.npy)",
     "a UID trajectory file (*.h5, *.hdf5)",
+    "the demonstration schema (*.npz, *.h5 with obs and acts; docs/datasets.md)",
+    "a local Minari dataset folder or imitation's saved trajectories (a folder)",
 )
 
 
@@ -49,11 +55,20 @@ def load_dataset(path: str | Path, env_id: str | None = None) -> Dataset:
         DatasetError: When the file is missing or not recognised, or its
             contents do not match its format or the task.
     """
+    from pcail.data import schema
+
     path = Path(path)
+    if path.is_dir():
+        return _load_folder(path, env_id)
     if not path.is_file():
         raise DatasetError(f"{path}: no such file")
     name, suffix = path.stem, path.suffix.lower()
-    if suffix == ".npz":
+    user = (
+        schema.load_file(path, env_id) if suffix in (".npz", ".h5", ".hdf5") else None
+    )
+    if user is not None:
+        dataset = user
+    elif suffix == ".npz":
         dataset = _with_env_id(Dataset.load(path), env_id, path)
     elif suffix in (".h5", ".hdf5"):
         dataset = uid.load(path, env_id)
@@ -73,6 +88,34 @@ def load_dataset(path: str | Path, env_id: str | None = None) -> Dataset:
         )
     _check_dims(dataset, path)
     return dataset
+
+
+def _load_folder(path: Path, env_id: str | None) -> Dataset:
+    """A local Minari dataset (``data/metadata.json`` inside) or imitation's
+    saved trajectories (a HuggingFace ``save_to_disk`` folder)."""
+    import json
+
+    from pcail.data import imitation_io
+    from pcail.data.minari_io import import_minari
+
+    metadata = path / "data" / "metadata.json"
+    if metadata.is_file():
+        dataset_id = str(json.loads(metadata.read_text()).get("dataset_id", ""))
+        parts = Path(dataset_id).parts
+        if not dataset_id or path.parts[-len(parts) :] != parts:
+            raise DatasetError(
+                f"{path}: a Minari folder must sit at <root>/{dataset_id or '<id>'}"
+            )
+        root = Path(*path.parts[: -len(parts)])
+        return import_minari(dataset_id, datasets_path=root, env_id=env_id)
+    if imitation_io.is_saved_trajectories(path):
+        if env_id is None:
+            raise DatasetError(f"{path}: env_id: imitation's files name no task")
+        return imitation_io.load(path, env_id)
+    raise DatasetError(
+        f"{path}: a folder that is neither a local Minari dataset nor "
+        "imitation's saved trajectories; expected " + "; ".join(FORMATS)
+    )
 
 
 def _with_env_id(dataset: Dataset, env_id: str | None, path: Path) -> Dataset:

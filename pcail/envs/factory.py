@@ -12,9 +12,9 @@ from typing import Any
 
 import gymnasium as gym
 
-from pcail.config import ENV_IDS
 from pcail.envs import USV_ENV_ID
 from pcail.envs.recording import StateRecorder
+from pcail.tasks import check_env_id
 
 ENV_KWARGS: dict[str, dict[str, Any]] = {
     "Ant-v5": {"include_cfrc_ext_in_observation": False},
@@ -24,11 +24,12 @@ ENV_KWARGS: dict[str, dict[str, Any]] = {
 
 
 def make_env(env_id: str, *, record: bool = False, **kwargs: Any) -> gym.Env:
-    """Build one task by id; ``kwargs`` override :data:`ENV_KWARGS`."""
-    if env_id not in ENV_IDS:
-        raise ValueError(
-            f"env_id: unknown environment {env_id!r}; choose from {', '.join(ENV_IDS)}"
-        )
+    """Build one task by id; ``kwargs`` override :data:`ENV_KWARGS`.
+
+    Any id :func:`pcail.tasks.check_env_id` accepts; ``module:EnvId`` imports
+    ``module`` first (gymnasium's rule).
+    """
+    check_env_id(env_id)
     if env_id == USV_ENV_ID:
         import pcail.envs.usv  # noqa: F401  (registers the module's class)
     env = gym.make(env_id, **{**ENV_KWARGS.get(env_id, {}), **kwargs})

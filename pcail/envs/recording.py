@@ -28,8 +28,9 @@ def env_state(
         }
     if info is not None and "pose" in info:
         return {"pose": np.asarray(info["pose"], dtype=np.float64)}
-    if hasattr(base, "state") and base.state is not None:  # Pendulum: (theta, thdot)
-        theta, theta_dot = np.asarray(base.state, dtype=np.float64)
+    state = getattr(base, "state", None)
+    if state is not None and np.size(state) == 2:  # Pendulum: (theta, thdot)
+        theta, theta_dot = np.asarray(state, dtype=np.float64).ravel()
         return {"qpos": np.array([theta]), "qvel": np.array([theta_dot])}
     return {}
 

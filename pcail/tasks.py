@@ -1,0 +1,144 @@
+"""Which gymnasium tasks a run may use, and what a task looks like.
+
+Any registered gymnasium id whose observation and action spaces are both
+``Box`` can be trained on: the paper's seven (:data:`pcail.config.ENV_IDS`),
+gymnasium's own (``InvertedPendulum-v5``, ``MountainCarContinuous-v0``, ...)
+and a user's, either already registered when the run starts or named
+``module:EnvId``, gymnasium's syntax for "import ``module``, whose import
+registers ``EnvId``".
+
+Two checks, at two moments:
+
+- :func:`check_env_id` (every :class:`~pcail.config.TrainConfig`) runs no
+  code of the task: a plain id must be in gymnasium's registry, a
+  ``module:EnvId`` id must be well formed. Importing a module is running its
+  code, so the run service decides which ids it accepts before any of this
+  (``PCAIL_ALLOWED_ENVS``, docs/deploy.md).
+- :func:`describe_task` (start of a run, :func:`pcail.api.train`) imports and
+  builds the task and refuses non-``Box`` spaces, naming the space.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from typing import Any
+
+from pcail.config import ENV_IDS, GENERIC_PPO, PPO_DEFAULTS, ConfigError, PPOParams
+
+USER_ENV_ID = re.compile(r"^(?P<module>[A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*):(?P<id>\S+)$")
+"""``module:EnvId``: a dotted module path, a colon, a gymnasium id."""
+
+_PLAIN_ID = re.compile(r"^[\w./-]+$")
+
+
+def check_env_id(env_id: str) -> None:
+    """Refuse an id that cannot name a gymnasium task, without running its code.
+
+    Raises:
+        ConfigError: On ``env_id``, saying what a valid id looks like.
+    """
+    if env_id in ENV_IDS:
+        return
+    if not isinstance(env_id, str) or not env_id:
+        raise ConfigError("env_id", "an environment id is required")
+    if ":" in env_id:
+        if not USER_ENV_ID.match(env_id):
+            raise ConfigError(
+                "env_id",
+                f"{env_id!r} is not module:EnvId (a dotted module path, a colon "
+                "and the id the module registers)",
+            )
+        return
+    if not _PLAIN_ID.match(env_id) or env_id not in _registry():
+        raise ConfigError(
+            "env_id",
+            f"unknown environment {env_id!r}: give a registered gymnasium id "
+            f"(the paper's tasks: {', '.join(ENV_IDS)}; any other with Box "
+            "observation and action spaces) or module:EnvId for a task your "
+            "own package registers",
+        )
+
+
+def _registry() -> Any:
+    import gymnasium as gym
+
+    import pcail.envs  # noqa: F401  (registers the USV task)
+
+    return gym.registry
+
+
+def ppo_defaults(env_id: str) -> tuple[PPOParams, str]:
+    """The task's PPO defaults and where they come from.
+
+    Returns:
+        ``(params, "tuned")`` for a task in :data:`~pcail.config.PPO_DEFAULTS`,
+        else ``(GENERIC_PPO, "generic")``.
+    """
+    if env_id in PPO_DEFAULTS:
+        return PPO_DEFAULTS[env_id], "tuned"
+    return GENERIC_PPO, "generic"
+
+
+@dataclasses.dataclass(frozen=True)
+class TaskInfo:
+    """What a run, the launch form and the run page need to know of a task."""
+
+    env_id: str
+    obs_shape: tuple[int, ...]
+    act_shape: tuple[int, ...]
+    act_low: list[float]
+    act_high: list[float]
+    max_episode_steps: int | None
+    """The time limit in steps (None: the task has none)."""
+    ppo_defaults: str
+    """``tuned`` (PPO_DEFAULTS) or ``generic`` (GENERIC_PPO)."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def describe_task(env_id: str) -> TaskInfo:
+    """Build the task once (importing its module) and read its spaces.
+
+    Raises:
+        ConfigError: On ``env_id`` when the task cannot be made or a space is
+            not ``Box``.
+    """
+    import gymnasium as gym
+
+    from pcail.envs.factory import make_env
+
+    check_env_id(env_id)
+    try:
+        env = make_env(env_id)
+    except ModuleNotFoundError as exc:
+        raise ConfigError(
+            "env_id", f"cannot import the module of {env_id!r}: {exc}"
+        ) from exc
+    except gym.error.Error as exc:
+        raise ConfigError("env_id", f"cannot make {env_id!r}: {exc}") from exc
+    try:
+        spaces = {"observation": env.observation_space, "action": env.action_space}
+        for what, space in spaces.items():
+            if not isinstance(space, gym.spaces.Box):
+                raise ConfigError(
+                    "env_id",
+                    f"{env_id!r} has a {type(space).__name__} {what} space "
+                    f"({space}); every method here needs Box (continuous) "
+                    "observation and action spaces",
+                )
+        act = spaces["action"]
+        spec = env.spec
+        limit = spec.max_episode_steps if spec is not None else None
+        return TaskInfo(
+            env_id=env_id,
+            obs_shape=tuple(int(d) for d in spaces["observation"].shape or ()),
+            act_shape=tuple(int(d) for d in act.shape or ()),
+            act_low=[float(x) for x in act.low.ravel()],
+            act_high=[float(x) for x in act.high.ravel()],
+            max_episode_steps=limit,
+            ppo_defaults=ppo_defaults(env_id)[1],
+        )
+    finally:
+        env.close()
