@@ -1,4 +1,4 @@
-"""The built browser app at ``/``: files of ``frontend/dist``, else its index.html.
+"""The built browser app at ``/``: files of its build, else its index.html.
 
 Client-side routes (``/runs/12``) get ``index.html`` so that a reload or a
 shared link opens the page; paths under ``/api``, ``/viewer`` and ``/docs``
@@ -17,6 +17,14 @@ from starlette.types import Scope
 
 RESERVED = ("api", "viewer", "docs")
 """First path segments that belong to the service, not to the app."""
+PACKAGED = Path(__file__).resolve().parent / "dashboard"
+CHECKOUT = Path(__file__).resolve().parents[1] / "frontend" / "dist"
+
+
+def dashboard_dir() -> Path:
+    """The dashboard's build: shipped in the wheel (``backend/dashboard``, see
+    setup.py), else the checkout's ``frontend/dist``."""
+    return PACKAGED if (PACKAGED / "index.html").is_file() else CHECKOUT
 
 
 class SinglePageApp(StaticFiles):

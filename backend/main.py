@@ -7,7 +7,6 @@ import contextlib
 import logging
 import math
 from collections.abc import AsyncIterator
-from pathlib import Path
 from typing import Any
 
 from fastapi import FastAPI, Request, status
@@ -23,7 +22,7 @@ from backend.api.main import api_router
 from backend.apidocs import mount_docs
 from backend.artifacts import make_store
 from backend.db import session_factory
-from backend.frontend import mount_frontend
+from backend.frontend import dashboard_dir, mount_frontend
 from backend.logs import redact_access_log
 from backend.middleware import RequestGuard, SecurityHeaders, token_check
 from backend.queue import RunQueue
@@ -36,7 +35,7 @@ from pcail.data import DatasetError
 
 log = logging.getLogger(__name__)
 API_PREFIX = "/api/v1"
-FRONTEND_DIST = Path(__file__).resolve().parents[1] / "frontend" / "dist"
+FRONTEND_DIST = dashboard_dir()
 
 
 async def _reap_forever(settings: Settings) -> None:

@@ -8,13 +8,30 @@ from alembic.config import Config
 
 from alembic import command
 
-ROOT = Path(__file__).resolve().parents[1]
+PACKAGE = Path(__file__).resolve().parent
+
+
+def migrations_dir() -> Path:
+    """The migrations: ``backend/migrations`` in an installed wheel (setup.py
+    ships ``alembic/`` there), else the checkout's ``alembic/``.
+
+    Raises:
+        FileNotFoundError: When neither holds ``env.py`` and ``versions/``.
+    """
+    candidates = (PACKAGE / "migrations", PACKAGE.parent / "alembic")
+    for folder in candidates:
+        if (folder / "env.py").is_file() and (folder / "versions").is_dir():
+            return folder
+    raise FileNotFoundError(
+        f"no migrations in {' or '.join(map(str, candidates))}: reinstall pcail"
+    )
 
 
 def alembic_config(url: str) -> Config:
     """The project's Alembic configuration, aimed at ``url``."""
-    config = Config(str(ROOT / "alembic.ini"))
-    config.set_main_option("script_location", str(ROOT / "alembic"))
+    config = Config()
+    config.set_main_option("script_location", str(migrations_dir()))
+    config.set_main_option("path_separator", "os")
     config.attributes["url"] = url
     return config
 
