@@ -198,7 +198,9 @@ def get_stream_caller(
     secret = request_token(request, token) or access_token
     with session_factory(settings.sqlalchemy_url)() as session:
         user = _user_of(session, secret)
-        return StreamCaller(user_id=user.id, token=str(secret))
+        return StreamCaller(
+            user_id=user.id, token=str(secret), blind=user.role == Role.labeler
+        )
 
 
 StreamCallerDep = Annotated[StreamCaller, Depends(get_stream_caller)]

@@ -19,10 +19,11 @@ from fastapi import HTTPException, status
 
 @dataclass(frozen=True)
 class StreamCaller:
-    """The user of a stream and the token that opened it."""
+    """The user of a stream, the token that opened it, whether they label blind."""
 
     user_id: int
     token: str
+    blind: bool
 
 
 class StreamSlots:

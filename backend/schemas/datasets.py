@@ -32,7 +32,9 @@ class DatasetPublic(BaseModel):
     name: str
     env_id: str
     source: str
-    path: str
+    path: str | None = Field(
+        default=None, description="The file on the server; absent for labelers."
+    )
     content_hash: str
     n_transitions: int
     n_trajectories: int
@@ -52,7 +54,9 @@ class TrajectoryPublic(BaseModel):
     index: int
     start: int
     length: int
-    ret: float | None
+    ret: float | None = Field(
+        default=None, description="The trajectory's return; absent for labelers."
+    )
     confidence_mean: float | None
     meta: dict[str, Any]
 
@@ -65,7 +69,9 @@ class TrajectoryArrays(BaseModel):
     steps: list[int]
     obs: list[list[float]]
     acts: list[list[float]]
-    rews: list[float] | None = None
+    rews: list[float] | None = Field(
+        default=None, description="True per-step rewards; absent for labelers."
+    )
     confidence: list[float] | None = None
 
 
@@ -91,10 +97,10 @@ class DatasetSummary(BaseModel):
     length_min: int
     length_mean: float
     length_max: int
-    return_mean: float | None
-    return_std: float | None
-    return_min: float | None
-    return_max: float | None
+    return_mean: float | None = Field(default=None, description="Absent for labelers.")
+    return_std: float | None = Field(default=None, description="Absent for labelers.")
+    return_min: float | None = Field(default=None, description="Absent for labelers.")
+    return_max: float | None = Field(default=None, description="Absent for labelers.")
     sources: list[SourceSummary]
     confidence_mean: float | None = Field(
         description="Ground-truth confidence; None for labelers."

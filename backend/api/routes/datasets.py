@@ -200,7 +200,7 @@ async def upload_dataset(
     return row
 
 
-@router.get("", response_model=Page[DatasetPublic])
+@router.get("", response_model=Page[DatasetPublic], response_model_exclude_unset=True)
 def list_datasets(
     session: SessionDep,
     user: Labeler,
@@ -222,20 +222,30 @@ def list_datasets(
 
 
 def _public(row: Dataset, user: User) -> DatasetPublic:
+    """The record as ``user`` may see it: labelers get no quality and no path
+    (left unset, so the routes, which exclude unset fields, leave it out)."""
     out = DatasetPublic.model_validate(row)
     if blind.is_blind(user):
-        out.stats = blind.stats(out.stats)
-        out.provenance = blind.provenance(out.provenance)
+        seen = out.model_dump(exclude={"path"})
+        seen["stats"] = blind.stats(out.stats)
+        seen["provenance"] = blind.provenance(out.provenance)
+        out = DatasetPublic.model_validate(seen)
     return out
 
 
-@router.get("/{dataset_id}", response_model=DatasetPublic)
+@router.get(
+    "/{dataset_id}", response_model=DatasetPublic, response_model_exclude_unset=True
+)
 def get_dataset(dataset_id: Id, session: SessionDep, user: Labeler) -> DatasetPublic:
     """One dataset with its statistics (labelers: without ground-truth quality)."""
     return _public(_get(session, dataset_id), user)
 
 
-@router.get("/{dataset_id}/summary", response_model=DatasetSummary)
+@router.get(
+    "/{dataset_id}/summary",
+    response_model=DatasetSummary,
+    response_model_exclude_unset=True,
+)
 def dataset_summary(
     dataset_id: Id,
     request: Request,
@@ -244,20 +254,25 @@ def dataset_summary(
     user: Labeler,
 ) -> DatasetSummary:
     """Lengths and returns, overall and per source; labelers get neither the
-    sources (they name the demonstrators) nor confidence."""
+    sources (they name the demonstrators), nor the returns, nor confidence."""
     summary = summarize(read_dataset_file(_get(session, dataset_id), request, settings))
     hide = blind.is_blind(user)
     rets = np.asarray(summary.returns) if summary.returns else None
+    returns = {}
+    if not hide:
+        returns = {
+            "return_mean": None if rets is None else float(rets.mean()),
+            "return_std": None if rets is None else float(rets.std()),
+            "return_min": None if rets is None else float(rets.min()),
+            "return_max": None if rets is None else float(rets.max()),
+        }
     return DatasetSummary(
         trajectories=summary.trajectories,
         transitions=summary.transitions,
         length_min=summary.length_min,
         length_mean=summary.length_mean,
         length_max=summary.length_max,
-        return_mean=None if rets is None else float(rets.mean()),
-        return_std=None if rets is None else float(rets.std()),
-        return_min=None if rets is None else float(rets.min()),
-        return_max=None if rets is None else float(rets.max()),
+        **returns,
         sources=[
             SourceSummary(
                 name=g.name,
@@ -273,7 +288,11 @@ def dataset_summary(
     )
 
 
-@router.get("/{dataset_id}/trajectories", response_model=Page[TrajectoryPublic])
+@router.get(
+    "/{dataset_id}/trajectories",
+    response_model=Page[TrajectoryPublic],
+    response_model_exclude_unset=True,
+)
 def list_trajectories(
     dataset_id: Id,
     session: SessionDep,
@@ -281,7 +300,7 @@ def list_trajectories(
     offset: Offset = 0,
     limit: Limit = 100,
 ) -> Page[TrajectoryPublic]:
-    """The trajectory index of a dataset, in order."""
+    """The trajectory index of a dataset, in order (labelers: no returns)."""
     row = _get(session, dataset_id)
     rows = session.scalars(
         select(Trajectory)
@@ -292,13 +311,24 @@ def list_trajectories(
     )
     data = [TrajectoryPublic.model_validate(r) for r in rows]
     if blind.is_blind(user):
-        for traj in data:
-            traj.confidence_mean = None
-            traj.meta = blind.meta(traj.meta)
+        data = [
+            TrajectoryPublic.model_validate(
+                {
+                    **t.model_dump(exclude={"ret"}),
+                    "confidence_mean": None,
+                    "meta": blind.meta(t.meta),
+                }
+            )
+            for t in data
+        ]
     return Page(data=data, count=row.n_trajectories)
 
 
-@router.get("/{dataset_id}/trajectories/{index}", response_model=TrajectoryArrays)
+@router.get(
+    "/{dataset_id}/trajectories/{index}",
+    response_model=TrajectoryArrays,
+    response_model_exclude_unset=True,
+)
 def trajectory_arrays(
     dataset_id: Id,
     index: Id,
@@ -310,7 +340,7 @@ def trajectory_arrays(
 ) -> TrajectoryArrays:
     """Per-step arrays of one trajectory, every k-th step when it is longer.
 
-    Labelers get no ground-truth confidence.
+    Labelers get no ground-truth confidence and no rewards.
     """
     row = _get(session, dataset_id)
     traj = session.scalar(
@@ -333,12 +363,13 @@ def trajectory_arrays(
             np.asarray(arr, dtype=np.float64).reshape(len(data), -1)[rows, 0].tolist()
         )
 
+    hide = blind.is_blind(user)
     return TrajectoryArrays(
         index=index,
         stride=stride,
         steps=(rows - traj.start).tolist(),
         obs=data.obs[rows].astype(np.float64).tolist(),
         acts=data.acts[rows].astype(np.float64).tolist(),
-        rews=column(data.rews),
-        confidence=None if blind.is_blind(user) else column(data.confidence),
+        **({} if hide else {"rews": column(data.rews)}),
+        confidence=None if hide else column(data.confidence),
     )

@@ -115,7 +115,9 @@ def _trajectory(
     except ReplayError as exc:
         raise _unprocessable(exc) from exc
     if blind.is_blind(user):
-        episode = dataclasses.replace(episode, info=blind.meta(episode.info))
+        episode = dataclasses.replace(
+            episode, info=blind.meta(episode.info), series=blind.series(episode.series)
+        )
     return episode, row
 
 
@@ -257,7 +259,8 @@ def trajectory_timeline(
     settings: SettingsDep,
     user: Labeler,
 ) -> dict[str, Any]:
-    """Per-frame values of a demonstration's replay (no ground-truth confidence)."""
+    """Per-frame values of a demonstration's replay (labelers: no ground-truth
+    confidence, rewards or return)."""
     episode, _row = _trajectory(request, session, settings, dataset_id, index, user)
     return _timeline(episode, None)
 

@@ -22,7 +22,7 @@ from fastapi.sse import EventSourceResponse, ServerSentEvent
 from pydantic import Field
 from sqlalchemy import func, select
 
-from backend import metrics
+from backend import blind, metrics
 from backend import runs as service
 from backend.artifacts import ArtifactStore
 from backend.db import session_factory
@@ -135,7 +135,7 @@ RunIds = Annotated[
 @router.get("", response_model=Page[RunPublic])
 def list_runs(
     session: SessionDep,
-    _: Labeler,
+    user: Labeler,
     status_: Annotated[list[RunStatus] | None, Query(alias="status")] = None,
     algo: str | None = None,
     env_id: str | None = None,
@@ -189,13 +189,22 @@ def list_runs(
         .limit(limit)
     )
     count = session.scalar(select(func.count()).select_from(Run).where(*where))
-    return Page(data=[RunPublic.model_validate(r) for r in rows], count=count or 0)
+    return Page(data=[_public(r, blind.is_blind(user)) for r in rows], count=count or 0)
 
 
 @router.get("/{run_id}", response_model=RunPublic)
-def get_run(run_id: Id, session: SessionDep, _: Labeler) -> Run:
-    """One run."""
-    return _get(session, run_id)
+def get_run(run_id: Id, session: SessionDep, user: Labeler) -> RunPublic:
+    """One run (labelers: its config without server paths)."""
+    return _public(_get(session, run_id), blind.is_blind(user))
+
+
+def _public(run: Run, hide_paths: bool) -> RunPublic:
+    """The run as shown; ``hide_paths`` (labelers) drops server paths from its
+    config."""
+    out = RunPublic.model_validate(run)
+    if hide_paths:
+        out.config = blind.without_paths(out.config)
+    return out
 
 
 @router.post("/{run_id}/cancel", response_model=RunPublic)
@@ -405,7 +414,7 @@ async def run_events(
     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
     streams open (429 beyond). No database connection is held between polls.
     """
-    poll = _Poller(settings, run_id, since, caller.token)
+    poll = _Poller(settings, run_id, since, caller)
     while not await request.is_disconnected():
         run, batch = await run_in_threadpool(poll.step)
         if run is not None:
@@ -421,10 +430,10 @@ class _Poller:
     """What an event stream has sent so far, and the next things to send."""
 
     def __init__(
-        self, settings: Settings, run_id: int, since: int | None, token: str
+        self, settings: Settings, run_id: int, since: int | None, caller: StreamCaller
     ) -> None:
         self.factory = session_factory(settings.sqlalchemy_url)
-        self.token = token
+        self.caller = caller
         self.run_id = run_id
         self.since = since
         self.cursors: dict[str, int] = {}
@@ -434,7 +443,7 @@ class _Poller:
     def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
         with self.factory() as session:
             run = session.get(Run, self.run_id)
-            if run is None or lookup_user(session, self.token) is None:
+            if run is None or lookup_user(session, self.caller.token) is None:
                 self.finished = True
                 return None, None
             changed = run.status != self.status
@@ -459,6 +468,6 @@ class _Poller:
             last = max((s.steps[-1] for s in series), default=None)
             batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
             return (
-                RunPublic.model_validate(run) if changed else None,
+                _public(run, self.caller.blind) if changed else None,
                 batch if series else None,
             )

@@ -7,6 +7,7 @@ import itertools
 from fastapi import APIRouter, HTTPException, Request, status
 from sqlalchemy import func, select
 
+from backend import blind
 from backend import runs as run_service
 from backend.deps import (
     Id,
@@ -24,7 +25,9 @@ from pcail.config import ConfigError
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 
 
-def _public(session: SessionDep, sweep: Sweep) -> SweepPublic:
+def _public(session: SessionDep, sweep: Sweep, hide_paths: bool = False) -> SweepPublic:
+    """The sweep with its runs' statuses; ``hide_paths`` (labelers) drops server
+    paths from its base config and grid."""
     rows = session.execute(
         select(Run.id, Run.status).where(Run.sweep_id == sweep.id).order_by(Run.id)
     ).all()
@@ -34,8 +37,10 @@ def _public(session: SessionDep, sweep: Sweep) -> SweepPublic:
     return SweepPublic(
         id=sweep.id,
         name=sweep.name,
-        base_config=sweep.base_config,
-        grid=sweep.grid,
+        base_config=blind.without_paths(sweep.base_config)
+        if hide_paths
+        else sweep.base_config,
+        grid=blind.without_paths(sweep.grid) if hide_paths else sweep.grid,
         created_at=sweep.created_at,
         run_ids=[r[0] for r in rows],
         status_counts=counts,
@@ -89,20 +94,21 @@ def create_sweep(
 
 @router.get("", response_model=Page[SweepPublic])
 def list_sweeps(
-    session: SessionDep, _: Labeler, offset: Offset = 0, limit: Limit = 50
+    session: SessionDep, user: Labeler, offset: Offset = 0, limit: Limit = 50
 ) -> Page[SweepPublic]:
     """Sweeps, newest first."""
     rows = session.scalars(
         select(Sweep).order_by(Sweep.id.desc()).offset(offset).limit(limit)
     )
     count = session.scalar(select(func.count()).select_from(Sweep)) or 0
-    return Page(data=[_public(session, s) for s in rows], count=count)
+    hide = blind.is_blind(user)
+    return Page(data=[_public(session, s, hide) for s in rows], count=count)
 
 
 @router.get("/{sweep_id}", response_model=SweepPublic)
-def get_sweep(sweep_id: Id, session: SessionDep, _: Labeler) -> SweepPublic:
+def get_sweep(sweep_id: Id, session: SessionDep, user: Labeler) -> SweepPublic:
     """One sweep with its runs' statuses."""
     sweep = session.get(Sweep, sweep_id)
     if sweep is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no sweep {sweep_id}")
-    return _public(session, sweep)
+    return _public(session, sweep, blind.is_blind(user))

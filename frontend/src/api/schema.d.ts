@@ -297,7 +297,7 @@ export interface paths {
         /**
          * Dataset Summary
          * @description Lengths and returns, overall and per source; labelers get neither the
-         *     sources (they name the demonstrators) nor confidence.
+         *     sources (they name the demonstrators), nor the returns, nor confidence.
          */
         get: operations["dataset_summary_api_v1_datasets__dataset_id__summary_get"];
         put?: never;
@@ -317,7 +317,7 @@ export interface paths {
         };
         /**
          * List Trajectories
-         * @description The trajectory index of a dataset, in order.
+         * @description The trajectory index of a dataset, in order (labelers: no returns).
          */
         get: operations["list_trajectories_api_v1_datasets__dataset_id__trajectories_get"];
         put?: never;
@@ -339,7 +339,7 @@ export interface paths {
          * Trajectory Arrays
          * @description Per-step arrays of one trajectory, every k-th step when it is longer.
          *
-         *     Labelers get no ground-truth confidence.
+         *     Labelers get no ground-truth confidence and no rewards.
          */
         get: operations["trajectory_arrays_api_v1_datasets__dataset_id__trajectories__index__get"];
         put?: never;
@@ -838,7 +838,7 @@ export interface paths {
         };
         /**
          * Get Run
-         * @description One run.
+         * @description One run (labelers: its config without server paths).
          */
         get: operations["get_run_api_v1_runs__run_id__get"];
         put?: never;
@@ -1428,7 +1428,8 @@ export interface paths {
         };
         /**
          * Trajectory Timeline
-         * @description Per-frame values of a demonstration's replay (no ground-truth confidence).
+         * @description Per-frame values of a demonstration's replay (labelers: no ground-truth
+         *     confidence, rewards or return).
          */
         get: operations["trajectory_timeline_api_v1_datasets__dataset_id__trajectories__index__timeline_get"];
         put?: never;
@@ -1907,8 +1908,11 @@ export interface components {
             env_id: string;
             /** Source */
             source: string;
-            /** Path */
-            path: string;
+            /**
+             * Path
+             * @description The file on the server; absent for labelers.
+             */
+            path?: string | null;
             /** Content Hash */
             content_hash: string;
             /** N Transitions */
@@ -1950,14 +1954,26 @@ export interface components {
             length_mean: number;
             /** Length Max */
             length_max: number;
-            /** Return Mean */
-            return_mean: number | null;
-            /** Return Std */
-            return_std: number | null;
-            /** Return Min */
-            return_min: number | null;
-            /** Return Max */
-            return_max: number | null;
+            /**
+             * Return Mean
+             * @description Absent for labelers.
+             */
+            return_mean?: number | null;
+            /**
+             * Return Std
+             * @description Absent for labelers.
+             */
+            return_std?: number | null;
+            /**
+             * Return Min
+             * @description Absent for labelers.
+             */
+            return_min?: number | null;
+            /**
+             * Return Max
+             * @description Absent for labelers.
+             */
+            return_max?: number | null;
             /** Sources */
             sources: components["schemas"]["SourceSummary"][];
             /**
@@ -2818,7 +2834,10 @@ export interface components {
             obs: number[][];
             /** Acts */
             acts: number[][];
-            /** Rews */
+            /**
+             * Rews
+             * @description True per-step rewards; absent for labelers.
+             */
             rews?: number[] | null;
             /** Confidence */
             confidence?: number[] | null;
@@ -2834,8 +2853,11 @@ export interface components {
             start: number;
             /** Length */
             length: number;
-            /** Ret */
-            ret: number | null;
+            /**
+             * Ret
+             * @description The trajectory's return; absent for labelers.
+             */
+            ret?: number | null;
             /** Confidence Mean */
             confidence_mean: number | null;
             /** Meta */

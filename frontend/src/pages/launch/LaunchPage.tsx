@@ -161,7 +161,7 @@ export function LaunchPage() {
         const byEnv = Object.fromEntries(
           envList.map((e) => {
             const id = sweepDatasets[e] ?? matching(e)[0]?.id;
-            return [e, datasets.data!.data.find((d) => d.id === id)!.path];
+            return [e, datasets.data!.data.find((d) => d.id === id)!.path ?? ""]; // researchers see paths
           }),
         );
         const made = await unwrap(
