@@ -33,6 +33,14 @@ ALGORITHMS = (
 )
 """Every training method, in the order ``pcail algos`` lists them."""
 
+METHOD_VERSIONS: dict[str, int] = {"pcail": 2, "pcail-s": 2}
+"""The implementation version of each method whose behaviour changed without
+a config change (1 where not listed); ``result.json`` records it and the bench
+store reruns a cell made by another. pcail and pcail-s 2: every assessor step
+is a confidence step and a promise step (1 alternated them, so the confidence
+head got half of PCAIL-D's updates), and the promise head is not trained on
+the prior before its target has evidence."""
+
 ENV_IDS = (
     "Pendulum-v1",
     "Hopper-v5",
@@ -43,6 +51,10 @@ ENV_IDS = (
     "pcail/USVRecon-v0",
 )
 """The seven tasks of the paper (MuJoCo tasks at gymnasium's v5)."""
+
+
+NEVER_TERMINATES = frozenset({"Pendulum-v1", "HalfCheetah-v5", "Swimmer-v5"})
+"""Tasks whose episodes only end by the time limit (no termination rule)."""
 
 
 class ConfigError(ValueError):
@@ -202,7 +214,9 @@ class AlgoParams:
     assess_pretrain_steps: int = 2000
     """PCAIL: Adam steps pre-training the confidence head before iteration 0."""
     assess_updates: int = 10
-    """PCAIL: assessor steps per iteration, alternating confidence and promise."""
+    """PCAIL: assessor steps per iteration, each a confidence step and (PCAIL,
+    PCAIL-S, once the promise target has evidence) a promise step, so the
+    confidence head gets as many updates as PCAIL-D's."""
     promise_neighbours: int = 8
     """PCAIL: K policy samples nearest to a demonstration for its m_k (Eq. 8)."""
     promise_horizon: int = 20
@@ -211,10 +225,12 @@ class AlgoParams:
     "Horizon"); 20 is 7 % of the shortest suite budget (300 iterations)."""
     promise_anchors: int = 1024
     """PCAIL: demonstration samples (fixed, seeded) that carry a promise target."""
-    promise_target: Literal["likelihood_gain", "fixed_disc", "disc_reward"] = (
-        "likelihood_gain"
+    promise_target: Literal["fixed_disc", "likelihood_gain", "disc_reward"] = (
+        "fixed_disc"
     )
-    """PCAIL: definition of the promise target Delta (pcail.algorithms.promise)."""
+    """PCAIL: definition of the promise target Delta (pcail.algorithms.promise):
+    fixed_disc, the paper's "increase in the policy's average discriminator
+    score over a short horizon" (Eq. 8), or the project's likelihood_gain."""
     promise_prior: float = 0.8
     """PCAIL: p0, a demonstration's promise before evidence, in (0, 1)."""
     alpha0: float = 1.0
@@ -231,10 +247,11 @@ class AlgoParams:
     """PCAIL scheduler: alpha decrease when progress rises (rho > eps)."""
     progress_signal: Literal["true_return", "disc_reward"] = "true_return"
     """PCAIL scheduler: R_k from true training returns or the mean learned reward."""
-    progress_scale: Literal["demo_range", "raw"] = "demo_range"
-    """PCAIL scheduler: true returns as a share of the demonstrations' return
-    range (demo_range; the task's random-to-expert range for data without
-    rewards) or as measured (raw, the paper's literal reading)."""
+    progress_scale: Literal["raw", "demo_range"] = "raw"
+    """PCAIL scheduler: true returns as measured (raw, the paper's "return at
+    iteration k", Eq. 9-11) or, the project's option, as a share of the
+    demonstrations' return range (demo_range; the task's random-to-expert range
+    for data without rewards), which kept alpha at 1 on five of seven tasks."""
     alpha_fixed: float = 0.5
     """PCAIL-S: the fixed alpha."""
     classifier_steps: int = 3000
@@ -336,6 +353,14 @@ class TrainConfig:
     (eval/return_stochastic_mean); the score stays the deterministic return."""
     checkpoint_every: int = 10
     """Iterations between checkpoints (0: only at the end)."""
+    episode_ends: Literal["absorbing", "zero"] = "absorbing"
+    """How a learned reward treats a terminated episode: absorbing, it leads to
+    an absorbing state that the discriminator scores on both sides, worth
+    ``gamma r_abs / (1 - gamma)`` to the step that terminates (Kostrikov et
+    al. 2019; pcail.trainer.absorbing); zero, nothing follows a termination
+    (value 0), so a positive reward pays for surviving. Truncations bootstrap
+    either way; on tasks that never terminate (NEVER_TERMINATES) the two are
+    the same."""
     device: Literal["auto", "cpu", "cuda"] = "auto"
     """Torch device; auto picks CUDA when present."""
     ppo: PPOParams | None = None
@@ -394,6 +419,11 @@ class TrainConfig:
     def ppo_params(self) -> PPOParams:
         assert self.ppo is not None
         return self.ppo
+
+    @property
+    def absorbing(self) -> bool:
+        """Whether terminations lead to an absorbing state in this run."""
+        return self.episode_ends == "absorbing" and self.env_id not in NEVER_TERMINATES
 
     @property
     def steps_per_iteration(self) -> int:

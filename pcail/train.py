@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from pcail.config import GENERIC_PPO, ConfigError, TrainConfig
+from pcail.config import GENERIC_PPO, METHOD_VERSIONS, ConfigError, TrainConfig
 from pcail.data.dataset import Dataset
 from pcail.provenance import describe, write_versions
 from pcail.reporting import LogReporter, MultiReporter, Reporter, RunDirReporter
@@ -58,6 +58,7 @@ class RunResult:
             "env_id": self.config.env_id,
             "seed": self.config.seed,
             "inputs_hash": self.inputs_hash,
+            "method_version": METHOD_VERSIONS.get(self.config.algo, 1),
             "versions": self.versions,
         }
 

@@ -19,6 +19,9 @@ class DemoTensors:
         labels: (N,) float in [0, 1], NaN where unlabeled.
         pairs: (P, 2) long indices ``(t, t+1)`` of consecutive steps inside a
             trajectory; empty for datasets of bare pairs.
+        n_absorbing: rows at the end that are absorbing states, not steps
+            (pcail.trainer.absorbing); the first ``n_steps`` rows are the
+            dataset's own.
     """
 
     obs: torch.Tensor
@@ -27,9 +30,15 @@ class DemoTensors:
     dones: torch.Tensor
     labels: torch.Tensor
     pairs: torch.Tensor
+    n_absorbing: int = 0
 
     def __len__(self) -> int:
         return len(self.obs)
+
+    @property
+    def n_steps(self) -> int:
+        """The dataset's own rows (absorbing rows left out)."""
+        return len(self) - self.n_absorbing
 
     @property
     def labeled(self) -> torch.Tensor:

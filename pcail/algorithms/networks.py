@@ -25,8 +25,11 @@ class FixedNormalizer(nn.Module):
     """``(x - mean) / std`` with statistics fixed at construction.
 
     The discriminator's inputs are normalised with the demonstration set's
-    mean and std (ALGORITHMS.md); std is floored at 1e-3 so constant columns
-    stay finite.
+    mean and std (docs/algorithms.md); std is floored at 1e-3 so constant
+    columns stay finite. An indicator column (every value 0 or 1, such as the
+    absorbing-state flag of pcail.trainer.absorbing) passes through as it is
+    (mean 0, std 1), so that a flag the demonstrations never raise does not
+    become an input of 1000.
     """
 
     mean: torch.Tensor
@@ -34,8 +37,11 @@ class FixedNormalizer(nn.Module):
 
     def __init__(self, data: torch.Tensor) -> None:
         super().__init__()
-        self.register_buffer("mean", data.mean(0))
-        self.register_buffer("std", data.std(0).clamp_min(1e-3))
+        indicator = ((data == 0) | (data == 1)).all(0)
+        mean = torch.where(indicator, 0.0, data.mean(0))
+        std = torch.where(indicator, 1.0, data.std(0).clamp_min(1e-3))
+        self.register_buffer("mean", mean)
+        self.register_buffer("std", std)
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return (x - self.mean) / self.std

@@ -262,17 +262,16 @@ class PCAIL(AdversarialMethod):
         if self.with_promise:
             target = self.promise.update(batch)
         bce, cons, prom = [], [], []
-        for step in range(p.assess_updates):
-            if target is not None and step % 2 == 1:
+        for _ in range(p.assess_updates):
+            b, c = self.trainer.conf_step()
+            bce.append(b)
+            cons.append(c)
+            if target is not None:
                 prom.append(
                     self.trainer.promise_step(
                         self.anchors[: self.n_train], target[: self.n_train]
                     )
                 )
-            else:
-                b, c = self.trainer.conf_step()
-                bce.append(b)
-                cons.append(c)
         if p.assess_updates:
             metrics["assess/conf_loss"] = sum(bce) / len(bce)
             if len(self.trainer.pairs):

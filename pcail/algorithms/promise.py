@@ -5,29 +5,38 @@ The promise head ``h`` regresses a per-anchor target on the logit scale, and
 demonstrations. Every definition is computed online from the policy's
 progress over a horizon of ``H`` iterations:
 
-``likelihood_gain`` (default): how fast the policy is taking up the
-demonstration ``(s_i, a_i)``::
-
-    Delta_k(i) = (log pi_k(a_i | s_i) - log pi_{k-H}(a_i | s_i)) / H
-
-It reads the demonstration's action (a sub-optimal action in an expert's
-state is valued on its own) and no discriminator, so the discriminator's
-drift cannot enter it.
-
-``fixed_disc``: how much more expert-like the policy has become around the
-demonstration, both horizons scored by the *current* discriminator ``D_k``::
+``fixed_disc`` (default, the paper's Eq. 8 read literally): "the actual
+policy improvement after utilising (s, a), computed online as the increase
+in the policy's average discriminator score over a short horizon"::
 
     Delta_k(i) = (m_k(i; D_k) - m_{k-H}(i; D_k)) / H
 
-with ``m_j(i; D)`` the mean reward ``-log D`` of the ``K`` samples of
-iteration ``j`` nearest to ``(s_i, a_i)`` (state-action space normalised with
-the demonstrations' statistics).
+with ``m_j(i; D)`` the mean score ``-log D`` (the generator's reward, which
+rises as D rates the policy more expert-like) of the ``K`` policy samples of
+iteration ``j`` nearest to the demonstration ``(s_i, a_i)`` in state-action
+space (normalised with the demonstrations' statistics). The reading: *whose*
+score, the discriminator's, one and the same ``D_k`` for both ends of the
+horizon, so that its own drift does not count as improvement; *averaged
+over* the policy's samples where it acts like the demonstration (its
+neighbours in state and action, so a sub-optimal action in an expert's state
+is told apart); *which horizon*, ``H`` iterations; *credited to* that
+demonstration.
+
+``likelihood_gain`` (the project's option): how fast the policy is taking up
+the demonstration ``(s_i, a_i)``::
+
+    Delta_k(i) = (log pi_k(a_i | s_i) - log pi_{k-H}(a_i | s_i)) / H
+
+It reads the demonstration's action and no discriminator, so the
+discriminator's drift cannot enter it.
 
 Both map to the head's target ``logit(p0) + clip(Delta / tau, -3, 3)``:
 ``tau`` is a running root-mean-square of ``Delta`` (not centred, so its sign
 survives), and ``p0`` (``promise_prior``, default 0.8) is the promise of a
 demonstration before there is evidence: early PCAIL treats demonstrations as
 expert-like, as GAIL does, and the evidence moves each one away from there.
+Before the horizon has filled there is no evidence: ``update`` returns None,
+and the head stays at ``p0`` untrained.
 
 ``disc_reward`` (the first version, kept for comparison): nearest policy
 states only, rewards as recorded at collection (so each side of the
@@ -113,9 +122,7 @@ class ScaledTarget:
         self.offset = math.log(prior / (1.0 - prior))
         self.decay, self.mean_square = decay, 0.0
 
-    def __call__(self, delta: torch.Tensor | None, n: int, device: Any) -> torch.Tensor:
-        if delta is None:
-            return torch.full((n,), self.offset, device=device)
+    def __call__(self, delta: torch.Tensor) -> torch.Tensor:
         ms = float((delta**2).mean())
         if self.mean_square == 0.0:
             self.mean_square = ms
@@ -128,9 +135,10 @@ class ScaledTarget:
 
 
 class PromiseTarget(Protocol):
-    """A promise definition: the head's per-anchor target at each iteration."""
+    """A promise definition: the head's per-anchor target at each iteration,
+    None while the horizon has not filled (no evidence yet)."""
 
-    def update(self, batch: PolicyBatch) -> torch.Tensor: ...
+    def update(self, batch: PolicyBatch) -> torch.Tensor | None: ...
 
     def state(self) -> dict[str, Any]: ...
 
@@ -145,13 +153,12 @@ class LikelihoodGainPromise:
         self.history: deque[torch.Tensor] = deque(maxlen=inputs.horizon + 1)
         self.scale = ScaledTarget(inputs.prior)
 
-    def update(self, batch: PolicyBatch) -> torch.Tensor:
+    def update(self, batch: PolicyBatch) -> torch.Tensor | None:
         x = self.inputs
         self.history.append(x.policy_log_prob(x.anchor_obs, x.anchor_acts))
-        delta = None
-        if len(self.history) > x.horizon:
-            delta = (self.history[-1] - self.history[0]) / x.horizon
-        return self.scale(delta, len(x.anchor_obs), x.anchor_obs.device)
+        if len(self.history) <= x.horizon:
+            return None
+        return self.scale((self.history[-1] - self.history[0]) / x.horizon)
 
     def state(self) -> dict[str, Any]:
         history = [h.cpu() for h in self.history]
@@ -190,13 +197,13 @@ class FixedDiscPromise:
         points = self._embed(obs, acts)
         return knn_mean(self.anchors, points, rews, self.inputs.neighbours)
 
-    def update(self, batch: PolicyBatch) -> torch.Tensor:
+    def update(self, batch: PolicyBatch) -> torch.Tensor | None:
         x = self.inputs
         self.past.append((batch.obs, batch.acts))
-        delta = None
-        if len(self.past) > x.horizon:
-            delta = (self._m(*self.past[-1]) - self._m(*self.past[0])) / x.horizon
-        return self.scale(delta, len(self.anchors), self.anchors.device)
+        if len(self.past) <= x.horizon:
+            return None
+        gain = self._m(*self.past[-1]) - self._m(*self.past[0])
+        return self.scale(gain / x.horizon)
 
     def state(self) -> dict[str, Any]:
         return {
@@ -220,13 +227,13 @@ class DiscRewardPromise:
         self.anchors = (inputs.anchor_obs - self.mean) / self.std
         self.history: deque[torch.Tensor] = deque(maxlen=inputs.horizon + 1)
 
-    def update(self, batch: PolicyBatch) -> torch.Tensor:
+    def update(self, batch: PolicyBatch) -> torch.Tensor | None:
         states = (batch.obs - self.mean) / self.std
         self.history.append(
             knn_mean(self.anchors, states, batch.rews, self.inputs.neighbours)
         )
         if len(self.history) <= self.inputs.horizon:
-            return torch.zeros(len(self.anchors), device=self.anchors.device)
+            return None
         delta = (self.history[-1] - self.history[0]) / self.inputs.horizon
         return standardise_clip(delta)
 
@@ -239,8 +246,8 @@ class DiscRewardPromise:
 
 
 PROMISE_TARGETS: dict[str, Callable[[PromiseInputs], PromiseTarget]] = {
-    "likelihood_gain": LikelihoodGainPromise,
     "fixed_disc": FixedDiscPromise,
+    "likelihood_gain": LikelihoodGainPromise,
     "disc_reward": DiscRewardPromise,
 }
 """Every promise definition by its ``promise_target`` name."""

@@ -2,11 +2,22 @@
 
 Per dataset and method, over the seeds finished, the median of each run's
 second-half median of ``gen/approx_kl`` (the generator's trust region: at
-most 0.05) and of ``disc/policy_median`` (median D on policy samples: at most
-0.95, else the learned reward has vanished, or, for the methods that move
-the demonstrations they rate low to the policy's side, the policy acts
-like those), and the policy's final ``gen/std`` (exploration left). Cells
-over a limit are marked.
+most 0.05), of ``disc/policy_median`` (median D on policy samples) and of
+the median D on the labeled sub-optimal and optimal demonstrations
+(``disc/labeled_*_median``), and the policy's final ``gen/std``
+(exploration left). The discriminator-health bar depends on the method:
+
+- methods that weight every demonstration alike (gail, airl, 2iwil, icgail):
+  D(policy) at most 0.95, else the learned reward has vanished;
+- confidence-weighted methods (pngail, pcail-d, pcail, pcail-s, wgail): their
+  losses' optimum ``D* = (p_pi + (1 - c) p_E) / (p_pi + p_E) >= 1 - c`` puts
+  the demonstrations they rate low (confidence c) near 1 by design, so
+  D(policy) is read against D on their own sub-optimal class: above it, the
+  discriminator rates the policy below every demonstration it was given.
+  WGAIL reads no labels and has no such class; its D(policy) is shown as it
+  is, beside its weights' effective share in the run's metrics.
+
+Cells past their bar are marked.
 """
 
 from __future__ import annotations
@@ -20,6 +31,8 @@ from pcail.bench.suites import Suite
 
 KL_LIMIT = 0.05
 POLICY_MEDIAN_LIMIT = 0.95
+UNIFORM = frozenset({"gail", "airl", "2iwil", "icgail"})
+"""Methods that weight every demonstration alike: the 0.95 bar is theirs."""
 
 
 def second_half_median(rows: list[dict[str, Any]], key: str) -> float:
@@ -36,18 +49,35 @@ def _cell(values: list[float], limit: float | None, digits: int) -> str:
     return f"{x:.{digits}f}{flag}"
 
 
+def policy_cell(method: str, pm: list[float], sub: list[float]) -> str:
+    """D(policy) against the method's bar (module docstring)."""
+    if method in UNIFORM:
+        return _cell(pm, POLICY_MEDIAN_LIMIT, 3)
+    shown = _cell(pm, None, 3)
+    pol = [v for v in pm if np.isfinite(v)]
+    low = [v for v in sub if np.isfinite(v)]
+    if shown != "-" and low and float(np.median(pol)) > float(np.median(low)):
+        return f"{shown} (above its sub-optimal class)"
+    return shown
+
+
 def diagnostics_section(suite: Suite, store: SuiteStore) -> list[str]:
     """One table row per (dataset, method) with finished runs."""
     lines = [
         "Medians over seeds of each run's second-half median. approx_kl over "
-        f"{KL_LIMIT} means the generator left its trust region; D(policy) over "
-        f"{POLICY_MEDIAN_LIMIT} that the discriminator has won and the learned "
-        "reward vanished, except under pngail and pcail-d, whose loss puts "
-        "the demonstrations they rate sub-optimal there too (compare "
-        "`disc/labeled_suboptimal_median`); std is the policy's final action std.",
+        f"{KL_LIMIT} means the generator left its trust region. D(policy) is "
+        f"held to {POLICY_MEDIAN_LIMIT} for the methods that weight every "
+        "demonstration alike (gail, airl, 2iwil, icgail): over it, the "
+        "discriminator has won and the learned reward vanished. The "
+        "confidence-weighted methods' optimum, D* = (p_pi + (1 - c) p_E) / "
+        "(p_pi + p_E) >= 1 - c, puts the demonstrations they rate low near 1 "
+        "by design, so their D(policy) is read against D on their own labeled "
+        "sub-optimal class and marked where it lies above it; wgail reads no "
+        "labels. std is the policy's final action std.",
         "",
-        "| dataset | method | runs | approx_kl | D(policy) | final std |",
-        "|---|---|---|---|---|---|",
+        "| dataset | method | runs | approx_kl | D(policy) | D(labeled sub-optimal) "
+        "| D(labeled optimal) | final std |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     found = False
     for task in suite.tasks:
@@ -67,12 +97,17 @@ def diagnostics_section(suite: Suite, store: SuiteStore) -> list[str]:
             found = True
             kl = [second_half_median(r, "gen/approx_kl") for r in rows]
             pm = [second_half_median(r, "disc/policy_median") for r in rows]
+            sub = [
+                second_half_median(r, "disc/labeled_suboptimal_median") for r in rows
+            ]
+            opt = [second_half_median(r, "disc/labeled_optimal_median") for r in rows]
             std = [
                 next((x["gen/std"] for x in reversed(r) if "gen/std" in x), np.nan)
                 for r in rows
             ]
             lines.append(
                 f"| {key} | {method} | {len(rows)} | {_cell(kl, KL_LIMIT, 3)} "
-                f"| {_cell(pm, POLICY_MEDIAN_LIMIT, 3)} | {_cell(std, None, 2)} |"
+                f"| {policy_cell(method, pm, sub)} | {_cell(sub, None, 3)} "
+                f"| {_cell(opt, None, 3)} | {_cell(std, None, 2)} |"
             )
     return lines if found else ["No finished adversarial runs yet."]

@@ -83,12 +83,21 @@ def learning_curves(
 
 
 def robustness(
-    table: Mapping[str, Mapping[float | None, CellStats]], title: str, path: Path
+    table: Mapping[str, Mapping[float | None, CellStats]],
+    title: str,
+    path: Path,
+    seeds: Mapping[str, Mapping[float, Sequence[float]]] | None = None,
 ) -> Path:
-    """Final score vs labeled fraction per method (see module docstring)."""
+    """Final score vs labeled fraction per method (see module docstring), with
+    each seed's score as a dot where ``seeds`` gives them."""
     plt = _pyplot()
     colors = _colors(list(table))
     fig, ax = plt.subplots(figsize=(8, 4.2))
+    for method, by_fraction in (seeds or {}).items():
+        for f, scores in by_fraction.items():
+            ax.scatter(
+                [100 * f] * len(scores), scores, s=9, alpha=0.5, color=colors[method]
+            )
     for method, cells in table.items():
         if None in cells:
             ax.axhline(
@@ -150,4 +159,41 @@ def usv_bars(
             + (" (lower is better)" if name == "path_efficiency" else ""),
             fontsize=9,
         )
+    return _save(fig, path)
+
+
+OUTCOMES = (
+    ("success_rate", "success", "tab:green"),
+    ("collision_rate", "collision", "tab:red"),
+    ("timeout_rate", "timeout", "0.7"),
+)
+"""The USV episode outcomes, in the order the stacked bars draw them."""
+
+
+def usv_outcomes(
+    table: Mapping[str, Mapping[str, CellStats]],
+    demonstrators: Mapping[str, float],
+    path: Path,
+) -> Path:
+    """How each method's evaluation episodes end (success / collision / timeout,
+    seed means), beside the demonstrators': a policy that runs out the clock
+    shows as a long grey bar."""
+    plt = _pyplot()
+    rows = [("demonstrators", dict(demonstrators))] + [
+        (m, {k: v.mean for k, v in table[m].items()}) for m in table
+    ]
+    fig, ax = plt.subplots(figsize=(7, 0.35 * len(rows) + 1.2))
+    for y, (_, shares) in enumerate(rows):
+        left = 0.0
+        for key, name, color in OUTCOMES:
+            width = float(shares.get(key, np.nan))
+            if not np.isfinite(width):
+                continue
+            ax.barh(y, width, left=left, color=color, label=name if y == 0 else None)
+            left += width
+    ax.set_yticks(range(len(rows)), [label for label, _ in rows], fontsize=8)
+    ax.invert_yaxis()
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("share of evaluation episodes (last 5 evaluations)")
+    ax.legend(loc="lower right", fontsize=7, ncols=3)
     return _save(fig, path)

@@ -15,7 +15,9 @@ the last 5 evaluations). Sides:
   ``disc_batch_size`` per class per iteration, Adam at ``disc_lr``);
 - ``ppo``: the generator alone on the true reward (our PPO settings), and
   ``ppo-legacy`` the same under :data:`LEGACY_PPO`, the settings before the
-  trust-region guard, for the before/after curves.
+  trust-region guard, for the before/after curves; ``ppo-zoo`` the same
+  under :data:`ZOO_PPO`, rl-baselines3-zoo's recipe for the task, on our
+  code (its time-feature wrapper left out: demonstrations carry no time).
 
 Each finished cell is one small JSON file ``<root>/<task>/<side>/s<seed>.json``
 (config, score, wall time and the per-iteration curve of the keys the report
@@ -51,7 +53,7 @@ CURVE_KEYS = (
     "disc/policy_median",
 )
 """The per-iteration keys a cell keeps."""
-SIDES = ("ours", "imitation", "ppo", "ppo-legacy")
+SIDES = ("ours", "imitation", "ppo", "ppo-legacy", "ppo-zoo")
 RUN_ROOT = Path("runs/bench/peer")
 """Run folders, generated datasets and the peer venv (not committed)."""
 
@@ -69,6 +71,13 @@ LEGACY_PPO: dict[str, PPOParams] = {
 }
 """PPO defaults before the trust-region guard (1 x 2048, minibatch 64, no KL
 limit on MuJoCo): the 'before' of the true-reward curves."""
+
+ZOO_PPO: dict[str, PPOParams] = {
+    "Swimmer-v5": PPOParams(gamma=0.9999, norm_reward=False),
+}
+"""rl-baselines3-zoo's PPO recipe (``hyperparams/ppo.yml``, Swimmer-v3: SB3's
+defaults, 1 x 2048, minibatch 64, gamma 0.9999, observations normalised and
+the reward not; its model card reports 282 +- 12 at 1M)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -119,6 +128,12 @@ def peer_tasks() -> tuple[PeerTask, ...]:
             1_000_000,
             ("ours",),
             _expert_return("HalfCheetah-v5"),
+        ),
+        PeerTask(
+            expert_dataset("swimmer", "Swimmer-v5"),
+            1_000_000,
+            ("ours", "ppo", "ppo-zoo"),
+            _expert_return("Swimmer-v5"),
         ),
     )
 
@@ -203,9 +218,9 @@ def run_imitation(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
 def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     """The generator alone on the true reward, evaluated like every side.
 
-    The true reward is always scaled (VecNormalize), whatever ``norm_reward``
-    says of the learned one: unscaled, Hopper's true-reward PPO (seed 0)
-    ended at 719 against 3550 scaled."""
+    The true reward is scaled (VecNormalize), whatever ``norm_reward`` says of
+    the learned one (unscaled, Hopper's true-reward PPO, seed 0, ended at 719
+    against 3550 scaled), except on the ``ppo-zoo`` side, whose recipe says."""
     import torch
     from stable_baselines3.common.vec_env import VecNormalize
 
@@ -223,8 +238,11 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
         total_timesteps=cell.task.total_timesteps,
         ppo=ppo,
     )
+    norm_reward = ppo.norm_reward if cell.side == "ppo-zoo" else True
     venv = VecNormalize(
-        make_vec_env(env_id, ppo.n_envs, cell.seed), norm_reward=True, gamma=ppo.gamma
+        make_vec_env(env_id, ppo.n_envs, cell.seed),
+        norm_reward=norm_reward,
+        gamma=ppo.gamma,
     )
     model = make_ppo(venv, ppo, cell.seed, torch.device("cpu"))
     evaluator = Evaluator(env_id, cfg.eval_episodes, cell.seed)
@@ -259,7 +277,7 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
     return {
         "config": {
             "env_id": env_id,
-            "ppo": {**dataclasses.asdict(ppo), "norm_reward": True},
+            "ppo": {**dataclasses.asdict(ppo), "norm_reward": norm_reward},
             "true_reward": 1,
         },
         "score": run_score(evals),
@@ -273,13 +291,16 @@ def run_ppo(cell: Cell, run_dir: Path) -> dict[str, Any]:
 def ppo_of(cell: Cell) -> PPOParams:
     """The PPO settings a cell runs with."""
     env_id = cell.task.dataset.env_id
+    if cell.side == "ppo-zoo":
+        return ZOO_PPO[env_id]
     return LEGACY_PPO[env_id] if cell.side == "ppo-legacy" else PPO_DEFAULTS[env_id]
 
 
 def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
     settings (``norm_reward`` on our side only), (the GAIL sides) the
-    discriminator budget and (ours) the discriminator's gradient penalty."""
+    discriminator budget and (ours) the discriminator's gradient penalty and
+    whether terminations lead to an absorbing state."""
     from pcail.bench.imitation_peer import disc_budget, without_reward_scale
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
@@ -290,6 +311,7 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
         out["disc"] = disc_budget(dataclasses.asdict(params))
         if cell.side == "ours":
             out["grad_penalty"] = params.disc_grad_penalty
+            out["absorbing"] = train_config(cell, Path("-")).absorbing
     return out
 
 
@@ -306,6 +328,7 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     elif "params" in config:  # our TrainConfig
         out["disc"] = disc_budget(config["params"])
         out["grad_penalty"] = config["params"]["disc_grad_penalty"]
+        out["absorbing"] = config.get("episode_ends") == "absorbing"
     return out
 
 

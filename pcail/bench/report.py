@@ -11,9 +11,10 @@ and the runs that failed or could not run. Numbers come from
 
 from __future__ import annotations
 
+import dataclasses
 import datetime as dt
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 from pcail.bench import figures, tables
@@ -57,11 +58,16 @@ def _header(cells: Sequence[str]) -> list[str]:
 
 
 def demonstrator_metrics(path: Path) -> dict[str, float]:
-    """The USV metrics of the demonstrations themselves (their ``traj_meta``)."""
+    """The USV metrics of the demonstrations themselves (their ``traj_meta``)
+    and their mean episode length."""
     from pcail.data.loading import load_dataset
     from pcail.envs.usv import usv_metrics
 
-    return usv_metrics(load_dataset(path).traj_meta)
+    data = load_dataset(path)
+    return {
+        **usv_metrics(data.traj_meta),
+        "length_mean": len(data) / data.n_trajectories,
+    }
 
 
 def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> list[str]:
@@ -252,8 +258,31 @@ def _robustness(
         if not cells:
             lines.append(f"{key}: not yet measured.")
             continue
-        figures.robustness(cells, key, fig_dir / f"robustness_{key}.png")
+        runs = [r for r in records if r.dataset == key and r.label_fraction]
+        seeds: dict[str, dict[float, list[float]]] = {}
+        for r in runs:
+            assert r.label_fraction is not None
+            seeds.setdefault(r.method, {}).setdefault(r.label_fraction, [])
+            seeds[r.method][r.label_fraction].append(r.score)
+        figures.robustness(cells, key, fig_dir / f"robustness_{key}.png", seeds)
         lines += [f"![{key}]({rel}/robustness_{key}.png)", ""]
+        curves = [
+            dataclasses.replace(r, method=f"{r.method} {100 * r.label_fraction:g} %")
+            for r in runs
+            if r.method == "pcail" and r.label_fraction is not None
+        ]
+        if curves:
+            names = sorted({r.method for r in curves}, key=_fraction_order)
+            figures.learning_curves(
+                curves,
+                names,
+                f"{key}: pcail per labeled fraction",
+                fig_dir / f"fractions_{key}.png",
+            )
+            lines += [f"![{key} per fraction]({rel}/fractions_{key}.png)", ""]
+        kept = _kept_share(cells.get("pcail", {}))
+        if kept:
+            lines += [kept, ""]
         fractions = sorted({f for c in cells.values() for f in c if f is not None})
         lines += _header(["method", *(f"{100 * f:g} %" for f in fractions)])
         for m, c in cells.items():
@@ -267,6 +296,29 @@ def _robustness(
     if not swept:
         lines.append("Not yet measured: this suite has no label-fraction sweep.")
     return lines, swept
+
+
+def _fraction_order(name: str) -> float:
+    """``"pcail 15 %"`` sorts by its fraction, largest first."""
+    return -float(name.split()[-2])
+
+
+def _kept_share(cells: Mapping[float | None, CellStats]) -> str:
+    """PCAIL's mean at its smallest labeled fraction as a share of its mean at
+    the largest (the paper, Fig. 6/8: over 85 % kept at 1 % on Ant and Hopper)."""
+    fractions = sorted(f for f in cells if f is not None)
+    if len(fractions) < 2:
+        return ""
+    low, high = cells[fractions[0]], cells[fractions[-1]]
+    if not high.mean:
+        return ""
+    share = 100 * low.mean / high.mean
+    return (
+        f"pcail keeps {share:.0f} % of its {100 * fractions[-1]:g} % score at "
+        f"{100 * fractions[0]:g} % labeled ({low.mean:.0f} against {high.mean:.0f}; "
+        f"{low.n} and {high.n} seeds; the paper: over 85 % at 1 % on Ant and "
+        "Hopper)."
+    )
 
 
 def _usv(
@@ -291,11 +343,12 @@ def _usv(
             _row(
                 [
                     "demonstrators (this data)",
-                    *(f"{demo[n]:.2f}" for n in TASK_METRICS),
+                    *(f"{demo[n]:.2f}" if n in demo else "-" for n in TASK_METRICS),
                 ]
             )
         )
     except DatasetUnavailable as exc:
+        demo = {}
         lines.append(
             _row([f"demonstrators (not available: {exc})", *["-"] * len(TASK_METRICS)])
         )
@@ -303,7 +356,17 @@ def _usv(
         ("paper's human operators", PAPER_USV_OPERATORS),
         ("paper's PCAIL", PAPER_USV_PCAIL),
     ):
-        lines.append(_row([name, *(f"{figures_of[n]:.2f}" for n in TASK_METRICS)]))
+        lines.append(
+            _row(
+                [
+                    name,
+                    *(
+                        f"{figures_of[n]:.2f}" if n in figures_of else "-"
+                        for n in TASK_METRICS
+                    ),
+                ]
+            )
+        )
     for m, row in table.items():
         lines.append(
             _row(
@@ -318,12 +381,21 @@ def _usv(
         )
     if table:
         figures.usv_bars(table, demo, fig_dir / "usv.png")
-        lines += ["", f"![USV]({rel}/usv.png)"]
+        figures.usv_outcomes(table, demo, fig_dir / "usv_outcomes.png")
+        lines += [
+            "",
+            f"![USV]({rel}/usv.png)",
+            "",
+            f"![How USV episodes end]({rel}/usv_outcomes.png)",
+        ]
     lines += [
         "",
-        "Success and safety: fraction of evaluation episodes; path efficiency: "
-        "path length over the straight line, successful episodes only, lower "
-        "is better. The paper's figures for the other methods: "
+        "Success, safety and the outcome shares (success / collision / "
+        "timeout, adding up to 1): fraction of evaluation episodes; path "
+        "efficiency: path length over the straight line, successful episodes "
+        "only, lower is better; length: mean evaluation episode length in "
+        "steps (400 at most), where a policy that runs out the clock shows "
+        "first. The paper's figures for the other methods: "
         f"{NA}. The paper's USV return (356) is on its own task's reward scale "
         "(a Unity lake), not this simulation's, so returns are not compared.",
     ]

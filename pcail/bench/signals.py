@@ -2,7 +2,8 @@
 
 For every dataset, PCAIL's runs at the main label fraction, read from the
 store (:func:`pcail.bench.store.read_run_metrics`): a table of the iteration
-count, the final alpha and the first iteration it left 1 (the phase change),
+count, the final alpha, the first iteration it left 1 (the phase change) and
+on how many seeds it did, the share of iterations with alpha under 0.5,
 the promise head's held-out R^2 (median over the run, then over seeds; under
 0.05 means the promise predicts nothing), and the mean demonstration target
 while alpha >= 0.9 overall and per label group (labeled optimal, labeled
@@ -37,10 +38,14 @@ def run_signals(rows: list[dict[str, Any]]) -> dict[str, float]:
     alphas = [r.get("schedule/alpha", np.nan) for r in rows]
     left = next((i for i, a in enumerate(alphas) if a < 1.0), None)
     high = [r for r in rows if r.get("schedule/alpha", 0.0) >= 0.9]
+    finite = [a for a in alphas if np.isfinite(a)]
     out = {
         "iterations": float(len(rows)),
         "alpha_end": float(alphas[-1]) if alphas else float("nan"),
         "phase_change": float("nan") if left is None else float(left),
+        "below_half": (
+            float(np.mean([a < 0.5 for a in finite])) if finite else float("nan")
+        ),
         "promise_r2": _median(
             [r["assess/promise_r2"] for r in rows if "assess/promise_r2" in r]
         ),
@@ -73,7 +78,10 @@ def _figure(key: str, runs: list[list[dict[str, Any]]], path: Path) -> Path:
 
     x = np.arange(n)
     axes[0].plot(x, mean_of("schedule/alpha"), label="alpha")
-    axes[0].plot(x, mean_of("schedule/rbar"), label="Rbar (scaled)")
+    axes[0].set_ylim(-0.05, 1.05)
+    rbar = axes[0].twinx()  # the return on its own scale (raw by default)
+    rbar.plot(x, mean_of("schedule/rbar"), color="tab:orange", alpha=0.7)
+    rbar.set_ylabel("Rbar (orange)", fontsize=8)
     axes[0].set_title("schedule")
     # The first target after H iterations of the prior meets a head still at
     # the prior (R^2 far below 0): the axis shows [-1, 1], where it is read.
@@ -98,9 +106,10 @@ def signals_section(
     """The section's lines; figures written under ``fig_dir``."""
     lines = [
         "| dataset | runs | iterations | alpha at the end | alpha left 1 at "
+        "| left 1 (seeds) | iterations with alpha < 0.5 "
         "| promise R^2 | target (alpha >= 0.9) | optimal | sub-optimal "
         "| unlabeled |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     figures = []
     for task in suite.tasks:
@@ -116,7 +125,7 @@ def signals_section(
             if store.state(spec.run_id, suite.config(spec, "-")) == "done":
                 runs.append(read_run_metrics(store.run_dir(spec.run_id)))
         if not runs:
-            lines.append(f"| {key} | 0 | - | - | - | - | - | - | - | - |")
+            lines.append(f"| {key} | 0 |" + " - |" * 10)
             continue
         s = [run_signals(r) for r in runs]
 
@@ -126,6 +135,8 @@ def signals_section(
         lines.append(
             f"| {key} | {len(runs)} | {med('iterations'):.0f} "
             f"| {_fmt(med('alpha_end'))} | {_fmt(med('phase_change'), 0)} "
+            f"| {sum(np.isfinite(x['phase_change']) for x in s)} of {len(s)} "
+            f"| {_fmt(100 * med('below_half'), 0)} % "
             f"| {_fmt(med('promise_r2'), 3)} | {_fmt(med('target_high_alpha'))} | "
             + " | ".join(_fmt(med(f"target_{g}")) for g in GROUPS)
             + " |"

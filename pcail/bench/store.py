@@ -19,7 +19,9 @@ the hyper-parameters the method does not read aside: ``comparable``) and,
 where the result records it and the dataset is at hand (the runner's
 plan; reports pass no dataset), its ``inputs_hash`` equals the hash of the
 data and labels the cell would train on now (so a changed label rule or
-regenerated dataset stales the cells it touches). A cell
+regenerated dataset stales the cells it touches), and its ``method_version``
+is the method's current one (``METHOD_VERSIONS``: a method whose code changed
+without a config change stales its own cells). A cell
 whose folder holds the same config but no final result was interrupted and
 *resumes* from its checkpoint; anything else starts *fresh*. The index
 records every cell's last outcome (``done``, ``failed`` with the error,
@@ -36,7 +38,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from pcail.bench.suites import uses_labels
-from pcail.config import PARAMS_USED, TrainConfig
+from pcail.config import METHOD_VERSIONS, NEVER_TERMINATES, PARAMS_USED, TrainConfig
 from pcail.train import current_inputs_hash
 
 State = Literal["done", "resume", "fresh"]
@@ -52,6 +54,8 @@ REPORT_KEYS = (
     "disc/labeled_optimal_median",
     "disc/labeled_suboptimal_median",
     "disc/accuracy",
+    "disc/absorbing",
+    "rollout/terminations",
     "schedule/alpha",
     "schedule/rho",
     "schedule/rbar",
@@ -115,7 +119,7 @@ def read_run_metrics(folder: Path) -> list[dict[str, Any]]:
 
 
 ADDED_FIELDS: dict[str, dict[str, Any]] = {
-    "config": {"stratified_labels": False},
+    "config": {"stratified_labels": False, "episode_ends": "zero"},
     "params": {"disc_grad_penalty": 0.0, "disc_entropy_bonus": 0.0},
     "ppo": {"norm_reward": True},
 }
@@ -139,12 +143,16 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     name is a tag: a cell that two suites share is done for both); for a method
     that reads no labels, without :data:`LABEL_FIELDS`; its ``params`` cut to
     the fields the method reads (``PARAMS_USED``), so that a new default of
-    one method's hyper-parameter stales that method's cells only; with the
-    fields of :data:`ADDED_FIELDS` filled in where a stored one lacks them."""
+    one method's hyper-parameter stales that method's cells only; on a task
+    that never terminates, without ``episode_ends`` (both treatments are the
+    same there); with the fields of :data:`ADDED_FIELDS` filled in where a
+    stored one lacks them."""
     algo = str(config.get("algo"))
     dropped = {"dataset", "tags"}
     if not uses_labels(algo):
         dropped.update(LABEL_FIELDS)
+    if config.get("env_id") in NEVER_TERMINATES:
+        dropped.add("episode_ends")
     out = {k: v for k, v in json.loads(json.dumps(config)).items() if k not in dropped}
     for group, added in ADDED_FIELDS.items():
         if group == "config":
@@ -181,6 +189,8 @@ class SuiteStore:
         result = self.result(run_id)
         if result is None or result.get("stopped", False):
             return "resume"
+        if result.get("method_version", 1) != METHOD_VERSIONS.get(config.algo, 1):
+            return "fresh"  # made by an earlier implementation of the method
         recorded = result.get("inputs_hash")  # cells stored before it: trusted
         at_hand = Path(config.dataset).is_file()  # reports pass no dataset
         if recorded is not None and at_hand and recorded != current_inputs_hash(config):

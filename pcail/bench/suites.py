@@ -119,6 +119,8 @@ class Suite:
         checkpoint_every: iterations between checkpoints.
         superseded_by: the suite whose report measures this one's datasets at
             the paper's budgets; this one's report says so and points there.
+        method_fractions: label fractions of some label-reading methods, in
+            place of each task's (references run at one fraction only).
     """
 
     name: str
@@ -131,6 +133,7 @@ class Suite:
     eval_episodes: int = 5
     checkpoint_every: int = 10
     superseded_by: str = ""
+    method_fractions: tuple[tuple[str, tuple[float, ...]], ...] = ()
 
     def subset(
         self,
@@ -169,6 +172,7 @@ class Suite:
         """The matrix, seed-major: every cell at seed 0 first, then seed 1, ...;
         within a seed, every task at its main label fraction before the sweeps."""
         out = []
+        fixed = dict(self.method_fractions)
         for seed in self.seeds:
             for sweep in (False, True):
                 for task in self.tasks:
@@ -176,19 +180,22 @@ class Suite:
                     for method in self.methods:
                         if not applies(method, task):
                             continue
-                        fractions: tuple[float | None, ...] = (
-                            (rest if sweep else main)
-                            if uses_labels(method)
-                            else (() if sweep else (None,))
-                        )
+                        fractions: tuple[float | None, ...]
+                        if not uses_labels(method):
+                            fractions = () if sweep else (None,)
+                        elif method in fixed:
+                            fractions = () if sweep else fixed[method]
+                        else:
+                            fractions = rest if sweep else main
                         out += [RunSpec(method, task, lf, seed) for lf in fractions]
         return out
 
     def config(self, spec: RunSpec, dataset_path: str) -> TrainConfig:
         """The :class:`TrainConfig` of one cell, on the resolved dataset path."""
         task = spec.task
+        algo, overrides = VARIANTS.get(spec.method, (spec.method, ()))
         return TrainConfig(
-            algo=spec.method,
+            algo=algo,
             env_id=task.dataset.env_id,
             dataset=dataset_path,
             label_fraction=task.label_fractions[0]
@@ -201,14 +208,30 @@ class Suite:
             record_all_episodes=False,
             checkpoint_every=self.checkpoint_every,
             device="cpu",
-            params=self.params,
+            params=dataclasses.replace(self.params, **dict(overrides)),
             tags=("bench", f"suite:{self.name}", spec.run_id),
         )
 
 
+VARIANTS: dict[str, tuple[str, tuple[tuple[str, Any], ...]]] = {
+    "pcail+demo-range": ("pcail", (("progress_scale", "demo_range"),)),
+    "pcail+likelihood": ("pcail", (("promise_target", "likelihood_gain"),)),
+}
+"""The project's variants of a method, which a suite runs as methods of their
+own beside the literal default: name -> (algorithm, parameter overrides).
+``pcail+demo-range``: the scheduler reads the return on the demonstrations'
+range; ``pcail+likelihood``: the promise target is the policy's likelihood
+gain (docs/algorithms.md)."""
+
+
+def algorithm_of(method: str) -> str:
+    """The algorithm a suite method (an algorithm or a :data:`VARIANTS` name) runs."""
+    return VARIANTS[method][0] if method in VARIANTS else method
+
+
 def applies(method: str, task: TaskSpec) -> bool:
     """Whether a method can run on a task's data (AIRL needs next states)."""
-    return not (method == "airl" and task.dataset.pairs_only)
+    return not (algorithm_of(method) == "airl" and task.dataset.pairs_only)
 
 
 @functools.cache
@@ -216,7 +239,8 @@ def uses_labels(method: str) -> bool:
     """Whether a method reads labels (and so is swept over label fractions)."""
     from pcail.algorithms import METHODS
 
-    return method == "bc-conf" or (method in METHODS and METHODS[method].needs_labels)
+    algo = algorithm_of(method)
+    return algo == "bc-conf" or (algo in METHODS and METHODS[algo].needs_labels)
 
 
 # -- datasets ------------------------------------------------------------------
@@ -353,9 +377,10 @@ PAPER_CORE = Suite(
 ABLATION = Suite(
     name="ablation",
     description=(
-        "PCAIL's parts (pcail, pcail-d, pcail-s) beside gail, 2iwil and bc-conf on "
-        "Pendulum (PN-GAIL file and bundled set, 300 iterations), Hopper pairs and "
-        "USV operators (1M), 20 % labeled, 5 seeds: issue 15's evidence; shares "
+        "PCAIL's parts (pcail, pcail-d, pcail-s) and the project's variants of "
+        "it (pcail+demo-range, pcail+likelihood) beside gail, 2iwil and bc-conf "
+        "on Pendulum (PN-GAIL file and bundled set, 300 iterations), Hopper "
+        "pairs and USV operators (1M), 20 % labeled, 5 seeds; shares "
         "paper-core's cells"
     ),
     tasks=(
@@ -364,7 +389,16 @@ ABLATION = Suite(
         TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _PAPER_STEPS, (0.2,)),
         TaskSpec(USV_OPERATORS, _PAPER_STEPS, label_fractions=(0.2,)),
     ),
-    methods=("pcail", "pcail-d", "pcail-s", "gail", "2iwil", "bc-conf"),
+    methods=(
+        "pcail",
+        "pcail+demo-range",
+        "pcail+likelihood",
+        "pcail-d",
+        "pcail-s",
+        "gail",
+        "2iwil",
+        "bc-conf",
+    ),
     seeds=(0, 1, 2, 3, 4),
 )
 
@@ -379,8 +413,23 @@ PAPER = Suite(
     seeds=(0, 1, 2, 3, 4),
 )
 
+_FEW = (0.15, 0.10, 0.05, 0.03, 0.01)
+FEW_LABELS = Suite(
+    name="few-labels",
+    description=(
+        "the paper's few-label experiment (Fig. 6 and 8): pcail at 15/10/5/3/1 % "
+        "labeled on the six MuJoCo tasks (Pendulum 614k, the rest 1M), pcail-d "
+        "and 2iwil at 1 % as references, 5 seeds; the same label draw for every "
+        "method at a fraction and seed; shares paper's cells"
+    ),
+    tasks=tuple(t for t in _paper_tasks(_FEW) if t.dataset.key != "usv-operators"),
+    methods=("pcail", "pcail-d", "2iwil"),
+    seeds=(0, 1, 2, 3, 4),
+    method_fractions=(("pcail-d", (0.01,)), ("2iwil", (0.01,))),
+)
+
 SUITES: dict[str, Suite] = {
-    s.name: s for s in (SMOKE, CPU, PAPER_CORE, ABLATION, PAPER)
+    s.name: s for s in (SMOKE, CPU, PAPER_CORE, ABLATION, PAPER, FEW_LABELS)
 }
 """Every suite by name."""
 

@@ -27,6 +27,13 @@ from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.config import TrainConfig
 from pcail.reporting import Reporter
 from pcail.trainer import checkpoint as ckpt
+from pcail.trainer.absorbing import (
+    absorbing_rows,
+    demos_with_absorbing,
+    terminal_rewards,
+    transitions_with_absorbing,
+    with_flag,
+)
 from pcail.trainer.evaluation import Evaluator, run_score
 from pcail.trainer.reward_wrapper import (
     RewardScaler,
@@ -106,6 +113,9 @@ class AdversarialTrainer:
             log=log,
             return_range=return_range,
         )
+        self.absorbing = config.absorbing
+        if self.absorbing:
+            demos = demos_with_absorbing(demos)
         self.method: AdversarialMethod = METHODS[config.algo](demos, ctx).to(device)
         self.iteration = 0
         self.last_return: float | None = None  # no training episode has ended yet
@@ -116,6 +126,8 @@ class AdversarialTrainer:
     # -- hooks the method and the wrapper call --------------------------------
     @torch.no_grad()
     def _policy_log_prob(self, obs: torch.Tensor, acts: torch.Tensor) -> torch.Tensor:
+        if self.absorbing:  # the policy never sees the absorbing flag
+            obs = obs[:, :-1]
         norm = self.venv.normalize_obs(obs.cpu().numpy())
         obs_t = torch.as_tensor(norm, dtype=torch.float32, device=self.model.device)
         dist = self.model.policy.get_distribution(obs_t)
@@ -124,24 +136,57 @@ class AdversarialTrainer:
     def on_rollout_end(self, last_values: torch.Tensor, dones: np.ndarray) -> None:
         """Learned rewards for the rollout, then the method's update (before PPO's)."""
         transitions, returns = self.recorder.pop_transitions()
-        rews = self.method.reward(
-            transitions["obs"],
-            transitions["acts"],
-            transitions["next_obs"],
-            transitions["dones"],
-        )
+        rews, batch = self._learned_rewards(transitions)
+        if self.absorbing:
+            self._iter_metrics["disc/absorbing"] = self._absorbing_d()
+            terminations = float(transitions["dones"].sum())
+            self._iter_metrics["rollout/terminations"] = terminations
         relabel_rollout(
             self.model.rollout_buffer, rews, self.scaler, last_values, dones
         )
-        batch = PolicyBatch(**transitions, rews=rews)
         if returns:
             self.last_return = float(np.mean(returns))
             self._iter_metrics["rollout/return_mean"] = self.last_return
+        step_rews = batch.rews[: len(rews)]  # per step, no terminal value
         progress: float | None = self.last_return
         if self.config.params.progress_signal == "disc_reward":
-            progress = float(rews.mean())
+            progress = float(step_rews.mean())
         self._iter_metrics.update(self.method.update(batch, progress))
-        self._iter_metrics["rollout/learned_reward_mean"] = float(rews.mean())
+        self._iter_metrics["rollout/learned_reward_mean"] = float(step_rews.mean())
+
+    def _learned_rewards(
+        self, transitions: dict[str, torch.Tensor]
+    ) -> tuple[torch.Tensor, PolicyBatch]:
+        """PPO's reward for each step, and the discriminator's batch (with one
+        absorbing row per termination where ``self.absorbing``)."""
+        if not self.absorbing:
+            rews = self.method.reward(**transitions)
+            return rews, PolicyBatch(**transitions, rews=rews)
+        terminated = transitions["dones"]
+        rows = transitions_with_absorbing(
+            transitions["obs"], transitions["acts"], transitions["next_obs"], terminated
+        )
+        rews = self.method.reward(**rows)
+        gamma = self.config.ppo_params.gamma
+        return terminal_rewards(rews, terminated, gamma), PolicyBatch(**rows, rews=rews)
+
+    @torch.no_grad()
+    def _absorbing_d(self) -> float:
+        """``D(s_a)``, the discriminator on the absorbing state (before this
+        iteration's update, as the rewards saw it)."""
+        obs, acts = absorbing_rows(
+            1,
+            self.method.demos.obs.shape[1],
+            self.method.demos.acts.shape[1],
+            self.method.demos.obs,
+        )
+        return float(
+            torch.sigmoid(
+                self.method.disc_logits(
+                    obs, acts, obs, torch.zeros(1, device=obs.device)
+                )
+            )
+        )
 
     # -- the loop ------------------------------------------------------------
     def prepare(self) -> dict[str, float]:
@@ -254,12 +299,14 @@ class AdversarialTrainer:
         acts = torch.clamp(acts, self.act_low, self.act_high)
         dones = torch.zeros(len(acts), device=self.device)
         dones[-1] = float(recording["terminated"])
-        out = {"learned_rews": self.method.reward(obs[:-1], acts, obs[1:], dones)}
-        out.update(self.method.step_scores(obs[:-1], acts))
+        step = {"obs": obs[:-1], "acts": acts, "next_obs": obs[1:], "dones": dones}
+        out = {"learned_rews": self._learned_rewards(step)[0]}
+        steps_obs = with_flag(obs[:-1]) if self.absorbing else obs[:-1]
+        out.update(self.method.step_scores(steps_obs, acts))
         if not demos:
             return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}
         demos_t = self.method.demos
-        rows = torch.as_tensor(demo_rows(len(demos_t)), device=self.device)
+        rows = torch.as_tensor(demo_rows(demos_t.n_steps), device=self.device)
         scores = self.method.step_scores(demos_t.obs[rows], demos_t.acts[rows])
         out.update({f"demo_{k}": v for k, v in scores.items()})
         return {k: v.cpu().numpy().astype(np.float32) for k, v in out.items()}

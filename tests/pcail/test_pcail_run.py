@@ -1,4 +1,4 @@
-"""PCAIL in a run: the schedule reads real, scaled returns; the promise's R^2 and
+"""PCAIL in a run: the schedule reads real, raw returns; the promise's R^2 and
 the targets per label group are reported; simulated labels are binary."""
 
 from __future__ import annotations
@@ -47,9 +47,25 @@ def test_pendulum_return_range_is_the_demonstrations(peer_demos):
     assert low < 100 and high > 3000
 
 
-def test_schedule_waits_for_a_real_return_and_reads_it_scaled(peer_demos, tmp_path):
+def test_schedule_waits_for_a_real_return_and_reads_it_raw(peer_demos, tmp_path):
     # 4 envs x 128 steps: no 200-step Pendulum episode ends in iteration 0
     cfg = config(peer_demos, 128, total_timesteps=3 * 512)
+    run(cfg, out_dir=tmp_path)
+    rows = read_metrics(tmp_path / "metrics.jsonl")
+    assert "rollout/return_mean" not in rows[0]
+    assert rows[0]["schedule/alpha"] == 1.0 and "schedule/return" not in rows[0]
+    assert "schedule/rbar" not in rows[0]
+    first = next(r for r in rows if "rollout/return_mean" in r)
+    # the paper's "return at iteration k", as measured (Eq. 9-11)
+    assert first["schedule/return"] == pytest.approx(first["rollout/return_mean"])
+    assert first["schedule/rbar"] == pytest.approx(first["schedule/return"])
+
+
+def test_the_demo_range_option_reads_the_return_scaled(peer_demos, tmp_path):
+    params = dataclasses.replace(PARAMS, progress_scale="demo_range")
+    cfg = dataclasses.replace(
+        config(peer_demos, 128, total_timesteps=3 * 512), params=params
+    )
     run(cfg, out_dir=tmp_path)
     rows = read_metrics(tmp_path / "metrics.jsonl")
     assert "rollout/return_mean" not in rows[0]
@@ -63,21 +79,13 @@ def test_schedule_waits_for_a_real_return_and_reads_it_scaled(peer_demos, tmp_pa
     assert first["schedule/rbar"] == pytest.approx(expected)  # R_0 is real
 
 
-def test_raw_progress_scale_is_the_papers_literal_reading(peer_demos, tmp_path):
-    params = dataclasses.replace(PARAMS, progress_scale="raw")
-    cfg = dataclasses.replace(
-        config(peer_demos, 256, total_timesteps=1024), params=params
-    )
-    run(cfg, out_dir=tmp_path)
-    row = read_metrics(tmp_path / "metrics.jsonl")[0]
-    assert row["schedule/return"] == pytest.approx(row["rollout/return_mean"])
-
-
 def test_promise_r2_and_targets_per_label_group(peer_demos, tmp_path):
     run(config(peer_demos, 256, total_timesteps=6 * 1024), out_dir=tmp_path)
     rows = read_metrics(tmp_path / "metrics.jsonl")
-    # R^2 needs H = 2 iterations of evidence (a constant target has none)
+    # R^2 and the promise head's training wait for H = 2 iterations of evidence
     assert all("assess/promise_r2" not in r for r in rows[:2])
+    assert all("assess/promise_loss" not in r for r in rows[:2])
+    assert all("assess/promise_loss" in r for r in rows[2:])
     r2 = [r["assess/promise_r2"] for r in rows if "assess/promise_r2" in r]
     assert r2 and all(np.isfinite(v) and v <= 1.0 for v in r2)
     last = rows[-1]
@@ -88,7 +96,7 @@ def test_promise_r2_and_targets_per_label_group(peer_demos, tmp_path):
     assert rows[0]["schedule/alpha"] == 1.0
     assert rows[0]["assess/target_mean"] == pytest.approx(0.2, abs=0.05)
     log = (tmp_path / "run.log").read_text()
-    assert "promise target 'likelihood_gain' on 200 anchors (40 held out" in log
+    assert "promise target 'fixed_disc' on 200 anchors (40 held out" in log
 
 
 def test_simulated_labels_are_binary_unless_soft(peer_demos):

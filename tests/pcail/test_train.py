@@ -28,6 +28,7 @@ from pcail.train import run
 TINY = AlgoParams(
     assess_pretrain_steps=20,
     assess_updates=2,
+    promise_horizon=1,  # the promise head trains from the second iteration
     classifier_steps=20,
     disc_updates=2,
     wgail_every=1,

@@ -184,7 +184,7 @@ def test_first_promise_target_rises_where_the_policy_improves():
         promise.update(_batch([[0.0, 0.1], [10.0, 10.1]], [float(k), 5.0]))
         for k in range(4)
     ]
-    assert deltas[0].tolist() == deltas[1].tolist() == [0.0, 0.0]  # k < H
+    assert deltas[0] is None and deltas[1] is None  # k < H: no evidence yet
     for delta in deltas[2:]:
         assert delta.tolist() == pytest.approx([1 / math.sqrt(2), -1 / math.sqrt(2)])
     # The raw increase is (m_k - m_{k-H}) / H = 1 at A and 0 at B.
@@ -211,9 +211,8 @@ def test_likelihood_gain_keeps_sign_and_scale_around_the_prior():
     for step in range(4):
         k["now"] = step
         targets.append(promise.update(_batch([[0.0, 0.0, 0.0]], [0.0])))
-    # before H iterations of evidence: the prior p0 = 0.8 for every anchor
-    assert targets[0].tolist() == pytest.approx([PRIOR_LOGIT] * 2)
-    assert targets[1].tolist() == pytest.approx([PRIOR_LOGIT] * 2)
+    # before H iterations of evidence: no target (the head stays at p0)
+    assert targets[0] is None and targets[1] is None
     # Delta = (1, -0.5); tau = RMS = sqrt((1 + 0.25) / 2)
     tau = math.sqrt(0.625)
     assert targets[2].tolist() == pytest.approx(

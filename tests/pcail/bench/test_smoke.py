@@ -12,7 +12,7 @@ from pcail.bench.runner import plan, run_suite
 from pcail.bench.store import KEEP_FILES, SuiteStore, read_run_metrics
 from pcail.bench.suites import SMOKE, uses_labels
 from pcail.cli.main import main
-from pcail.config import ALGORITHMS, DISC_GRAD_PENALTY
+from pcail.config import ALGORITHMS, DISC_GRAD_PENALTY, METHOD_VERSIONS
 
 SECTIONS = (
     "Set-up",
@@ -154,6 +154,27 @@ def test_interrupted_run_resumes_and_changed_config_starts_fresh(suite_dir):
     config["ppo"]["norm_reward"] = True
     (folder / "config.json").write_text(json.dumps(config))
     assert plan(SMOKE, store).jobs == []
+    # A cell stored before episode ends were treated gave them value 0: the
+    # same where a task never terminates (Pendulum), stale where one can.
+    del config["episode_ends"]
+    (folder / "config.json").write_text(json.dumps(config))
+    assert plan(SMOKE, store).jobs == []
+    del hopper_config["episode_ends"]
+    hopper.write_text(json.dumps(hopper_config))
+    assert [j.run_id for j in plan(SMOKE, store).jobs] == [
+        "hopper-2iwil/gail/nolabels/s0"
+    ]
+    hopper_config["episode_ends"] = "absorbing"
+    hopper.write_text(json.dumps(hopper_config))
+    assert plan(SMOKE, store).jobs == []
+    # ... and one made by an earlier implementation of its method is rerun.
+    result_path = folder / "result.json"
+    result = json.loads(result_path.read_text())
+    assert result["method_version"] == METHOD_VERSIONS["pcail"] == 2
+    result_path.write_text(json.dumps({**result, "method_version": 1}))
+    assert [j.run_id for j in plan(SMOKE, store).jobs] == [run_id]
+    result_path.write_text(json.dumps(result))
+    assert plan(SMOKE, store).jobs == []
 
 
 def test_changed_labels_stale_the_cells_that_read_them(suite_dir, monkeypatch):
@@ -218,16 +239,19 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     for claim in ("every baseline", "Table I", "few labels", "confidence-weighted BC"):
         assert claim in parts["Claims"]
     assert "at 5 % labeled" in parts["Claims"]  # the Pendulum sweep only
+    sweep = parts["Label-fraction robustness (Fig. 6/8)"]
+    assert "pcail keeps" in sweep and "% score at 5 % labeled" in sweep
+    assert (out / "figures" / "fractions_pendulum-pngail.png").stat().st_size > 1000
     for key in ("pendulum-pngail", "hopper-2iwil"):
         assert (out / "figures" / f"curves_{key}.png").stat().st_size > 1000
         assert f"figures/curves_{key}.png" in parts["Learning curves"]
         assert (out / "figures" / f"signals_{key}.png").stat().st_size > 1000
     # one PCAIL run per dataset, two iterations each, alpha at alpha0 = 1
     signals = parts["PCAIL's signals"]
-    assert "| pendulum-pngail | 1 | 2 | 1.00 | - |" in signals
-    assert "| hopper-2iwil | 1 | 2 | 1.00 | - |" in signals
+    assert "| pendulum-pngail | 1 | 2 | 1.00 | - | 0 of 1 | 0 % |" in signals
+    assert "| hopper-2iwil | 1 | 2 | 1.00 | - | 0 of 1 | 0 % |" in signals
     table = [line for line in signals.splitlines() if line.startswith("|")]
-    assert {line.count("|") for line in table} == {11}  # every row, every column
+    assert {line.count("|") for line in table} == {13}  # every row, every column
     trust = parts["Trust diagnostics"]
     assert "| pendulum-pngail | gail | 1 |" in trust
     assert (

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from pcail.bench import tables
+from pcail.bench.diagnostics import policy_cell
 from pcail.bench.records import RunRecord
 from pcail.bench.stats import cell_stats, iqm, iqm_ci
 
@@ -233,3 +234,15 @@ def test_peak_is_the_best_evaluation_of_each_run():
     ]
     peaks = tables.peak_table(records, {"hop": 0.2}, ["bc-conf"])
     assert peaks[("hop", "bc-conf")].mean == pytest.approx(8.0)
+
+
+def test_the_health_bar_depends_on_how_a_method_weights_its_demonstrations():
+    # weighting every demonstration alike: the 0.95 bar
+    assert policy_cell("gail", [0.97, 0.96, 0.99], []) == "0.970 (over)"
+    assert policy_cell("2iwil", [0.9], [0.99]) == "0.900"
+    # confidence-weighted: read against its own sub-optimal class
+    assert policy_cell("pngail", [0.98], [0.99]) == "0.980"
+    assert policy_cell("pcail-d", [0.98], [0.90]) == (
+        "0.980 (above its sub-optimal class)"
+    )
+    assert policy_cell("wgail", [0.99], []) == "0.990"  # no labels, no class

@@ -30,7 +30,15 @@ def test_metrics_of_mixed_episodes() -> None:
     assert metrics["success_rate"] == pytest.approx(2 / 5)
     assert metrics["path_efficiency"] == pytest.approx((1.5 + 1.2) / 2)
     assert metrics["safety_rate"] == pytest.approx(3 / 5)
-    assert set(metrics) == {"success_rate", "path_efficiency", "safety_rate"}
+    assert metrics["collision_rate"] == pytest.approx(2 / 5)
+    assert metrics["timeout_rate"] == pytest.approx(1 / 5)  # neither: the limit
+    assert set(metrics) == {
+        "success_rate",
+        "path_efficiency",
+        "safety_rate",
+        "collision_rate",
+        "timeout_rate",
+    }
 
 
 def test_path_efficiency_is_nan_without_success() -> None:

@@ -20,6 +20,26 @@ const SPECS: Spec[] = [
       { key: "rollout/return_mean", label: "training return" },
     ],
   },
+  {
+    title: "How evaluation episodes end (USV: a long timeout share is a survival bias)",
+    keys: [
+      { key: "eval/success_rate", label: "success" },
+      { key: "eval/collision_rate", label: "collision" },
+      { key: "eval/timeout_rate", label: "timeout" },
+    ],
+  },
+  {
+    title: "Evaluation episode length",
+    keys: [{ key: "eval/length_mean", label: "mean length (steps)" }],
+  },
+  {
+    title: "Episode ends: D on the absorbing state, terminations per iteration",
+    keys: [
+      { key: "disc/absorbing", label: "D(absorbing)" },
+      { key: "rollout/terminations", label: "terminations", scale: "ends" },
+    ],
+    extraAxes: [{ scale: "ends", side: 1, label: "terminations", grid: { show: false } }],
+  },
   { title: "Alpha schedule", keys: [{ key: "schedule/alpha", label: "alpha" }] },
   {
     title: "Progress rate rho and smoothed return Rbar",
