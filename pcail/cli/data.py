@@ -29,6 +29,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from pcail.cli import labels_io
 from pcail.data.dataset import DatasetError
 from pcail.data.generators import GENERATORS, GeneratorEntry
 
@@ -296,6 +297,7 @@ def register(
         "--list", action="store_true", help="list the files, present or missing"
     )
     fetch.set_defaults(func=_fetch)
+    labels_io.register(sub)
     return data
 
 

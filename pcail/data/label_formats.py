@@ -152,8 +152,10 @@ def _at(where: str, build: Any, *args: Any) -> Any:
 def _ls_tasks(items: Sequence[Item], labeled_at: dict[tuple[int, str], str]) -> str:
     tasks = []
     for n, item in enumerate(items):
-        annotations = [
-            {
+        annotations = []
+        for k, (name, value) in enumerate(item.answers.items()):
+            choice = "optimal" if value >= 0.5 else "sub-optimal"
+            annotation: dict[str, Any] = {
                 "id": n * 1000 + k + 1,
                 "completed_by": {"email": name},
                 "result": [
@@ -162,18 +164,16 @@ def _ls_tasks(items: Sequence[Item], labeled_at: dict[tuple[int, str], str]) -> 
                         "from_name": "label",
                         "to_name": "segment",
                         "type": "choices",
-                        "value": {
-                            "choices": ["optimal" if value >= 0.5 else "sub-optimal"]
-                        },
+                        "value": {"choices": [choice]},
                     }
                 ],
                 "was_cancelled": False,
                 "ground_truth": False,
-                "created_at": labeled_at.get((n, name), utc_now()),
                 "task": n + 1,
             }
-            for k, (name, value) in enumerate(item.answers.items())
-        ]
+            if (n, name) in labeled_at:
+                annotation["created_at"] = labeled_at[(n, name)]
+            annotations.append(annotation)
         tasks.append(
             {
                 "id": n + 1,

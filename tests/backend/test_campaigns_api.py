@@ -387,3 +387,30 @@ def test_import_is_for_researchers_and_bounded(api, pendulum_file, monkeypatch) 
         format="csv",
     )
     assert r.status_code == 413
+
+
+def test_cli_exports_and_imports_over_http(api, pendulum_file, tmp_path) -> None:
+    from fastapi.testclient import TestClient
+
+    from pcail.cli.labels_io import ServiceError, export_labels, import_labels
+
+    ds = _register(api, pendulum_file)
+    source = _labeled_set(api, ds)
+    http = TestClient(
+        api.client.app,
+        base_url="http://testserver/api/v1",
+        headers=api.as_("researcher"),
+    )
+    text = export_labels(http, fmt="labelstudio", set_id=source["id"])
+    path = tmp_path / "tasks.json"
+    path.write_text(text)
+    made = import_labels(http, path, dataset_id=ds["id"], name="cli", fmt="labelstudio")
+    rows = api.call("GET", f"/labels/sets/{made['id']}/segments").json()
+    assert [(s["trajectory"], s["t0"], s["t1"], s["label"]) for s in rows] == [
+        (0, 0, 20, 1.0),
+        (1, 40, 80, 0.0),
+        (4, 10, 30, 1.0),
+    ]
+    path.write_text("traj,t0,t1,value\n0,0,20,maybe\n")
+    with pytest.raises(ServiceError, match=r"422.*value: expected 0 or 1"):
+        import_labels(http, path, dataset_id=ds["id"], name="bad", fmt="csv")
