@@ -182,6 +182,10 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
     cli = venv / "bin" / "pcail"
     version = _run(cli, "--version", cwd=work, env=env, timeout=60)
     assert version.startswith(f"pcail {pcail.__version__}, torch ")  # no commit
+    listed = _run(
+        cli, "data", "fetch", "--list", "--dest", work, cwd=work, env=env, timeout=60
+    )
+    assert len(listed.splitlines()) == 40 and "raw.githubusercontent.com" in listed
     run = work / "run"
     tiny = ("--total-timesteps", "1024", "--n-steps", "128", "--eval-every", "1")
     _run(

@@ -5,7 +5,8 @@ its config (the service id is kept in the suite index, so a second
 invocation waits for the same runs instead of submitting them again); then
 every run is waited for, and a succeeded one is written into its local run
 folder as ``config.json``, ``metrics.jsonl`` (the service's ``time/*`` and
-``eval/*`` series) and ``result.json``, so that ``pcail bench report`` reads
+``eval/*`` series) and ``result.json`` (with the versions of the code the
+worker ran), so that ``pcail bench report`` reads
 remote and local results alike. The dataset paths in the configs must be
 readable by the service's workers (a shared folder, or ``PCAIL_PEER_DEMOS``
 pointing at the same place there). The service client is
@@ -37,8 +38,14 @@ def _client(url: str, token: str | None) -> Any:
     return Client(url, token)
 
 
-def _write_local(store: SuiteStore, job: Job, run: Any, series: dict) -> None:
-    """A finished remote run as a local run folder."""
+def _write_local(
+    store: SuiteStore,
+    job: Job,
+    run: Any,
+    series: dict,
+    versions: dict[str, Any] | None,
+) -> None:
+    """A finished remote run as a local run folder (with the code's versions)."""
     folder = store.run_dir(job.run_id)
     folder.mkdir(parents=True, exist_ok=True)
     config = TrainConfig.from_dict(job.config)
@@ -61,6 +68,7 @@ def _write_local(store: SuiteStore, job: Job, run: Any, series: dict) -> None:
         "env_id": config.env_id,
         "seed": config.seed,
         "remote_id": run.id,
+        "versions": versions,
     }
     (folder / "result.json").write_text(json.dumps(result, indent=2))
     compact_run(folder)
@@ -104,9 +112,9 @@ def submit_suite(
         for remote_id, job in tqdm(waiting, desc=f"bench {suite.name} (remote)"):
             run = client.wait(remote_id, poll_s=poll_s)
             if run.status == "succeeded":
-                _write_local(
-                    store, job, run, client.metrics(remote_id, ["time/*", "eval/*"])
-                )
+                series = client.metrics(remote_id, ["time/*", "eval/*"])
+                versions = client.versions(remote_id)
+                _write_local(store, job, run, series, versions)
                 store.record(job.run_id, "done", remote_id=remote_id)
             else:
                 failed += 1

@@ -253,6 +253,16 @@ class Client:
                 raise TimeoutError(f"run {run_id} still {run.status} after {timeout} s")
             time.sleep(poll_s)
 
+    def versions(self, run_id: int) -> dict[str, Any] | None:
+        """The code a finished run was made with (its ``versions.json``), or
+        None when the service has none for it (a run made before 0.2.0)."""
+        try:
+            return dict(self._request("GET", f"/runs/{run_id}/files/versions"))
+        except RemoteError as exc:
+            if exc.status == 404:
+                return None
+            raise
+
     def metrics(
         self,
         run_id: int,

@@ -18,6 +18,7 @@ from pathlib import Path
 import httpx
 import pytest
 
+import pcail
 from pcail.remote import Client
 from pcail.remote.cli import register
 from pcail.remote.client import RemoteError
@@ -113,6 +114,7 @@ def test_embedded_server_end_to_end(tmp_path, capsys) -> None:
         submit_to_start = (done.started_at - done.created_at).total_seconds()
         print(f"embedded submit-to-start {submit_to_start:.2f} s")
         assert client.metrics(run.id, ["eval/return_mean"])["eval/return_mean"]
+        assert client.versions(run.id)["pcail"] == pcail.__version__
 
         token = client.create_token("cli")
         assert _cli("remote", "--url", url, "--token", token, "wait", str(run.id)) == 0

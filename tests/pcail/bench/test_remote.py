@@ -37,6 +37,9 @@ class FakeClient:
     def wait(self, run_id, *, poll_s=2.0):
         return FakeRun(run_id, status="failed" if run_id == 1 else "succeeded")
 
+    def versions(self, run_id):
+        return {"pcail": "0.2.0", "git_commit": "abc", "torch": "2.13.0"}
+
     def metrics(self, run_id, keys):
         return {
             "time/timesteps": [(0, 128.0), (1, 256.0)],
@@ -56,7 +59,10 @@ def test_submits_waits_and_stores(tmp_path, peer_demos):
     records = load_records(suite, tmp_path)
     assert len(records) == n - 1
     assert records[0].curve == ((128.0, 10.0), (256.0, 15.0))
-    index = SuiteStore(tmp_path, suite.name).index()
+    store = SuiteStore(tmp_path, suite.name)
+    done = [k for k, e in store.index().items() if e["status"] == "done"]
+    assert store.result(done[0])["versions"] == client.versions(0)
+    index = store.index()
     assert sorted(e["status"] for e in index.values()).count("failed") == 1
     again = remote.submit_suite(suite, tmp_path, "http://x", None, client=client)
     assert (again.done_before, again.ran) == (n - 1, 1)
