@@ -22,9 +22,13 @@ import numpy as np
 
 from pcail.data import DatasetError
 from pcail.data.dataset import OPTIONAL_ARRAYS
+from pcail.data.schema import ALIASES, FIELDS
 
 NPZ_ARRAYS = frozenset({"obs", "acts", "episode_starts", *OPTIONAL_ARRAYS})
 """The arrays a pcail ``.npz`` dataset may hold (besides ``meta``)."""
+SCHEMA_ARRAYS = frozenset({*FIELDS, *ALIASES})
+"""The arrays of a user-schema ``.npz`` (pcail.data.schema; no ``meta``, an
+optional ``env_id`` string)."""
 META_MAX_BYTES = 16 * 2**20
 """Largest ``meta`` string (trajectory metadata and provenance)."""
 META_KEYS = ("format_version", "env_id", "structured")
@@ -59,17 +63,19 @@ def check_npz(path: Path, cap: int, label: str) -> None:
             total = 0
             for info in members:
                 name = info.filename.removesuffix(".npy")
-                if name != "meta" and name not in NPZ_ARRAYS:
+                known = NPZ_ARRAYS | SCHEMA_ARRAYS | {"meta", "env_id"}
+                if name not in known:
                     raise DatasetError(
                         f"{label}: unexpected array {name!r}; a dataset holds "
-                        f"meta and {', '.join(sorted(NPZ_ARRAYS))}"
+                        f"meta and {', '.join(sorted(NPZ_ARRAYS))}, or the "
+                        f"schema's {', '.join(FIELDS)} (docs/datasets.md)"
                     )
                 with zf.open(info) as fh:
                     shape, dtype = _header(fh)
                 size = _nbytes(shape, dtype)
-                if name == "meta":
+                if name in ("meta", "env_id"):
                     if dtype.kind != "U" or shape != () or size > META_MAX_BYTES:
-                        raise DatasetError(f"{label}: meta must be a short string")
+                        raise DatasetError(f"{label}: {name} must be a short string")
                     continue
                 _numeric(name, dtype)
                 total += size
@@ -78,8 +84,10 @@ def check_npz(path: Path, cap: int, label: str) -> None:
                         f"{label}: its arrays expand to more than "
                         f"{cap // 2**20} MiB, the limit of this server"
                     )
-            if "meta.npy" not in {m.filename for m in members}:
-                raise DatasetError(f"{label}: not a pcail dataset (no meta)")
+            names = {m.filename.removesuffix(".npy") for m in members}
+            if "meta" not in names:
+                _check_schema_names(names, label)
+                return
             with zf.open("meta.npy") as fh:
                 meta = json.loads(str(np.lib.format.read_array(fh)))
     except DatasetError:
@@ -93,6 +101,20 @@ def check_npz(path: Path, cap: int, label: str) -> None:
         raise DatasetError(
             f"{label}: its meta must name {', '.join(META_KEYS)}; not a pcail dataset"
         )
+
+
+def _check_schema_names(names: set[str], label: str) -> None:
+    """A file without ``meta`` is the user schema: its arrays only, with obs
+    and acts (under either name)."""
+    extra = sorted(names - SCHEMA_ARRAYS - {"env_id"})
+    if extra:
+        raise DatasetError(
+            f"{label}: not a pcail dataset (no meta) and {extra[0]!r} is not a "
+            f"field of the demonstration schema ({', '.join(FIELDS)})"
+        )
+    for name, alias in (("obs", "observations"), ("acts", "actions")):
+        if not {name, alias} & names:
+            raise DatasetError(f"{label}: {name}: required field is missing")
 
 
 def check_npy(path: Path, cap: int, label: str) -> None:

@@ -18,6 +18,7 @@ from sqlalchemy import delete, func, select
 from sqlalchemy.orm import Session
 
 from backend import datasets, models
+from backend.env_policy import DEFAULT_ALLOWED_ENVS, check_env_allowed
 from backend.models import TERMINAL, RunStatus, utcnow
 from backend.queue import RunQueue
 from pcail.config import ConfigError, TrainConfig
@@ -161,15 +162,19 @@ def new_run(
     sweep_id: int | None = None,
     parent_id: int | None = None,
     roots: Sequence[Path] = (),
+    allowed_envs: Sequence[str] = DEFAULT_ALLOWED_ENVS,
 ) -> models.Run:
     """Validate a config and add its pending run (flushed, not committed).
 
-    ``roots`` are the folders a not yet registered dataset path may lie in.
+    ``roots`` are the folders a not yet registered dataset path may lie in;
+    ``allowed_envs`` the tasks the administrator allows
+    (:mod:`backend.env_policy`), checked before anything else.
 
     Raises:
         ConfigError: Naming the field at fault; nothing is added then.
     """
     data = dict(config_data)
+    check_env_allowed(data.get("env_id"), allowed_envs)
     check_tags(data.get("tags") or ())
     if data.get("label_file") is not None:
         raise ConfigError(

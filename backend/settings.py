@@ -15,6 +15,8 @@ from pathlib import Path
 from pydantic import Field, SecretStr, field_validator
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
+from backend.env_policy import DEFAULT_ALLOWED_ENVS
+
 
 class Settings(BaseSettings):
     """Service configuration; each field is the variable ``PCAIL_<NAME>``."""
@@ -90,6 +92,11 @@ class Settings(BaseSettings):
     """Largest body of every other route."""
     max_dataset_mb: float = 1024.0
     """Largest expanded size of a dataset file's arrays (read from its headers)."""
+    allowed_envs: list[str] = Field(default_factory=lambda: list(DEFAULT_ALLOWED_ENVS))
+    """Tasks runs may train on (JSON list): exact ids, ``module:*`` for every id
+    a module registers, ``*`` for any; naming a module lets workers import it,
+    i.e. run its code (backend.env_policy). Default: the paper's seven and
+    gymnasium's MuJoCo and classic-control Box tasks."""
     max_active_runs: int = 200
     """Pending plus running runs one user may have at once (0: no cap)."""
     shutdown_grace_s: float = 30.0
@@ -100,6 +107,8 @@ class Settings(BaseSettings):
     """Built browser app served at ``/``; empty means ``frontend/dist`` if present."""
     cors_origins: list[str] = Field(default_factory=list)
     """Origins allowed to call the API from a browser (JSON list)."""
+    hsts_seconds: int = Field(default=31_536_000, ge=0)
+    """``Strict-Transport-Security`` max-age on answers served over HTTPS (0: none)."""
     host: str = "127.0.0.1"
     """Address the embedded server listens on."""
     port: int = 8000

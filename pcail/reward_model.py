@@ -9,7 +9,8 @@ method's reward formula as one graph over a batch of any size, in raw
 is the reward the generator saw before the running scale
 (``ppo.norm_reward``) divided it. :func:`load_reward` rebuilds it as a numpy
 callable; ``reward.json`` beside it records the method, the widths and the
-formula.
+formula. AIRL's file holds ``f`` itself, the reward its paper recovers:
+its ``-log D = log(1 + pi(a|s) e^-f)`` depends on the policy too.
 """
 
 from __future__ import annotations
@@ -28,11 +29,13 @@ REWARD_META = "reward.json"
 
 class _RewardGraph(nn.Module):
     """``forward(obs, acts, next_obs, dones)`` = the method's ``reward`` on raw
-    transitions. With ``absorbing`` the method reads observations in the
-    absorbing-state encoding (:mod:`pcail.trainer.absorbing`: a last column, 0
-    on real states; a terminal step leads to ``s_a``, the flag alone, with
-    ``done`` 0), so the graph encodes them first; the reward is the step's
-    own, without the absorbing state's value that PPO adds on termination."""
+    transitions (AIRL's: its ``shaped_reward`` f, since its ``-log D`` also
+    reads the current policy's ``log pi``). With ``absorbing`` the method
+    reads observations in the absorbing-state encoding
+    (:mod:`pcail.trainer.absorbing`: a last column, 0 on real states; a
+    terminal step leads to ``s_a``, the flag alone, with ``done`` 0), so the
+    graph encodes them first; the reward is the step's own, without the
+    absorbing state's value that PPO adds on termination."""
 
     def __init__(self, method: Any, absorbing: bool) -> None:
         super().__init__()
@@ -46,15 +49,14 @@ class _RewardGraph(nn.Module):
         next_obs: torch.Tensor,
         dones: torch.Tensor,
     ) -> torch.Tensor:
+        reward = getattr(self.method, "shaped_reward", self.method.reward)
         if not self.absorbing:
-            return self.method.reward(obs, acts, next_obs, dones)
+            return reward(obs, acts, next_obs, dones)
         zero = torch.zeros_like(obs[:, :1])
         s_a = torch.cat([torch.zeros_like(next_obs), torch.ones_like(zero)], 1)
         ends = (dones > 0.5).unsqueeze(1)
         next_in = torch.where(ends, s_a, torch.cat([next_obs, zero], 1))
-        return self.method.reward(
-            torch.cat([obs, zero], 1), acts, next_in, torch.zeros_like(dones)
-        )
+        return reward(torch.cat([obs, zero], 1), acts, next_in, torch.zeros_like(dones))
 
 
 def save_reward(
@@ -92,7 +94,9 @@ def save_reward(
         "act_dim": act_dim,
         "inputs": ["obs", "acts", "next_obs", "dones"],
         "absorbing": absorbing,
-        "formula": "-log D(s, a) (AIRL: f(s, a, s') = g(s, a) + gamma h(s') - h(s))",
+        "formula": "f(s, a, s') = g(s, a) + gamma (1 - done) h(s') - h(s)"
+        if hasattr(method, "shaped_reward")
+        else "-log D(s, a)",
     }
     (out_dir / REWARD_META).write_text(json.dumps(meta, indent=2))
     return path

@@ -218,9 +218,14 @@ def run(
     trainer.save_final()
     if isinstance(trainer, AdversarialTrainer):
         absorbing = bool(getattr(trainer, "absorbing", False))
-        save_reward(
-            trainer.method, out_dir, dataset.obs_dim, dataset.act_dim, absorbing
-        )
+        try:
+            save_reward(
+                trainer.method, out_dir, dataset.obs_dim, dataset.act_dim, absorbing
+            )
+        except Exception as exc:  # torch.export refusing a graph ends no run
+            run_log.info(
+                "learned reward not exported (%s: %s)", type(exc).__name__, exc
+            )
     timesteps = int(getattr(getattr(trainer, "model", None), "num_timesteps", 0))
     result = RunResult(
         config=config,

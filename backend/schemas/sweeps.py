@@ -1,11 +1,17 @@
-"""Sweeps: a grid of algorithms x environments x seeds over a base config."""
+"""Sweeps: a grid of algorithms x environments x seeds x any config fields."""
 
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    StringConstraints,
+    field_validator,
+)
 
 
 class SweepBase(BaseModel):
@@ -14,10 +20,23 @@ class SweepBase(BaseModel):
     name: str = Field(min_length=1, max_length=200)
 
 
+SWEPT_FIELD = r"^[a-z][a-z0-9_]*(\.[a-z][a-z0-9_]*)?$"
+"""A swept config field: a TrainConfig field or ``ppo.<field>`` /
+``params.<field>``."""
+
+NOT_SWEPT = frozenset({"algo", "env_id", "seed", "dataset", "label_file"})
+"""Fields with their own axis (algos, envs, seeds, datasets) or none."""
+
+Scalar = str | int | float | bool | None
+
+
 class SweepCreate(SweepBase):
-    """The grid: one run per (algo, env, seed) on ``base`` with those three set.
+    """The grid: one run per (algo, env, seed, values of ``fields``) on ``base``.
 
     ``datasets`` gives the dataset of each environment (default: ``base``'s).
+    ``fields`` sweeps any other config field, dotted for the nested groups
+    (``params.disc_lr``, ``ppo.n_steps``, ``label_fraction``), over a list of
+    values; several fields make a grid of every combination.
     """
 
     base: dict[str, Any] = Field(default_factory=dict)
@@ -25,6 +44,21 @@ class SweepCreate(SweepBase):
     envs: list[str] = Field(min_length=1, max_length=20)
     seeds: list[int] = Field(default=[0], min_length=1, max_length=50)
     datasets: dict[str, str] = Field(default_factory=dict)
+    fields: dict[
+        Annotated[str, StringConstraints(pattern=SWEPT_FIELD, max_length=80)],
+        Annotated[list[Scalar], Field(min_length=1, max_length=20)],
+    ] = Field(default_factory=dict, max_length=6)
+
+    @field_validator("fields")
+    @classmethod
+    def _own_axes(cls, value: dict[str, list[Scalar]]) -> dict[str, list[Scalar]]:
+        for name in value:
+            if name in NOT_SWEPT:
+                raise ValueError(
+                    f"{name} is not swept through fields (algo, env_id, seed and "
+                    "dataset have their own lists; label files are refused)"
+                )
+        return value
 
 
 class SweepPublic(SweepBase):

@@ -228,6 +228,35 @@ class Client:
         body = self._request("GET", "/runs", params=params)
         return [Run.from_json(r) for r in body["data"]]
 
+    def sweep(
+        self,
+        name: str,
+        *,
+        base: Mapping[str, Any],
+        algos: Sequence[str],
+        envs: Sequence[str],
+        seeds: Sequence[int] = (0,),
+        fields: Mapping[str, Sequence[Any]] | None = None,
+        datasets: Mapping[str, str] | None = None,
+    ) -> dict[str, Any]:
+        """Launch a grid of runs: ``algos x envs x seeds`` and every combination
+        of the values of ``fields`` (dotted config fields, e.g.
+        ``{"params.disc_lr": [1e-4, 3e-4]}``) on ``base``. One invalid run
+        rejects the whole sweep. Returns the sweep with its ``run_ids``."""
+        return self._request(
+            "POST",
+            "/sweeps",
+            json={
+                "name": name,
+                "base": dict(base),
+                "algos": list(algos),
+                "envs": list(envs),
+                "seeds": list(seeds),
+                "fields": {k: list(v) for k, v in (fields or {}).items()},
+                "datasets": dict(datasets or {}),
+            },
+        )
+
     def cancel(self, run_id: int) -> Run:
         """Cancel a pending or running run."""
         return Run.from_json(self._request("POST", f"/runs/{run_id}/cancel"))

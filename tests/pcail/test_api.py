@@ -176,3 +176,18 @@ def test_missing_tracker_package_names_the_extra(monkeypatch, tmp_path):
 def test_train_without_demos_or_dataset_is_an_error(tmp_path):
     with pytest.raises(ConfigError, match="dataset: give a dataset"):
         pcail.train({"algo": "gail", "env_id": "Pendulum-v1"}, out_dir=tmp_path)
+
+
+def test_airls_exported_reward_is_its_shaped_reward(tmp_path, monkeypatch):
+    monkeypatch.syspath_prepend(str(EXAMPLES))
+    result = pcail.train(
+        {**TINY, "algo": "airl", "total_timesteps": 256, "ppo": {**TINY["ppo"]}},
+        demos=_trajectories(2),
+        env=ENV_ID,
+        out_dir=tmp_path / "airl",
+    )
+    meta = json.loads((result.run_dir / "reward.json").read_text())
+    assert meta["algo"] == "airl" and meta["formula"].startswith("f(s, a, s')")
+    obs = np.zeros((2, 2), np.float32)
+    f = result.reward(obs, np.zeros((2, 1)), obs, np.zeros(2))
+    assert f.shape == (2,) and np.isfinite(f).all()

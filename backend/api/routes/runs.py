@@ -93,6 +93,7 @@ def create_run(
         dataset_id=body.dataset_id,
         label_set_id=body.label_set_id,
         roots=request.app.state.settings.allowed_dataset_roots,
+        allowed_envs=request.app.state.settings.allowed_envs,
     )
     service.submit(session, request.app.state.queue, [run])
     return run
@@ -258,6 +259,7 @@ def clone_run(
         label_set_id=source.label_set_id,
         parent_id=source.id,
         roots=request.app.state.settings.allowed_dataset_roots,
+        allowed_envs=request.app.state.settings.allowed_envs,
     )
     service.submit(session, request.app.state.queue, [run])
     return run

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 from fastapi import APIRouter, HTTPException, Request, status
 from sqlalchemy import func, select
@@ -21,6 +22,7 @@ from backend.models import Run, Sweep
 from backend.schemas.common import Page
 from backend.schemas.sweeps import SweepCreate, SweepPublic
 from pcail.config import ConfigError
+from pcail.config_files import complete_ppo
 
 router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 
@@ -47,47 +49,71 @@ def _public(session: SessionDep, sweep: Sweep, hide_paths: bool = False) -> Swee
     )
 
 
+def _with_fields(base: dict[str, Any], swept: dict[str, Any]) -> dict[str, Any]:
+    """``base`` with each dotted field of ``swept`` (``params.disc_lr``) set."""
+    config = run_service.deep_merge(base, {})
+    for name, value in swept.items():
+        group, _, field = name.rpartition(".")
+        target = config.setdefault(group, {}) if group else config
+        if not isinstance(target, dict):
+            raise ConfigError(group, "must be an object to sweep its fields")
+        target[field] = value
+    return config
+
+
 @router.post("", response_model=SweepPublic, status_code=status.HTTP_202_ACCEPTED)
 def create_sweep(
     body: SweepCreate, request: Request, session: SessionDep, user: Researcher
 ) -> SweepPublic:
     """Validate every run of the grid, commit them all, then queue them.
 
-    One bad combination rejects the whole sweep; nothing is stored then.
+    The grid is ``algos x envs x seeds`` times every combination of the
+    values of ``fields``. One bad combination rejects the whole sweep;
+    nothing is stored then.
     """
+    settings = request.app.state.settings
     grid = {"algos": body.algos, "envs": body.envs, "seeds": body.seeds}
-    size = len(body.algos) * len(body.envs) * len(body.seeds)
-    run_service.check_active_cap(session, user.id, request.app.state.settings, size)
+    combos = list(itertools.product(*body.fields.values()))
+    size = len(body.algos) * len(body.envs) * len(body.seeds) * len(combos)
+    run_service.check_active_cap(session, user.id, settings, size)
     sweep = Sweep(
         name=body.name,
         base_config=body.base,
-        grid={**grid, "datasets": body.datasets},
+        grid={**grid, "datasets": body.datasets, "fields": body.fields},
         created_by_id=user.id,
     )
     session.add(sweep)
     session.flush()
     runs = []
+    where = ""
     try:
-        for algo, env_id, seed in itertools.product(body.algos, body.envs, body.seeds):
-            config = {**body.base, "algo": algo, "env_id": env_id, "seed": seed}
+        for algo, env_id, seed, values in itertools.product(
+            body.algos, body.envs, body.seeds, combos
+        ):
+            swept = dict(zip(body.fields, values, strict=True))
+            where = f"{algo} on {env_id}, seed {seed}" + "".join(
+                f", {k}={v}" for k, v in swept.items()
+            )
+            config = _with_fields(body.base, swept)
+            config.update(algo=algo, env_id=env_id, seed=seed)
             if env_id in body.datasets:
                 config["dataset"] = body.datasets[env_id]
+            label = "".join(f" {k}={v}" for k, v in swept.items())
             runs.append(
                 run_service.new_run(
                     session,
-                    config,
+                    complete_ppo(config),
                     user_id=user.id,
-                    name=f"{body.name} {algo} {env_id} s{seed}",
+                    name=f"{body.name} {algo} {env_id} s{seed}{label}",
                     sweep_id=sweep.id,
-                    roots=request.app.state.settings.allowed_dataset_roots,
+                    roots=settings.allowed_dataset_roots,
+                    allowed_envs=settings.allowed_envs,
                 )
             )
     except ConfigError as exc:
         session.rollback()
         reason = str(exc).removeprefix(f"{exc.field}: ")
-        raise ConfigError(
-            exc.field, f"{reason} ({algo} on {env_id}, seed {seed})"
-        ) from exc
+        raise ConfigError(exc.field, f"{reason} ({where})") from exc
     run_service.submit(session, request.app.state.queue, runs)
     return _public(session, sweep)
 

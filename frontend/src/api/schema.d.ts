@@ -1127,7 +1127,9 @@ export interface paths {
          * Create Sweep
          * @description Validate every run of the grid, commit them all, then queue them.
          *
-         *     One bad combination rejects the whole sweep; nothing is stored then.
+         *     The grid is ``algos x envs x seeds`` times every combination of the
+         *     values of ``fields``. One bad combination rejects the whole sweep;
+         *     nothing is stored then.
          */
         post: operations["create_sweep_api_v1_sweeps_post"];
         delete?: never;
@@ -1205,7 +1207,8 @@ export interface paths {
         };
         /**
          * List Envs
-         * @description Every task, with its widths and PPO defaults.
+         * @description Every allowed task (patterns such as ``my_robots:*`` are not listed),
+         *     with its widths and PPO defaults.
          */
         get: operations["list_envs_api_v1_envs_get"];
         put?: never;
@@ -1225,7 +1228,7 @@ export interface paths {
         };
         /**
          * Get Env
-         * @description One task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``).
+         * @description One allowed task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``).
          */
         get: operations["get_env_api_v1_envs__env_id__get"];
         put?: never;
@@ -2745,9 +2748,12 @@ export interface components {
         };
         /**
          * SweepCreate
-         * @description The grid: one run per (algo, env, seed) on ``base`` with those three set.
+         * @description The grid: one run per (algo, env, seed, values of ``fields``) on ``base``.
          *
          *     ``datasets`` gives the dataset of each environment (default: ``base``'s).
+         *     ``fields`` sweeps any other config field, dotted for the nested groups
+         *     (``params.disc_lr``, ``ppo.n_steps``, ``label_fraction``), over a list of
+         *     values; several fields make a grid of every combination.
          */
         SweepCreate: {
             /** Name */
@@ -2770,6 +2776,10 @@ export interface components {
             /** Datasets */
             datasets?: {
                 [key: string]: string;
+            };
+            /** Fields */
+            fields?: {
+                [key: string]: (string | number | boolean | null)[];
             };
         };
         /**
