@@ -83,7 +83,7 @@ class Item:
 def _check_format(fmt: str) -> Format:
     if fmt not in FORMATS:
         raise LabelError(f"format: expected one of {', '.join(FORMATS)}, got {fmt!r}")
-    return fmt  # type: ignore[return-value]
+    return fmt
 
 
 def _int(value: Any, where: str) -> int:
@@ -240,7 +240,9 @@ def _ls_read(text: str | bytes) -> tuple[list[Item], dict[tuple[int, str], str]]
             answers[name] = _ls_choice(ann, at)
             if isinstance(ann.get("created_at"), str):
                 times[(n, name)] = ann["created_at"]
-        meta = task.get("meta") if isinstance(task.get("meta"), dict) else {}
+        meta: dict[str, Any] = (
+            task["meta"] if isinstance(task.get("meta"), dict) else {}
+        )
         try:
             items.append(
                 Item(
@@ -357,7 +359,7 @@ def write_campaign(items: Sequence[Item], fmt: str, meta: dict[str, Any]) -> str
         return "" if x is None else f"{x:g}"
 
     for i in items:
-        rows = list(i.answers.items()) or [("", None)]
+        rows: list[tuple[str, float | None]] = list(i.answers.items()) or [("", None)]
         for name, value in rows:
             writer.writerow(
                 [
