@@ -97,6 +97,10 @@ class Settings(BaseSettings):
     a module registers, ``*`` for any; naming a module lets workers import it,
     i.e. run its code (backend.env_policy). Default: the paper's seven and
     gymnasium's MuJoCo and classic-control Box tasks."""
+    trackers: list[str] = Field(default_factory=list)
+    """Trackers every run's metrics also go to (JSON list of ``tensorboard``,
+    ``mlflow``, ``wandb``; pcail.trackers): event files and offline W&B runs
+    in the run's folder, MLflow at the worker's ``MLFLOW_TRACKING_URI``."""
     max_active_runs: int = 200
     """Pending plus running runs one user may have at once (0: no cap)."""
     shutdown_grace_s: float = 30.0

@@ -30,6 +30,8 @@ from backend.models import Dataset, LabelSet, Run, RunStatus, Worker, utcnow
 from backend.settings import Settings
 from pcail.config import ConfigError, TrainConfig
 from pcail.data import DatasetError
+from pcail.reporting import MultiReporter
+from pcail.trackers import Tracker, open_trackers
 from pcail.train import run as train
 from workers.reporter import DatabaseReporter
 
@@ -128,6 +130,7 @@ def execute(settings: Settings, run_id: int, attempt: int, worker: str) -> str:
         assert run is not None
         session.expunge(run)
     reporter: DatabaseReporter | None = None
+    trackers: list[Tracker] = []
     out_dir: Path | None = None
     try:
         out_dir = output_dir(settings, store, run)
@@ -140,8 +143,13 @@ def execute(settings: Settings, run_id: int, attempt: int, worker: str) -> str:
             flush_points=settings.metrics_flush_points,
             heartbeat_s=settings.heartbeat_s,
         ).start()
-        result = train(config, out_dir=out_dir, reporter=reporter, resume=run.resume)
+        trackers = open_trackers(settings.trackers, config, out_dir)
+        sink = MultiReporter([reporter, *trackers]) if trackers else reporter
+        result = train(config, out_dir=out_dir, reporter=sink, resume=run.resume)
         reporter.close()
+        for tracker in trackers:
+            tracker.close(result.score)
+        trackers = []
         state = RunStatus.cancelled if result.stopped else RunStatus.succeeded
         values: dict[str, Any] = {
             "score": result.score,
@@ -160,6 +168,8 @@ def execute(settings: Settings, run_id: int, attempt: int, worker: str) -> str:
     finally:
         if reporter is not None:
             reporter.close()
+        for tracker in trackers:  # the run failed: its trackers say so
+            tracker.close(None)
         if out_dir is not None:
             _push_outputs(store, run, out_dir)
     finish(factory, run, state, **values)

@@ -1,6 +1,7 @@
 /**
  * Compare: curves of any metric of the chosen runs (`?ids=1,2,3&metric=`),
- * one chart per task, grouped by method, by tag or not at all (`group=`),
+ * one chart per task, grouped by method, by tag, by a config field such as
+ * the one a sweep varied (`group=field&field=params.disc_lr`) or not at all,
  * with the mean and a ±1 std band across a group's runs; the final scores as
  * a methods x tasks table; and the fields where the runs' configs differ.
  */
@@ -13,20 +14,12 @@ import { Chart, PALETTE } from "../../components/Chart";
 import { ScoreTableView } from "./ScoreTableView";
 import { StatusBadge } from "../../components/StatusBadge";
 import { configDiff } from "../../lib/configDiff";
+import { GROUP_LABEL, groupsOf, type GroupBy } from "./groups";
 import { formatNumber } from "../../lib/format";
 import { alignCurves, byKey, smooth, xValues } from "../../lib/series";
 import { groupBy as groupOf, meanBand, scoreTable, type Curve } from "../../lib/stats";
 
 const DEFAULT_METRIC = "eval/return_mean";
-type GroupBy = "algo" | "tag" | "run";
-const GROUP_LABEL: Record<GroupBy, string> = { algo: "method", tag: "tag", run: "nothing (each run)" };
-
-/** The groups a run belongs to: its method, each of its tags, or itself. */
-export function groupsOf(run: RunPublic, by: GroupBy): string[] {
-  if (by === "algo") return [run.algo];
-  if (by === "tag") return run.tags.length ? run.tags : ["(no tag)"];
-  return [`run ${run.id}`];
-}
 
 function metricTitle(metric: string): string {
   return metric === DEFAULT_METRIC ? "Evaluation return" : metric;
@@ -42,7 +35,8 @@ export function ComparePage() {
   const [showRuns, setShowRuns] = useState(false);
   const [idsText, setIdsText] = useState(ids.join(", "));
   const metric = params.get("metric") || DEFAULT_METRIC;
-  const groupBy: GroupBy = (["algo", "tag", "run"] as const).find((g) => g === params.get("group")) ?? "algo";
+  const groupBy: GroupBy = (["algo", "tag", "field", "run"] as const).find((g) => g === params.get("group")) ?? "algo";
+  const groupField = params.get("field") ?? "";
   const [allFields, setAllFields] = useState(false);
   const KEYS = [metric, "time/timesteps"];
   function setParam(name: string, value: string) {
@@ -91,11 +85,11 @@ export function ComparePage() {
 
   const list: RunPublic[] = runs.data?.data ?? [];
   const byEnv = groupOf(list, (r) => r.env_id);
-  const groupNames = [...new Set(list.flatMap((r) => groupsOf(r, groupBy)))];
+  const groupNames = [...new Set(list.flatMap((r) => groupsOf(r, groupBy, groupField)))];
   const color = (group: string) => PALETTE[groupNames.indexOf(group) % PALETTE.length];
   const groupRuns = (runs: RunPublic[]) => {
     const out = new Map<string, RunPublic[]>();
-    for (const r of runs) for (const g of groupsOf(r, groupBy)) out.set(g, [...(out.get(g) ?? []), r]);
+    for (const r of runs) for (const g of groupsOf(r, groupBy, groupField)) out.set(g, [...(out.get(g) ?? []), r]);
     return out;
   };
   const diff = configDiff(list.map((r) => r.config), { all: allFields });
@@ -137,6 +131,22 @@ export function ComparePage() {
             ))}
           </select>
         </label>
+        {groupBy === "field" && (
+          <label>
+            Field
+            <input
+              list="swept-fields"
+              value={groupField}
+              placeholder="params.disc_lr"
+              onChange={(e) => setParam("field", e.target.value)}
+            />
+            <datalist id="swept-fields">
+              {diff.map((row) => (
+                <option key={row.key} value={row.key} />
+              ))}
+            </datalist>
+          </label>
+        )}
         <label className="check">
           <input type="checkbox" checked={showRuns} onChange={(e) => setShowRuns(e.target.checked)} /> Show each run
         </label>

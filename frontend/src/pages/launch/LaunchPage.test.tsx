@@ -69,5 +69,9 @@ describe("LaunchPage", () => {
     expect(screen.getByText("6 runs")).toBeInTheDocument();
     expect(screen.getByRole("button", { name: "Launch sweep" })).toBeEnabled();
     expect(screen.getByLabelText("Dataset for Pendulum-v1")).toHaveValue("4");
+    fireEvent.change(screen.getByLabelText("Swept fields"), {
+      target: { value: "params.disc_lr = 1e-4, 3e-4\nppo.n_epochs = 5, 10" },
+    });
+    expect(screen.getByText("24 runs")).toBeInTheDocument();
   });
 });

@@ -1,7 +1,8 @@
 /**
  * Launch: a form generated from the algorithm's config fields (defaults
  * shown, values checked before submit as the server checks them), dataset
- * and label-set pickers, seeds, and a sweep over algorithms x envs x seeds.
+ * and label-set pickers, seeds, and a sweep over algorithms x envs x seeds x
+ * the values of any config fields.
  * `?from=<run id>` (Clone in the runs table) starts from that run's config.
  */
 import { useQuery } from "@tanstack/react-query";
@@ -16,6 +17,7 @@ import {
   buildConfig,
   initialValues,
   parseSeeds,
+  parseSweptFields,
   problems as findProblems,
   type ConfigField,
   type Values,
@@ -56,6 +58,9 @@ export function LaunchPage() {
   const [sweepEnvs, setSweepEnvs] = useState<Set<string>>(new Set(["Pendulum-v1"]));
   const [datasetId, setDatasetId] = useState<number | null>(null);
   const [sweepDatasets, setSweepDatasets] = useState<Record<string, number>>({});
+  const [sweptText, setSweptText] = useState("");
+  const swept = parseSweptFields(sweptText);
+  const sweptCombinations = Object.values(swept.fields).reduce((n, values) => n * values.length, 1);
   const [labelSetId, setLabelSetId] = useState<number | null>(null);
   const [seedsText, setSeedsText] = useState("0");
   const [name, setName] = useState("");
@@ -139,7 +144,11 @@ export function LaunchPage() {
         ? `there is no ${envId} dataset yet (see below)`
         : "choose a dataset"
       : null;
-  const sweepProblem = sweep && (sweepAlgos.size === 0 || sweepEnvs.size === 0) ? "choose at least one algorithm and one environment" : null;
+  const sweepProblem = !sweep
+    ? null
+    : sweepAlgos.size === 0 || sweepEnvs.size === 0
+      ? "choose at least one algorithm and one environment"
+      : swept.problem && `Swept fields, ${swept.problem}`;
   const shown = (fieldName: string) => submitted || touched.has(fieldName);
   const serverFields = serverError?.fields ?? {};
 
@@ -166,7 +175,15 @@ export function LaunchPage() {
         );
         const made = await unwrap(
           api.POST("/api/v1/sweeps", {
-            body: { name: name || "sweep", base: config, algos: [...sweepAlgos], envs: envList, seeds, datasets: byEnv },
+            body: {
+              name: name || "sweep",
+              base: config,
+              algos: [...sweepAlgos],
+              envs: envList,
+              seeds,
+              datasets: byEnv,
+              fields: swept.fields,
+            },
           }),
         );
         navigate(`/runs?sweep_id=${made.id}`);
@@ -231,7 +248,7 @@ export function LaunchPage() {
             <input type="radio" name="mode" checked={!sweep} onChange={() => setSweep(false)} /> Single run
           </label>
           <label>
-            <input type="radio" name="mode" checked={sweep} onChange={() => setSweep(true)} /> Sweep (algorithms × environments × seeds)
+            <input type="radio" name="mode" checked={sweep} onChange={() => setSweep(true)} /> Sweep (algorithms × environments × seeds × any fields)
           </label>
         </fieldset>
         {!sweep ? (
@@ -329,6 +346,20 @@ export function LaunchPage() {
                 </div>
               ))}
             </fieldset>
+            <label className="wide">
+              Swept fields (optional): one config field a line, then its values
+              <textarea
+                aria-label="Swept fields"
+                rows={3}
+                value={sweptText}
+                placeholder={"params.disc_lr = 1e-4, 3e-4\nppo.n_steps = 256, 512"}
+                onChange={(e) => setSweptText(e.target.value)}
+              />
+              <span className="muted">
+                every combination of these values is run for each algorithm, environment and seed; Compare groups
+                them by the field
+              </span>
+            </label>
             {submitted && (sweepProblem || datasetProblem) && (
               <p className="problem" role="alert">
                 {sweepProblem ?? datasetProblem}
@@ -420,7 +451,7 @@ export function LaunchPage() {
           {sweep ? "Launch sweep" : seeds.length > 1 ? `Launch ${seeds.length} runs` : "Launch"}
         </button>
         <span className="muted">
-          {sweep ? `${sweepAlgos.size * sweepEnvs.size * Math.max(seeds.length, 1)} runs` : ""}
+          {sweep ? `${sweepAlgos.size * sweepEnvs.size * Math.max(seeds.length, 1) * sweptCombinations} runs` : ""}
         </span>
       </div>
     </form>

@@ -1,6 +1,6 @@
 // @vitest-environment node
 import { describe, expect, it } from "vitest";
-import { buildConfig, initialValues, parseSeeds, problem, problems, type ConfigField } from "./form";
+import { buildConfig, initialValues, parseSeeds, parseSweptFields, problem, problems, type ConfigField } from "./form";
 
 const f = (over: Partial<ConfigField>): ConfigField => ({
   name: "x",
@@ -97,5 +97,25 @@ describe("parseSeeds", () => {
     expect(() => parseSeeds("a")).toThrow('"a" is not a seed');
     expect(() => parseSeeds("3-1")).toThrow("runs backwards");
     expect(() => parseSeeds(" ")).toThrow("at least one seed");
+  });
+});
+
+describe("parseSweptFields", () => {
+  it("reads one dotted field a line with typed values", () => {
+    const { fields, problem } = parseSweptFields("params.disc_lr = 1e-4, 3e-4\n\nppo.use_sde=true,false\nlabel_fraction = 0.1\n");
+    expect(problem).toBeNull();
+    expect(fields).toEqual({
+      "params.disc_lr": [1e-4, 3e-4],
+      "ppo.use_sde": [true, false],
+      label_fraction: [0.1],
+    });
+  });
+  it("keeps text values and names the line at fault", () => {
+    expect(parseSweptFields("params.promise_target = fixed_disc, likelihood_gain").fields).toEqual({
+      "params.promise_target": ["fixed_disc", "likelihood_gain"],
+    });
+    expect(parseSweptFields("params.disc_lr 1e-4").problem).toMatch(/line 1/);
+    expect(parseSweptFields("a = 1\nBad.Field = 2").problem).toMatch(/line 2/);
+    expect(parseSweptFields("a = 1\na = 2").problem).toMatch(/given twice/);
   });
 });

@@ -147,3 +147,32 @@ export function parseSeeds(text: string): number[] {
   if (unique.length > 50) throw new Error("at most 50 seeds");
   return unique;
 }
+
+export type SweptFields = Record<string, (string | number | boolean | null)[]>;
+
+/** A sweep's extra axes from text, one field a line: `params.disc_lr = 1e-4, 3e-4`
+ * (a dotted config field, then comma-separated values; numbers, true/false and
+ * null as JSON, anything else as text). Returns the fields or the first problem. */
+export function parseSweptFields(text: string): { fields: SweptFields; problem: string | null } {
+  const fields: SweptFields = {};
+  for (const [i, raw] of text.split("\n").entries()) {
+    const line = raw.trim();
+    if (!line) continue;
+    const eq = line.indexOf("=");
+    const name = eq < 0 ? "" : line.slice(0, eq).trim();
+    const values = eq < 0 ? [] : line.slice(eq + 1).split(",").map((v) => v.trim()).filter(Boolean);
+    if (!/^[a-z][a-z0-9_]*(\.[a-z][a-z0-9_]*)?$/.test(name) || values.length === 0) {
+      return { fields, problem: `line ${i + 1}: write a config field, =, and comma-separated values` };
+    }
+    if (name in fields) return { fields, problem: `line ${i + 1}: ${name} is given twice` };
+    fields[name] = values.map((v) => {
+      try {
+        const parsed: unknown = JSON.parse(v);
+        return typeof parsed === "object" && parsed !== null ? v : (parsed as number | boolean | null);
+      } catch {
+        return v;
+      }
+    });
+  }
+  return { fields, problem: null };
+}
