@@ -21,7 +21,8 @@ import argparse
 import os
 from pathlib import Path
 
-from pcail.bench.suites import SUITES, get_suite
+from pcail.bench.suites import SUITES, Suite, get_suite
+from pcail.config import ConfigError
 
 DEFAULT_ROOT = Path("runs/bench")
 COMMITTED_ROOTS = {
@@ -52,7 +53,10 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
     sub = bench.add_subparsers(dest="bench_command", required=True)
 
     run = sub.add_parser("run", help="run a suite's missing runs (resumable)")
-    run.add_argument("--suite", required=True, choices=list(SUITES))
+    run.add_argument("--suite", choices=list(SUITES))
+    run.add_argument(
+        "--suite-file", help="a suite of your own (YAML, TOML or JSON; see docs)"
+    )
     run.add_argument("--jobs", type=int, default=2, help="worker processes")
     run.add_argument("--out", help=_ROOT_HELP)
     run.add_argument("--remote", help="submit to the run service at this URL")
@@ -66,6 +70,7 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
     report = sub.add_parser("report", help="write report.md and figures")
     report.add_argument("--suite", default="cpu", choices=list(SUITES))
+    report.add_argument("--suite-file", help="the file of a suite of your own")
     report.add_argument("--root", help=_ROOT_HELP)
     report.add_argument("--out", help="where report.md goes (default: --root)")
     report.add_argument(
@@ -108,8 +113,19 @@ def _root(suite: str, given: str | None) -> Path:
     return COMMITTED_ROOTS.get(suite, DEFAULT_ROOT / suite)
 
 
+def _chosen_suite(args: argparse.Namespace) -> Suite:
+    """The built-in ``--suite`` or the one in ``--suite-file``."""
+    if args.suite_file:
+        from pcail.bench.suite_file import load_suite_file
+
+        return load_suite_file(args.suite_file)
+    if not args.suite:
+        raise ConfigError("suite", "give --suite NAME or --suite-file FILE")
+    return get_suite(args.suite)
+
+
 def _run(args: argparse.Namespace) -> int:
-    suite = get_suite(args.suite)
+    suite = _chosen_suite(args)
     root = _root(suite.name, args.out)
     try:
         suite = suite.subset(args.methods, args.datasets, args.seeds)
@@ -135,7 +151,7 @@ def _run(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace) -> int:
     from pcail.bench.report import write_report
 
-    suite = get_suite(args.suite)
+    suite = _chosen_suite(args)
     path = write_report(
         suite, _root(suite.name, args.root), out_dir=args.out, speed_path=args.speed
     )

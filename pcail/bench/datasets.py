@@ -52,6 +52,11 @@ def dataset_path(spec: DatasetSpec, suite_dir: Path) -> Path:
         return path
     if spec.source == "peer-progression":
         return _cached(spec, suite_dir, lambda: _uid_progression(spec))
+    if spec.source == "file":
+        path = Path(spec.ref)
+        if not path.exists():
+            raise DatasetUnavailable(f"{spec.key}: {path} not found")
+        return path
     if spec.source == "bundled":
         from pcail.data.bundle import bundled_dataset_path
 

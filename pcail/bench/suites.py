@@ -22,9 +22,16 @@ import functools
 from collections.abc import Sequence
 from typing import Any, Literal
 
-from pcail.config import ALGORITHMS, PPO_DEFAULTS, AlgoParams, TrainConfig
+from pcail.config import (
+    ALGORITHMS,
+    GENERIC_PPO,
+    PPO_DEFAULTS,
+    AlgoParams,
+    PPOParams,
+    TrainConfig,
+)
 
-Source = Literal["peer", "peer-progression", "bundled", "generated"]
+Source = Literal["peer", "peer-progression", "bundled", "generated", "file"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,10 +46,12 @@ class DatasetSpec:
             ``PCAIL_PEER_DEMOS``), ``peer-progression`` (UID's D1 files of
             one task under that folder, joined in training order and cached
             under the suite folder), ``bundled`` (a dataset shipped with the
-            package) or ``generated`` (made by a registered generator and
-            cached under the suite folder).
+            package), ``generated`` (made by a registered generator and
+            cached under the suite folder) or ``file`` (a user's dataset file
+            or folder, any format ``load_dataset`` reads; a suite file's).
         ref: the path under the peer-demos folder (a folder for
-            ``peer-progression``), the bundled name or the generator name.
+            ``peer-progression``), the bundled name, the generator name or
+            the file's path.
         title: a few words for the report.
         pairs_only: rows are bare state-action pairs (no next states).
         seed: the generator's seed.
@@ -70,15 +79,18 @@ class TaskSpec:
             iterations).
         label_fractions: labeled fractions of the label-using methods; the
             first is the one of the main tables.
+        ppo: PPO settings of its runs; None: the task's defaults (a user's
+            suite file may set them).
     """
 
     dataset: DatasetSpec
     total_timesteps: int
     label_fractions: tuple[float, ...] = (0.2,)
+    ppo: PPOParams | None = None
 
     @property
     def iterations(self) -> int:
-        ppo = PPO_DEFAULTS[self.dataset.env_id]
+        ppo = self.ppo or PPO_DEFAULTS.get(self.dataset.env_id, GENERIC_PPO)
         return -(-self.total_timesteps // (ppo.n_envs * ppo.n_steps))
 
 
@@ -208,6 +220,7 @@ class Suite:
             record_all_episodes=False,
             checkpoint_every=self.checkpoint_every,
             device="cpu",
+            ppo=task.ppo,
             params=dataclasses.replace(self.params, **dict(overrides)),
             tags=("bench", f"suite:{self.name}", spec.run_id),
         )
