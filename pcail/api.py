@@ -115,7 +115,9 @@ def _register_env(env: Callable[..., Any]) -> str:
     return env_id
 
 
-def _demos_dataset(demos: Demos, env_id: str) -> Dataset:
+def _demos_dataset(
+    demos: Dataset | Mapping[str, Any] | Sequence[Any], env_id: str
+) -> Dataset:
     from pcail.data import schema
 
     if isinstance(demos, Dataset):

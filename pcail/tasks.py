@@ -128,7 +128,8 @@ def describe_task(env_id: str) -> TaskInfo:
                     f"({space}); every method here needs Box (continuous) "
                     "observation and action spaces",
                 )
-        act = spaces["action"]
+        act = env.action_space
+        assert isinstance(act, gym.spaces.Box)
         spec = env.spec
         limit = spec.max_episode_steps if spec is not None else None
         return TaskInfo(

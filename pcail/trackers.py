@@ -25,7 +25,7 @@ import importlib
 import json
 import math
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -165,7 +165,7 @@ class WandbTracker(Tracker):
         self.run.finish(exit_code=0 if score is not None else 1)
 
 
-_CLASSES: dict[str, type[Tracker]] = {
+_CLASSES: dict[str, Callable[[TrainConfig, Path], Tracker]] = {
     "tensorboard": TensorBoardTracker,
     "mlflow": MLflowTracker,
     "wandb": WandbTracker,

@@ -173,7 +173,7 @@ def from_arrays(
         ends |= flags[name]
     ends[-1] = True
     starts = np.concatenate([[0], np.flatnonzero(ends[:-1]) + 1]).astype(np.int64)
-    optional: dict[str, np.ndarray | None] = {}
+    optional: dict[str, Any] = {}
     if next_obs is not None:
         nxt = _field("next_obs", next_obs, n, 2)
         if nxt.shape[1] != obs_a.shape[1]:
