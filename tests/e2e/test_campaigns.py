@@ -5,7 +5,8 @@ context: the reviewer opens a campaign on the bundled Pendulum set with
 full overlap, both labelers answer their queues (neither sees the other's
 answer before giving their own), the agreement appears, the reviewer
 resolves the disagreements in the item view, freezes the campaign into a
-label set, and a tiny run trains on it. Screenshots:
+label set, exports it from the page as Label Studio tasks and imports the
+file back, and a tiny run trains on the frozen set. Screenshots:
 ``test-artifacts/campaign-*.png``.
 """
 
@@ -74,7 +75,7 @@ def _answer_queue(page, label_of) -> list[str]:
 
 
 def test_two_labelers_and_a_reviewer_freeze_a_campaign_a_run_trains_on(
-    stack, chromium
+    stack, chromium, tmp_path
 ) -> None:
     for name in ("ann", "ben"):
         _labeler(stack, name)
@@ -161,6 +162,22 @@ def test_two_labelers_and_a_reviewer_freeze_a_campaign_a_run_trains_on(
     expect(frozen).to_contain_text("Frozen into label set")
     label_set_id = int(re.search(r"#(\d+)", frozen.inner_text())[1])
     shot(reviewer, "campaign-frozen")
+
+    # the page's files panel: the frozen set out as Label Studio tasks, and back in
+    files = reviewer.get_by_role("region", name="Files")
+    files.get_by_label(re.compile(r"^Format")).select_option("labelstudio")
+    files.get_by_label(re.compile(r"^Label set")).select_option(str(label_set_id))
+    with reviewer.expect_download() as download:
+        files.get_by_role("link", name="Export label set").click()
+    exported = tmp_path / "tasks.json"
+    download.value.save_as(exported)
+    form = files.get_by_role("form", name="Import")
+    form.get_by_label(re.compile(r"^Name")).fill("from label studio")
+    form.get_by_label(re.compile(r"^File")).set_input_files(str(exported))
+    form.get_by_role("button", name="Import").click()
+    imported = form.get_by_role("status")
+    expect(imported).to_contain_text("Imported label set #")
+    imported_id = int(re.search(r"#(\d+)", imported.inner_text())[1])
     reviewer_ctx.close()
 
     with stack.http() as client:
@@ -171,6 +188,10 @@ def test_two_labelers_and_a_reviewer_freeze_a_campaign_a_run_trains_on(
             "ben@example.org",
         ]
         segments = client.get(f"/labels/sets/{label_set_id}/segments").json()
+        back = client.get(f"/labels/sets/{imported_id}/segments").json()
+        assert [(s["trajectory"], s["t0"], s["t1"], s["label"]) for s in back] == [
+            (s["trajectory"], s["t0"], s["t1"], s["label"]) for s in segments
+        ]
         decided = {
             (i["trajectory"], i["t0"]): float(i["trajectory"] % 2 == 0) for i in items
         }
