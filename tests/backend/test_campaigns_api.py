@@ -414,3 +414,22 @@ def test_cli_exports_and_imports_over_http(api, pendulum_file, tmp_path) -> None
     path.write_text("traj,t0,t1,value\n0,0,20,maybe\n")
     with pytest.raises(ServiceError, match=r"422.*value: expected 0 or 1"):
         import_labels(http, path, dataset_id=ds["id"], name="bad", fmt="csv")
+
+
+def test_queue_follows_the_suggestion_ranking_then_plan_order() -> None:
+    from backend.campaigns import next_for
+    from backend.models import CampaignAnswer, CampaignItem
+
+    items = [
+        CampaignItem(id=k, position=k, trajectory=traj, t0=0, t1=20)
+        for k, traj in enumerate([0, 1, 2, 1])
+    ]
+    answers = {
+        k: [CampaignAnswer(item_id=k, labeler="ann", label=None)] for k in range(4)
+    }
+    answers[1][0].label = 1.0  # answered: never next again
+    assert next_for("ann", items, answers, {}).id == 0  # no ranking: plan order
+    # trajectory 1 most uncertain, then 2; trajectory 0 unranked (fully labeled)
+    assert next_for("ann", items, answers, {1: 0, 2: 1}).id == 3
+    assert next_for("ann", items, answers, {2: 0, 1: 1}).id == 2
+    assert next_for("ben", items, answers, {}) is None
