@@ -21,7 +21,7 @@ from backend import datasets, models
 from backend.env_policy import DEFAULT_ALLOWED_ENVS, check_env_allowed
 from backend.models import TERMINAL, RunStatus, utcnow
 from backend.queue import RunQueue
-from pcail.config import ConfigError, TrainConfig
+from pcail.config import NEEDS_NEXT_OBS, READS_LABELS, ConfigError, TrainConfig
 from pcail.data.env_ids import env_dims
 
 
@@ -108,6 +108,48 @@ def check_fits(config: TrainConfig, dataset: models.Dataset) -> None:
         )
 
 
+def _shown(dataset: models.Dataset) -> str:
+    """How a message names a dataset: its name, never a server path."""
+    return f"dataset {dataset.id}" if "/" in dataset.name[:1] else dataset.name
+
+
+def check_can_run(
+    config: TrainConfig, dataset: models.Dataset, label_set: models.LabelSet | None
+) -> None:
+    """Refuse a run that is sure to fail: labels or next states it cannot have.
+
+    A label-reading method (:data:`pcail.config.READS_LABELS`) needs a label
+    set, or labels simulated at ``label_fraction > 0`` from the dataset's
+    ground-truth confidence; AIRL needs next states.
+
+    Raises:
+        ConfigError: Saying what to choose instead, in the form's terms.
+    """
+    stats = dataset.stats or {}
+    if config.algo in READS_LABELS and label_set is None:
+        if not stats.get("has_confidence"):
+            raise ConfigError(
+                "label_set_id",
+                f"{config.algo} reads labels, and {_shown(dataset)} has no "
+                "ground-truth confidence to simulate them from: choose a label set "
+                "of this dataset, or a method that reads no labels (gail, airl, "
+                "wgail, bc)",
+            )
+        if config.label_fraction <= 0:
+            raise ConfigError(
+                "label_fraction",
+                f"{config.algo} reads labels: set a label fraction above 0, or "
+                "choose a label set",
+            )
+    if config.algo in NEEDS_NEXT_OBS and not stats.get("has_next_obs", True):
+        raise ConfigError(
+            "dataset",
+            f"{config.algo} needs next states, and {_shown(dataset)} holds only "
+            "state-action pairs: choose a dataset of whole trajectories, or "
+            "another method",
+        )
+
+
 def _label_set(
     session: Session, label_set_id: int | None, dataset: models.Dataset
 ) -> models.LabelSet | None:
@@ -187,6 +229,7 @@ def new_run(
     config = TrainConfig.from_dict(data)
     check_fits(config, dataset)
     label_set = _label_set(session, label_set_id, dataset)
+    check_can_run(config, dataset, label_set)
     run = models.Run(
         name=name,
         algo=config.algo,

@@ -33,6 +33,16 @@ ALGORITHMS = (
 )
 """Every training method, in the order ``pcail algos`` lists them."""
 
+READS_LABELS = frozenset(
+    {"pcail", "pcail-d", "pcail-s", "2iwil", "icgail", "pngail", "bc-conf"}
+)
+"""Methods that read labels: a label set, or labels simulated at
+``label_fraction`` from the dataset's ground-truth confidence (each adversarial
+method's ``needs_labels``; bc-conf's confidence classifier)."""
+
+NEEDS_NEXT_OBS = frozenset({"airl"})
+"""Methods that need next states, so cannot train on bare state-action pairs."""
+
 METHOD_VERSIONS: dict[str, int] = {"pcail": 2, "pcail-s": 2}
 """The implementation version of each method whose behaviour changed without
 a config change (1 where not listed); ``result.json`` records it and the bench

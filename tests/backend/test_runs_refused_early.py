@@ -1,0 +1,56 @@
+"""Runs that cannot succeed are refused at submission (422), in the form's terms."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from pcail.data.dataset import Dataset
+
+
+def _demos(tmp_path, name: str, *, confidence: bool, pairs: bool = False) -> str:
+    rng = np.random.default_rng(0)
+    n = 40
+    data = Dataset(
+        obs=rng.normal(size=(n, 3)).astype(np.float32),
+        acts=rng.uniform(-1, 1, size=(n, 1)).astype(np.float32),
+        episode_starts=np.array([0, 20]),
+        env_id="Pendulum-v1",
+        structured=not pairs,
+        confidence=rng.uniform(size=n).astype(np.float32) if confidence else None,
+    )
+    return str(data.save(tmp_path / name))
+
+
+def _post(api, algo: str, dataset: str, **changes):
+    config = {"algo": algo, "env_id": "Pendulum-v1", "dataset": dataset, **changes}
+    return api.call("POST", "/runs", json={"config": config})
+
+
+def test_label_methods_without_confidence_or_labels_are_422(api, tmp_path) -> None:
+    bare = _demos(tmp_path, "bare.npz", confidence=False)
+    for algo in ("pcail", "2iwil", "bc-conf"):
+        r = _post(api, algo, bare)
+        assert r.status_code == 422, r.text
+        body = r.json()
+        assert body["field"] == "label_set_id"
+        assert "no ground-truth confidence" in body["detail"]
+        assert "choose a label set" in body["detail"]
+        assert str(tmp_path) not in body["detail"]
+    assert api.call("GET", "/runs").json()["count"] == 0
+    assert _post(api, "gail", bare).status_code == 202
+
+
+def test_label_fraction_zero_without_a_label_set_is_422(api, tmp_path) -> None:
+    scored = _demos(tmp_path, "scored.npz", confidence=True)
+    r = _post(api, "pcail", scored, label_fraction=0.0)
+    assert r.status_code == 422 and r.json()["field"] == "label_fraction", r.text
+    assert _post(api, "pcail", scored, label_fraction=0.2).status_code == 202
+
+
+def test_airl_on_bare_pairs_is_422(api, tmp_path) -> None:
+    pairs = _demos(tmp_path, "pairs.npz", confidence=True, pairs=True)
+    r = _post(api, "airl", pairs)
+    assert r.status_code == 422, r.text
+    assert r.json()["field"] == "dataset"
+    assert "needs next states" in r.json()["detail"]
+    assert str(tmp_path) not in r.json()["detail"]
