@@ -88,8 +88,9 @@ class Answer(BaseModel):
 
 
 class ItemPublic(BaseModel):
-    """An item: a labeler sees the others' answers only once they answered it
-    and never its gold label; researchers see everything."""
+    """An item: whoever it is assigned to sees the others' answers only once
+    they answered it; a labeler never sees its status or gold label;
+    researchers see everything on items they are not waiting to answer."""
 
     id: int
     trajectory: int

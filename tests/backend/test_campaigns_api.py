@@ -433,3 +433,18 @@ def test_queue_follows_the_suggestion_ranking_then_plan_order() -> None:
     assert next_for("ann", items, answers, {1: 0, 2: 1}).id == 3
     assert next_for("ann", items, answers, {2: 0, 1: 1}).id == 2
     assert next_for("ben", items, answers, {}) is None
+
+
+def test_a_researcher_labeling_answers_blind_too(api, team) -> None:
+    ds, ann, _ = team
+    me = api.call("GET", "/auth/me").json()
+    campaign = _open(api, ds, [ann, me], gold_items=1)
+    cid = campaign["id"]
+    _answer_all(api, campaign, "ann@x.org", lambda item: 1)
+    item = api.call("GET", f"/campaigns/{cid}/next").json()
+    assert item["others"] is None and item["gold"] is None and item["status"] is None
+    after = api.call(
+        "POST", f"/campaigns/{cid}/items/{item['id']}/answer", json={"label": 1}
+    ).json()
+    assert after["others"][0]["labeler"] == "ann@x.org"
+    assert after["status"] == "agreed"

@@ -116,9 +116,10 @@ def _item(
     item: CampaignItem, answers: list[CampaignAnswer], rule: str, user: User
 ) -> ItemPublic:
     mine = next((a for a in answers if a.labeler == user.email), None)
-    researcher = _researcher(user)
+    blind = mine is not None and mine.label is None
+    researcher = _researcher(user) and not blind
     state, value = service.decide(item, answers, rule)
-    sees_others = researcher or (mine is not None and mine.label is not None)
+    sees_others = not blind and (researcher or mine is not None)
     return ItemPublic(
         id=item.id,
         trajectory=item.trajectory,

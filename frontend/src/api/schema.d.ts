@@ -2095,8 +2095,9 @@ export interface components {
         };
         /**
          * ItemPublic
-         * @description An item: a labeler sees the others' answers only once they answered it
-         *     and never its gold label; researchers see everything.
+         * @description An item: whoever it is assigned to sees the others' answers only once
+         *     they answered it; a labeler never sees its status or gold label;
+         *     researchers see everything on items they are not waiting to answer.
          */
         ItemPublic: {
             /** Id */
