@@ -8,7 +8,8 @@ field                     shape, type          meaning
 ========================  ===================  =================================
 ``obs``                   (N, obs_dim) float   the state the action was taken in
 ``acts``                  (N, act_dim) float   the action
-``next_obs`` (optional)   (N, obs_dim) float   the state after the step
+``next_obs`` (optional)   (N, obs_dim) float   the state after the step (else
+                                               the next row's, NaN at episode ends)
 ``terminated`` (opt.)     (N,) bool            the step reached a terminal state
 ``truncated`` (opt.)      (N,) bool            the episode was cut after the step
 ``rews`` (optional)       (N,) float           the true reward, for reports only
@@ -41,7 +42,7 @@ from typing import Any
 
 import numpy as np
 
-from pcail.data.dataset import Dataset, DatasetError
+from pcail.data.dataset import Dataset, DatasetError, next_obs_from_order
 
 FIELDS = (
     "obs",
@@ -181,6 +182,8 @@ def from_arrays(
                 f"next_obs: width {nxt.shape[1]}, obs has {obs_a.shape[1]}"
             )
         optional["next_obs"] = nxt.astype(np.float32)
+    else:
+        optional["next_obs"] = next_obs_from_order(obs_a.astype(np.float32), starts)
     if rews is not None:
         rew_a = _field("rews", rews, n, 1)
         _finite("rews", rew_a)

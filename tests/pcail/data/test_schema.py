@@ -40,8 +40,11 @@ def test_episode_ends_split_into_terminal_and_cut():
     assert data.next_obs is not None and data.labels is not None
     assert np.isnan(data.labels[4:]).all() and (data.labels[:4] == 1).all()
     # Without end flags the set is one trajectory.
-    one = from_arrays(np.zeros((5, 2)), np.zeros((5, 1)), env_id=ENV)
+    one = from_arrays(np.arange(10.0).reshape(5, 2), np.zeros((5, 1)), env_id=ENV)
     assert one.episode_starts.tolist() == [0] and not one.terminals.any()
+    # Without next_obs the next row's state, unknown (NaN) at an episode's end.
+    np.testing.assert_array_equal(one.next_obs[0], [2, 3])
+    assert np.isnan(one.next_obs[4]).all()
 
 
 @pytest.mark.parametrize(
