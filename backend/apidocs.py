@@ -17,6 +17,8 @@ from fastapi.openapi.docs import get_redoc_html, get_swagger_ui_html
 from fastapi.responses import HTMLResponse, RedirectResponse, Response
 from fastapi.staticfiles import StaticFiles
 
+from backend import csp
+
 ASSETS_URL = "/api/v1/docs-assets"
 OUTSIDE = ("https://cdn.redoc.ly/redoc/logo-mini.svg",)
 """Addresses inside the bundles that would be fetched from outside."""
@@ -27,6 +29,12 @@ def assets_dir() -> Path:
     import fastapi_offline
 
     return Path(fastapi_offline.__file__).resolve().parent / "static"
+
+
+def _with_policy(page: HTMLResponse) -> HTMLResponse:
+    """The page with a CSP that allows its own inline start-up script only."""
+    page.headers["Content-Security-Policy"] = csp.page_policy(bytes(page.body).decode())
+    return page
 
 
 def mount_docs(app: FastAPI, prefix: str) -> None:
@@ -49,24 +57,31 @@ def mount_docs(app: FastAPI, prefix: str) -> None:
 
     @app.get(f"{prefix}/docs", include_in_schema=False)
     async def swagger_ui() -> HTMLResponse:
-        return get_swagger_ui_html(
-            openapi_url=openapi_url,
-            title=title,
-            swagger_js_url=f"{ASSETS_URL}/swagger-ui-bundle.js",
-            swagger_css_url=f"{ASSETS_URL}/swagger-ui.css",
-            swagger_favicon_url=f"{ASSETS_URL}/favicon.png",
-            # No validator badge: it would ask validator.swagger.io.
-            swagger_ui_parameters={"persistAuthorization": True, "validatorUrl": None},
+        return _with_policy(
+            get_swagger_ui_html(
+                openapi_url=openapi_url,
+                title=title,
+                swagger_js_url=f"{ASSETS_URL}/swagger-ui-bundle.js",
+                swagger_css_url=f"{ASSETS_URL}/swagger-ui.css",
+                swagger_favicon_url=f"{ASSETS_URL}/favicon.png",
+                # No validator badge: it would ask validator.swagger.io.
+                swagger_ui_parameters={
+                    "persistAuthorization": True,
+                    "validatorUrl": None,
+                },
+            )
         )
 
     @app.get(f"{prefix}/redoc", include_in_schema=False)
     async def redoc() -> HTMLResponse:
-        return get_redoc_html(
-            openapi_url=openapi_url,
-            title=title,
-            redoc_js_url=f"{ASSETS_URL}/redoc.standalone.js",
-            redoc_favicon_url=f"{ASSETS_URL}/favicon.png",
-            with_google_fonts=False,
+        return _with_policy(
+            get_redoc_html(
+                openapi_url=openapi_url,
+                title=title,
+                redoc_js_url=f"{ASSETS_URL}/redoc.standalone.js",
+                redoc_favicon_url=f"{ASSETS_URL}/favicon.png",
+                with_google_fonts=False,
+            )
         )
 
     @app.get("/docs", include_in_schema=False)

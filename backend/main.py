@@ -99,7 +99,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_methods=["*"],
             allow_headers=["*"],
         )
-    app.add_middleware(SecurityHeaders)
+    app.add_middleware(SecurityHeaders, hsts_seconds=settings.hsts_seconds)
     _add_error_handlers(app)
     redact_access_log()
     app.include_router(api_router, prefix=API_PREFIX)

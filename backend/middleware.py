@@ -1,8 +1,11 @@
 """ASGI guards in front of every route: security headers, body limits, auth first.
 
-:class:`SecurityHeaders` adds ``X-Content-Type-Options``, ``Referrer-Policy``
-and frame protection (same origin only, so the dashboard still embeds the
-replay viewer) to every response.
+:class:`SecurityHeaders` adds ``X-Content-Type-Options``, ``Referrer-Policy``,
+frame protection (same origin only, so the dashboard still embeds the
+replay viewer) and the Content-Security-Policy (:mod:`backend.csp`) to every
+response, and ``Strict-Transport-Security`` to those served over HTTPS
+(``PCAIL_HSTS_SECONDS``; behind a proxy, the scheme its ``X-Forwarded-Proto``
+gives when uvicorn trusts it, see docs/deploy.md).
 
 :class:`RequestGuard` bounds what a request may make the service read:
 
@@ -26,13 +29,14 @@ from starlette.concurrency import run_in_threadpool
 from starlette.responses import JSONResponse
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from backend import csp
 from backend.settings import Settings
 
 SECURITY_HEADERS = (
     (b"x-content-type-options", b"nosniff"),
     (b"referrer-policy", b"same-origin"),
     (b"x-frame-options", b"SAMEORIGIN"),
-    (b"content-security-policy", b"frame-ancestors 'self'"),
+    (b"content-security-policy", csp.DASHBOARD.encode()),
     (b"cross-origin-opener-policy", b"same-origin"),
 )
 """Headers every response carries (unless a route set them itself)."""
@@ -52,21 +56,25 @@ class BodyTooLarge(HTTPException):
 
 
 class SecurityHeaders:
-    """Adds :data:`SECURITY_HEADERS` to every HTTP response."""
+    """Adds :data:`SECURITY_HEADERS` to every HTTP response, and HSTS over HTTPS."""
 
-    def __init__(self, app: ASGIApp) -> None:
+    def __init__(self, app: ASGIApp, hsts_seconds: int = 0) -> None:
         self.app = app
+        self.hsts = f"max-age={hsts_seconds}".encode() if hsts_seconds > 0 else None
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
+        extra = list(SECURITY_HEADERS)
+        if self.hsts is not None and scope.get("scheme") == "https":
+            extra.append((b"strict-transport-security", self.hsts))
 
         async def send_with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 headers = list(message.get("headers", []))
                 present = {k.lower() for k, _ in headers}
-                headers += [(k, v) for k, v in SECURITY_HEADERS if k not in present]
+                headers += [(k, v) for k, v in extra if k not in present]
                 message["headers"] = headers
             await send(message)
 

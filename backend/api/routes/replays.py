@@ -16,12 +16,13 @@ import gzip
 import json
 from importlib.metadata import version
 from typing import TYPE_CHECKING, Annotated, Any
+from urllib.parse import urlsplit
 
 from fastapi import APIRouter, HTTPException, Query, Request, Response, status
-from fastapi.responses import FileResponse
+from fastapi.responses import FileResponse, PlainTextResponse
 from sqlalchemy import select
 
-from backend import blind
+from backend import blind, csp
 from backend.api.routes.datasets import read_dataset_file
 from backend.artifacts import ArtifactStore
 from backend.deps import Id, Labeler, SessionDep, SettingsDep
@@ -271,10 +272,52 @@ def viewer_page() -> FileResponse:
     return FileResponse(VIEWER_DIR / "viewer.html")
 
 
+CLIENT_PARAMETERS = frozenset({"playbackPath", "darkMode", "hideViserLogo"})
+"""The only query parameters the client page accepts (never ``websocket``)."""
+
+
+def _client_query_problem(request: Request) -> str | None:
+    """Why the client may not open with this query, or None.
+
+    The client would connect to any ``?websocket=`` server and render its HTML
+    on this origin, and play any ``?playbackPath=`` file (which can hold HTML
+    too): only replays of this service (``blob:`` URLs the viewer made, or
+    same-origin paths) are allowed, and no other parameter.
+    """
+    unknown = sorted(set(request.query_params) - CLIENT_PARAMETERS)
+    if unknown:
+        return (
+            f"the 3D client takes only {', '.join(sorted(CLIENT_PARAMETERS))}; "
+            f"refused: {', '.join(unknown)} (it connects to no websocket server)"
+        )
+    target = request.query_params.get("playbackPath")
+    if target is None:
+        return None
+    parts = urlsplit(target)
+    if parts.scheme == "blob":
+        parts = urlsplit(parts.path)
+    elif not parts.scheme and not parts.netloc:
+        return None  # a path on this service
+    host = request.headers.get("host", "")
+    if parts.scheme in ("http", "https") and parts.netloc.lower() == host.lower():
+        return None
+    return "playbackPath must be a replay of this service (its own origin)"
+
+
 @router.get("/viewer/client/", include_in_schema=False)
-def viser_client() -> FileResponse:
-    """viser's own client build, which plays ``?playbackPath=<.viser URL>``."""
-    return FileResponse(viser_client_index())
+def viser_client(request: Request) -> Response:
+    """viser's own client build, which plays ``?playbackPath=<.viser URL>``.
+
+    It is refused (400) with a ``websocket`` target, another parameter, or a
+    replay from another origin; it is served with its own CSP
+    (:func:`backend.csp.viser_client_policy`).
+    """
+    problem = _client_query_problem(request)
+    if problem is not None:
+        return PlainTextResponse(problem, status_code=status.HTTP_400_BAD_REQUEST)
+    index = viser_client_index()
+    policy = csp.viser_client_policy(index, index.stat().st_mtime_ns)
+    return FileResponse(index, headers={"Content-Security-Policy": policy})
 
 
 @router.get("/viewer/{name}", include_in_schema=False)

@@ -8,11 +8,20 @@
  *   api=<url>                      the API root (default: the page's parent)
  *   controls=0                     no play bar (the embedding page has its own)
  * The API token comes from the URL fragment (#token=...), then this tab's
- * sessionStorage or localStorage key "pcail.token".
+ * sessionStorage or localStorage key "pcail.token". Every URL must be of this
+ * page's own origin: another one is refused, so the token never leaves it.
  */
 (function () {
   "use strict";
   const params = new URLSearchParams(location.search);
+  const note = document.getElementById("note");
+  const foreign = ["api", "replay", "timeline"].filter(
+    (name) => params.get(name) && !PcailReplay.sameOrigin(params.get(name)));
+  if (foreign.length) {
+    note.textContent = "refused: " + foreign.join(", ") +
+      " names another origin; the viewer talks only to " + location.origin;
+    return;
+  }
   const api = new URL(params.get("api") || "../", location.href).href;
   const fragment = new URLSearchParams(location.hash.slice(1));
   if (fragment.get("token")) {
@@ -28,7 +37,6 @@
   });
   window.viewer = viewer;
   const title = document.getElementById("title");
-  const note = document.getElementById("note");
 
   const ghost = new URLSearchParams();
   if (params.get("ghost_dataset")) {

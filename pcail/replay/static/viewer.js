@@ -16,7 +16,8 @@
  * drives the client only through its playback time field (typing a time
  * seeks and pauses the client), and reaches into the client's scene for the
  * follow camera only (if that fails, following is unavailable).
- * Plain ES2020, no dependencies, no network access besides the given URLs.
+ * Plain ES2020, no dependencies, no network access besides the given URLs,
+ * which must be of the page's own origin (the token is never sent elsewhere).
  */
 (function () {
   "use strict";
@@ -40,8 +41,23 @@
     return Math.abs(value) >= 1000 ? value.toFixed(0) : value.toFixed(3);
   }
 
-  /** Fetch with the API token; rejects on HTTP errors with the server's text. */
+  /** Whether `url` (relative or absolute) is of this page's origin. */
+  function sameOrigin(url) {
+    try {
+      return new URL(url, location.href).origin === location.origin;
+    } catch (error) {
+      return false;
+    }
+  }
+
+  /**
+   * Fetch with the API token; rejects on HTTP errors with the server's text,
+   * and refuses a URL of another origin (the token stays with this service).
+   */
   async function fetchAuthorized(url, token) {
+    if (!sameOrigin(url)) {
+      throw new Error(url + ": refused, another origin than " + location.origin);
+    }
     const headers = token ? { Authorization: "Bearer " + token } : {};
     const response = await fetch(url, { headers });
     if (!response.ok) {
@@ -434,5 +450,5 @@
     }
   }
 
-  window.PcailReplay = { Viewer, LiveFollower, fetchAuthorized };
+  window.PcailReplay = { Viewer, LiveFollower, fetchAuthorized, sameOrigin };
 })();
