@@ -13,14 +13,14 @@ import signal
 import sys
 from pathlib import Path
 
-from backend import bootstrap, migrate
+from backend import bootstrap, migrate, suite_datasets
 from backend.db import session_factory
 from backend.settings import Settings
 from backend.supervisor import Supervisor
 
 
 def prepare(settings: Settings) -> str | None:
-    """Migrate, create the first admin and register bundled datasets.
+    """Migrate, create the first admin, register bundled and suite datasets.
 
     The data dir and the SQLite file are made readable by this user only.
 
@@ -33,6 +33,8 @@ def prepare(settings: Settings) -> str | None:
     with session_factory(settings.sqlalchemy_url)() as session:
         password = bootstrap.ensure_admin(session, settings)
         bootstrap.register_bundled(session, settings)
+        if settings.suite_datasets:
+            suite_datasets.register_suite_datasets(session, settings)
     return password
 
 

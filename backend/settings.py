@@ -107,6 +107,9 @@ class Settings(BaseSettings):
     """On SIGTERM, how long workers get to finish a checkpoint before a kill."""
     bundled_datasets_dir: Path | None = None
     """Datasets registered at embedded start-up; empty means pcail's bundled ones."""
+    suite_datasets: bool = True
+    """Register the benchmark suites' datasets found here at start-up (the public
+    files once fetched, UID's progression, cached generated sets)."""
     frontend_dir: Path | None = None
     """Built browser app served at ``/``; empty means ``frontend/dist`` if present."""
     cors_origins: list[str] = Field(default_factory=list)

@@ -12,6 +12,7 @@ from backend.api.routes import (
     envs,
     health,
     labels,
+    paper,
     presets,
     replays,
     run_files,
@@ -35,6 +36,7 @@ for module in (
     algorithms,
     envs,
     presets,
+    paper,
 ):
     api_router.include_router(module.router)
 api_router.include_router(drive.router)

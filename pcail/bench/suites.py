@@ -26,6 +26,7 @@ from pcail.config import (
     ALGORITHMS,
     GENERIC_PPO,
     PPO_DEFAULTS,
+    READS_LABELS,
     AlgoParams,
     PPOParams,
     TrainConfig,
@@ -250,10 +251,7 @@ def applies(method: str, task: TaskSpec) -> bool:
 @functools.cache
 def uses_labels(method: str) -> bool:
     """Whether a method reads labels (and so is swept over label fractions)."""
-    from pcail.algorithms import METHODS
-
-    algo = algorithm_of(method)
-    return algo == "bc-conf" or (algo in METHODS and METHODS[algo].needs_labels)
+    return algorithm_of(method) in READS_LABELS
 
 
 # -- datasets ------------------------------------------------------------------

@@ -71,6 +71,7 @@ def make_settings(tmp_path, url: str, **changes):
         "admin_password": "admin-password",
         "reaper_interval_s": 0,
         "bundled_datasets_dir": tmp_path / "no-bundled",
+        "suite_datasets": False,
         "dataset_roots": [tmp_path, PEER_DEMOS],
         **changes,
     }

@@ -8,6 +8,8 @@ import json
 import zipfile
 from pathlib import Path
 
+import pytest
+
 from backend import metrics
 from backend.db import session_factory
 from backend.models import Run, RunTag
@@ -146,7 +148,15 @@ def test_presets_give_budgets_with_expected_time(api) -> None:
     assert quick["iterations"] // quick["eval_every"] >= 5  # it gets evaluations
     assert standard["iterations"] == 2 * hopper["schedule_window"]
     assert paper["total_timesteps"] >= 1_000_000
-    assert "not measured" in tasks["Walker2d-v5"]["speed_source"]
+    for task in tasks.values():
+        quick, standard, paper = task["presets"]
+        assert quick["total_timesteps"] < standard["total_timesteps"]
+        assert standard["total_timesteps"] < paper["total_timesteps"]
+        assert quick["iterations"] <= task["schedule_window"] < standard["iterations"]
+        assert "paper-core" in task["speed_source"], task
+    pendulum = tasks["Pendulum-v1"]["presets"]
+    assert pendulum[2]["total_timesteps"] == 614_400
+    assert pendulum[2]["label"] == "Paper budget"
 
 
 def _upload(api, name: str, filename: str, data: bytes, role: str = "researcher"):
@@ -263,3 +273,15 @@ def test_a_new_run_with_a_deleted_runs_id_lists_its_metrics(api) -> None:
     assert second == first  # SQLite hands the id on
     keys = api.call("GET", f"/runs/{second}/metrics/keys", "labeler").json()
     assert keys == ["eval/return_mean", "time/timesteps"]
+
+
+def test_presets_follow_this_services_finished_runs_of_the_task() -> None:
+    from backend.presets import presets_for, speed_of
+
+    speed = speed_of("Pendulum-v1", [(8192, 9.0), (81920, 45.0)])
+    assert speed.source == "measured on this service's 2 finished runs of this task"
+    assert speed.steps_per_s == pytest.approx(73728 / 36.0)
+    assert speed.setup_s == pytest.approx(5.0)
+    quick = presets_for("Pendulum-v1", speed)[0]
+    expected = 5.0 + quick.total_timesteps / speed.steps_per_s
+    assert quick.expected_s == pytest.approx(expected, abs=0.1)

@@ -1248,12 +1248,36 @@ export interface paths {
         };
         /**
          * List Presets
-         * @description Every task's launch presets (quick, standard, paper) at its PPO defaults.
+         * @description Every task's launch presets (quick, standard, paper), ordered, at its PPO
+         *     defaults.
          *
-         *     Expected times come from the measured training speed (``steps_per_s``,
-         *     ``speed_source`` says whether it was measured on that task).
+         *     Expected times come from the task's own measured speed (``steps_per_s``;
+         *     ``speed_source`` says from what: this service's finished runs of the task,
+         *     paper-core's stored runs or the speed benchmark); "Paper budget" is the
+         *     task's paper-core budget.
          */
         get: operations["list_presets_api_v1_presets_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/paper/cells": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Cells
+         * @description Every paper-core cell (seed 0's config; ``dataset_id`` null when its
+         *     dataset is not registered here: run `pcail data fetch` and restart).
+         */
+        get: operations["list_cells_api_v1_paper_cells_get"];
         put?: never;
         post?: never;
         delete?: never;
@@ -2320,6 +2344,42 @@ export interface components {
             observed: number | null;
         };
         /**
+         * PaperCell
+         * @description A paper-core cell: its task, dataset, budget and settings, and results.
+         */
+        PaperCell: {
+            /** Cell */
+            cell: string;
+            /** Method */
+            method: string;
+            /** Env Id */
+            env_id: string;
+            /** Dataset Key */
+            dataset_key: string;
+            /** Dataset Title */
+            dataset_title: string;
+            /** Dataset Name */
+            dataset_name: string;
+            /** Dataset Id */
+            dataset_id: number | null;
+            /** Label Fraction */
+            label_fraction: number | null;
+            /** Total Timesteps */
+            total_timesteps: number;
+            /** Iterations */
+            iterations: number;
+            /** Config */
+            config: {
+                [key: string]: unknown;
+            };
+            /** Results */
+            results: components["schemas"]["StoredResult"][];
+            /** Score Mean */
+            score_mean: number | null;
+            /** Score Std */
+            score_std: number | null;
+        };
+        /**
          * PasswordChange
          * @description The caller's current password and the new one.
          */
@@ -2731,6 +2791,20 @@ export interface components {
              * @description Ground-truth confidence; None for labelers.
              */
             mean_confidence: number | null;
+        };
+        /**
+         * StoredResult
+         * @description One finished seed of a cell in the committed paper-core store.
+         */
+        StoredResult: {
+            /** Seed */
+            seed: number;
+            /** Score */
+            score: number;
+            /** Timesteps */
+            timesteps: number;
+            /** Wall S */
+            wall_s: number;
         };
         /**
          * Suggestion
@@ -5292,6 +5366,26 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["TaskPresets"][];
+                };
+            };
+        };
+    };
+    list_cells_api_v1_paper_cells_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["PaperCell"][];
                 };
             };
         };
