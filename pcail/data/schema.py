@@ -12,6 +12,8 @@ field                     shape, type          meaning
                                                the next row's, NaN at episode ends)
 ``terminated`` (opt.)     (N,) bool            the step reached a terminal state
 ``truncated`` (opt.)      (N,) bool            the episode was cut after the step
+``episode_starts`` (opt.) (K,) int             first row of each episode (0 first,
+                                               increasing): a cut before each
 ``rews`` (optional)       (N,) float           the true reward, for reports only
 ``confidence`` (opt.)     (N,) float in [0,1]  ground-truth quality (simulated
                                                labels and estimator scores)
@@ -19,10 +21,10 @@ field                     shape, type          meaning
                                                unlabeled (the label methods)
 ========================  ===================  =================================
 
-An episode ends at every step that is ``terminated`` or ``truncated``, and at
-the last row. Only ``terminated`` steps are terminal states for the methods
+An episode ends at every step that is ``terminated`` or ``truncated``, before
+every entry of ``episode_starts``, and at the last row. Only ``terminated`` steps are terminal states for the methods
 (AIRL's and the absorbing states' ``dones``); a ``truncated`` step is a cut.
-Without either array the whole set is one trajectory. Common other names are
+Without any of the three the whole set is one trajectory. Common other names are
 accepted (``observations``, ``actions``, ``next_observations``,
 ``terminals``/``dones``, ``timeouts``, ``rewards``).
 
@@ -50,6 +52,7 @@ FIELDS = (
     "next_obs",
     "terminated",
     "truncated",
+    "episode_starts",
     "rews",
     "confidence",
     "labels",
@@ -130,6 +133,7 @@ def from_arrays(
     next_obs: Any = None,
     terminated: Any = None,
     truncated: Any = None,
+    episode_starts: Any = None,
     rews: Any = None,
     confidence: Any = None,
     labels: Any = None,
@@ -144,6 +148,8 @@ def from_arrays(
         next_obs: (N, obs_dim) next states, or None.
         terminated: (N,) terminal-state flags, or None.
         truncated: (N,) cut-episode flags, or None.
+        episode_starts: (K,) first row of each episode (0 first, strictly
+            increasing below N), or None; the step before each is a cut.
         rews: (N,) true rewards, or None.
         confidence: (N,) ground-truth confidence in [0, 1], or None.
         labels: (N,) labels in [0, 1], NaN unlabeled, or None.
@@ -172,6 +178,15 @@ def from_arrays(
             raise DatasetError(f"{name}: must be true/false (or 0/1) per step")
         flags[name] = arr.astype(bool)
         ends |= flags[name]
+    if episode_starts is not None:
+        given = np.asarray(episode_starts)
+        if given.ndim != 1 or given.dtype.kind not in "iu" or not len(given):
+            raise DatasetError("episode_starts: expected a 1-D integer array")
+        if given[0] != 0 or np.any(np.diff(given) <= 0) or given[-1] >= n:
+            raise DatasetError(
+                f"episode_starts: must begin with 0 and increase below {n}"
+            )
+        ends[given[1:] - 1] = True
     ends[-1] = True
     starts = np.concatenate([[0], np.flatnonzero(ends[:-1]) + 1]).astype(np.int64)
     optional: dict[str, Any] = {}
