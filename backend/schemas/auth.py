@@ -41,10 +41,17 @@ class UserBase(BaseModel):
     role: Role = Role.researcher
 
 
+MUST_CHANGE = (
+    "The user must replace the password at first sign-in (default: an admin set "
+    "it, so an admin knows it); false only for accounts handed over otherwise."
+)
+
+
 class UserCreate(UserBase):
-    """A new user with their initial password."""
+    """A new user with their initial password (to be changed at first sign-in)."""
 
     password: NewPassword
+    must_change_password: bool = Field(default=True, description=MUST_CHANGE)
 
 
 class UserUpdate(BaseModel):
@@ -54,6 +61,10 @@ class UserUpdate(BaseModel):
     role: Role | None = None
     is_active: bool | None = None
     password: NewPassword | None = None
+    must_change_password: bool | None = Field(
+        default=None,
+        description=MUST_CHANGE + " Set when a password is given and this is absent.",
+    )
 
 
 class UserPublic(UserBase):

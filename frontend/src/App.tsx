@@ -22,8 +22,9 @@ function Guard({ roles, children }: { roles: Role[]; children: ReactNode }) {
     const next = encodeURIComponent(location.pathname + location.search);
     return <Navigate to={`/signin?next=${next}`} replace />;
   }
-  if (user.must_change_password && location.pathname !== "/account") {
-    return <Navigate to="/account" replace />;
+  if (user.must_change_password) {
+    const next = encodeURIComponent(location.pathname + location.search);
+    return <Navigate to={`/signin?next=${next}`} replace />;
   }
   if (!role || !roles.includes(role)) {
     return (

@@ -22,11 +22,12 @@ field                     shape, type          meaning
 ========================  ===================  =================================
 
 An episode ends at every step that is ``terminated`` or ``truncated``, before
-every entry of ``episode_starts``, and at the last row. Only ``terminated`` steps are terminal states for the methods
-(AIRL's and the absorbing states' ``dones``); a ``truncated`` step is a cut.
-Without any of the three the whole set is one trajectory. Common other names are
-accepted (``observations``, ``actions``, ``next_observations``,
-``terminals``/``dones``, ``timeouts``, ``rewards``).
+every entry of ``episode_starts``, and at the last row. Only ``terminated``
+steps are terminal states for the methods (AIRL's and the absorbing states'
+``dones``); a ``truncated`` step is a cut. Without any of the three the whole
+set is one trajectory. Common other names are accepted (``observations``,
+``actions``, ``next_observations``, ``terminals``/``dones``, ``timeouts``,
+``rewards``).
 
 :func:`from_arrays` builds a :class:`~pcail.data.dataset.Dataset` from such
 arrays, :func:`from_trajectories` from trajectory objects (``imitation``'s

@@ -116,7 +116,12 @@ def start_api(settings) -> Api:
             "POST",
             "/users",
             "admin",
-            json={"email": f"{role}@x.org", "password": "password-1", "role": role},
+            json={
+                "email": f"{role}@x.org",
+                "password": "password-1",
+                "role": role,
+                "must_change_password": False,
+            },
         )
         assert r.status_code == 201, r.text
         api.tokens[role] = api.login(f"{role}@x.org", "password-1")

@@ -21,7 +21,12 @@ def _user(api, email: str, role: str = "labeler") -> dict:
         "POST",
         "/users",
         "admin",
-        json={"email": email, "password": "password-1", "role": role},
+        json={
+            "email": email,
+            "password": "password-1",
+            "role": role,
+            "must_change_password": False,
+        },
     )
     assert r.status_code == 201, r.text
     api.tokens[email] = api.login(email, "password-1")

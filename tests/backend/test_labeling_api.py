@@ -20,7 +20,12 @@ def _labeler(api, email: str) -> str:
         "POST",
         "/users",
         "admin",
-        json={"email": email, "password": "password-1", "role": "labeler"},
+        json={
+            "email": email,
+            "password": "password-1",
+            "role": "labeler",
+            "must_change_password": False,
+        },
     )
     assert r.status_code == 201, r.text
     api.tokens[email] = api.login(email, "password-1")

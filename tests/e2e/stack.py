@@ -123,7 +123,12 @@ class Stack:
         for role in ("researcher", "labeler"):
             made = self.http("admin").post(
                 "/users",
-                json={"email": self.emails[role], "password": PASSWORD, "role": role},
+                json={
+                    "email": self.emails[role],
+                    "password": PASSWORD,
+                    "role": role,
+                    "must_change_password": False,
+                },
             )
             assert made.status_code == 201, made.text
             self.tokens[role] = self._login(role)

@@ -6,6 +6,9 @@ import httpx
 
 from tests.e2e.stack import PASSWORD, shot
 
+FIRST_OWN = "my-first-own-pass-5"
+"""The password a new account chooses in place of the one the admin set."""
+
 
 def _session_token(page) -> str:
     cookies = {c["name"]: c for c in page.context.cookies()}
@@ -67,6 +70,12 @@ def test_account_page_changes_the_password_and_manages_tokens(
     page.get_by_label("Email").fill("account@example.org")
     page.get_by_label("Password").fill(PASSWORD)
     page.get_by_role("button", name="Sign in").click()
+    # the admin set that password: the sign-in page asks for a new one first
+    page.get_by_role("heading", name="Choose a new password").wait_for()
+    shot(page, "signin-new-password")
+    page.get_by_label("New password", exact=True).fill(FIRST_OWN)
+    page.get_by_label("New password again").fill(FIRST_OWN)
+    page.get_by_role("button", name="Set password").click()
     page.get_by_role("link", name="Account").click()
     page.get_by_role("heading", name="API tokens").wait_for()
 
@@ -76,7 +85,7 @@ def test_account_page_changes_the_password_and_manages_tokens(
     days.fill("400")
     assert days.evaluate("e => e.validity.rangeOverflow")
     days.fill("30")
-    page.get_by_label("Your password").fill(PASSWORD)
+    page.get_by_label("Your password").fill(FIRST_OWN)
     page.get_by_role("button", name="Create token").click()
     secret = page.get_by_label("New token").inner_text()
     assert secret.startswith("pcail_")
@@ -94,7 +103,7 @@ def test_account_page_changes_the_password_and_manages_tokens(
     )
     assert me.status_code == 401
 
-    page.get_by_label("Current password").fill(PASSWORD)
+    page.get_by_label("Current password").fill(FIRST_OWN)
     page.get_by_label("New password", exact=True).fill("a-brand-new-pass-77")
     page.get_by_label("New password again").fill("a-brand-new-pass-77")
     page.get_by_role("button", name="Change password").click()

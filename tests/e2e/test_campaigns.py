@@ -35,7 +35,12 @@ def _labeler(stack, name: str) -> None:
     with stack.http("admin") as client:
         made = client.post(
             "/users",
-            json={"email": stack.emails[name], "password": PASSWORD, "role": "labeler"},
+            json={
+                "email": stack.emails[name],
+                "password": PASSWORD,
+                "role": "labeler",
+                "must_change_password": False,
+            },
         )
         assert made.status_code == 201, made.text
     stack.tokens[name] = stack._login(name)

@@ -27,7 +27,8 @@ def list_users(
 
 @router.post("", response_model=UserPublic, status_code=status.HTTP_201_CREATED)
 def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
-    """Add a user with a role and an initial password."""
+    """Add a user with a role and an initial password, which they must replace
+    at first sign-in unless ``must_change_password`` is false."""
     if session.scalar(select(User).where(func.lower(User.email) == body.email)):
         raise HTTPException(status.HTTP_409_CONFLICT, f"{body.email} already exists")
     user = User(
@@ -35,6 +36,7 @@ def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
         full_name=body.full_name,
         role=body.role.value,
         password_hash=hash_password(body.password),
+        must_change_password=body.must_change_password,
     )
     session.add(user)
     session.commit()
@@ -47,7 +49,9 @@ def update_user(
 ) -> User:
     """Change a user's name, role, password or whether they may log in.
 
-    A new password or a deactivation revokes every token of the user.
+    A new password or a deactivation revokes every token of the user. A
+    password an admin sets for someone else must be changed at their next
+    sign-in (unless ``must_change_password`` is false).
     """
     user = session.get(User, user_id)
     if user is None:
@@ -65,6 +69,9 @@ def update_user(
         user.is_active = body.is_active
     if body.password is not None:
         user.password_hash = hash_password(body.password)
+        user.must_change_password = user.id != admin.id
+    if body.must_change_password is not None:
+        user.must_change_password = body.must_change_password
     if body.password is not None or body.is_active is False:
         revoke_all(session, user.id)
     session.commit()

@@ -12,7 +12,12 @@ def _second_researcher(api) -> None:
         "POST",
         "/users",
         "admin",
-        json={"email": "other@x.org", "password": "password-2x", "role": "researcher"},
+        json={
+            "email": "other@x.org",
+            "password": "password-2x",
+            "role": "researcher",
+            "must_change_password": False,
+        },
     )
     assert r.status_code == 201
     api.tokens["other"] = api.login("other@x.org", "password-2x")

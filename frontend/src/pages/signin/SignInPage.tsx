@@ -1,7 +1,11 @@
-/** Sign in with email and password; goes on to the page that asked for it. */
+/**
+ * Sign in with email and password; goes on to the page that asked for it,
+ * after asking for a new password when the account's was set by an admin.
+ */
 import { useState, type FormEvent } from "react";
 import { Navigate, useLocation } from "react-router-dom";
 import { useAuth } from "../../auth";
+import { NewPasswordForm } from "./NewPasswordForm";
 
 export function SignInPage() {
   const { user, signIn } = useAuth();
@@ -12,6 +16,13 @@ export function SignInPage() {
   const [error, setError] = useState<string | null>(null);
   const [busy, setBusy] = useState(false);
 
+  if (user?.must_change_password) {
+    return (
+      <main className="signin">
+        <NewPasswordForm typed={password} />
+      </main>
+    );
+  }
   if (user) return <Navigate to={next} replace />;
 
   async function submit(event: FormEvent) {
