@@ -48,8 +48,10 @@ def resolve_dataset(
 ) -> models.Dataset:
     """The registered dataset a run trains on; its path goes into the config.
 
-    A config naming a file that is not registered yet registers it, in the
-    caller's transaction: a request that fails later stores nothing.
+    The config names it by registered name, server path or content hash
+    (``sha256:<hex>``, what a downloaded config holds). A config naming a file
+    that is not registered yet registers it, in the caller's transaction: a
+    request that fails later stores nothing.
 
     Raises:
         ConfigError: When the dataset is unknown or does not fit the task.
@@ -68,11 +70,25 @@ def resolve_dataset(
             raise ConfigError(
                 "dataset", "a dataset path, name or dataset_id is required"
             )
-        row = session.scalar(
-            select(models.Dataset).where(
-                (models.Dataset.name == name) | (models.Dataset.path == name)
+        if name.startswith("sha256:"):
+            row = session.scalar(
+                select(models.Dataset)
+                .where(models.Dataset.content_hash == name.removeprefix("sha256:"))
+                .order_by(models.Dataset.id)
+                .limit(1)
             )
-        )
+            if row is None:
+                raise ConfigError(
+                    "dataset",
+                    f"no dataset with content {name} is registered here; upload "
+                    "that file first",
+                )
+        else:
+            row = session.scalar(
+                select(models.Dataset).where(
+                    (models.Dataset.name == name) | (models.Dataset.path == name)
+                )
+            )
         if row is None:
             row = _register_path(session, name, config.get("env_id"), roots)
     config["dataset"] = row.path

@@ -85,6 +85,21 @@ def print_banner(settings: Settings, password: str | None) -> None:
             "(shown once; set PCAIL_ADMIN_PASSWORD to choose it instead)",
             flush=True,
         )
+    print(sign_in_help(settings, url, first_start=password is not None), flush=True)
+
+
+def sign_in_help(settings: Settings, url: str, *, first_start: bool) -> str:
+    """How to sign in, printed at every start."""
+    how = (
+        "with the one-time password above; the dashboard asks for a new one"
+        if first_start
+        else "with the admin's password (PCAIL_ADMIN_PASSWORD, or the one you set "
+        "after the first start)"
+    )
+    return (
+        f"Sign in: open {url}/ and sign in as {settings.admin_email} {how}. "
+        "Add users under Admin > Users in the dashboard."
+    )
 
 
 def serve_api(settings: Settings) -> None:

@@ -54,3 +54,38 @@ def test_airl_on_bare_pairs_is_422(api, tmp_path) -> None:
     assert r.json()["field"] == "dataset"
     assert "needs next states" in r.json()["detail"]
     assert str(tmp_path) not in r.json()["detail"]
+
+
+def test_downloaded_config_names_the_dataset_by_content_and_reruns(
+    api, tmp_path
+) -> None:
+    scored = _demos(tmp_path, "scored.npz", confidence=True)
+    made = _post(api, "gail", scored, total_timesteps=512)
+    assert made.status_code == 202, made.text
+    run_id = made.json()["id"]
+    config = api.call("GET", f"/runs/{run_id}/files/config").json()
+    assert config["dataset"].startswith("sha256:")
+    assert str(tmp_path) not in str(config)
+    again = api.call("POST", "/runs", json={"config": config})
+    assert again.status_code == 202, again.text
+    assert again.json()["dataset_id"] == made.json()["dataset_id"]
+    unknown = {**config, "dataset": "sha256:" + "0" * 64}
+    refused = api.call("POST", "/runs", json={"config": unknown})
+    assert refused.status_code == 422
+    assert "upload that file first" in refused.json()["detail"]
+
+
+def test_a_failed_run_says_it_has_no_policy(api, tmp_path) -> None:
+    from backend.db import session_factory
+    from backend.models import Run
+
+    scored = _demos(tmp_path, "scored.npz", confidence=True)
+    run_id = _post(api, "gail", scored).json()["id"]
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        session.get(Run, run_id).status = "failed"
+        session.commit()
+    answer = api.call("GET", f"/runs/{run_id}/files/policy")
+    assert answer.status_code == 404
+    assert answer.json()["detail"] == (
+        f"Run {run_id} ended failed before writing a final policy, so it has none."
+    )

@@ -55,3 +55,17 @@ def test_suite_datasets_are_registered_with_source_and_licence(
         )
         assert r.status_code == 202, r.text
         assert "paper-cell:pendulum-pngail/pcail/lf200" in r.json()["tags"]
+
+
+def test_start_up_says_how_to_sign_in(tmp_path, sqlite_url, capsys) -> None:
+    from backend.server import print_banner
+
+    settings = make_settings(tmp_path, sqlite_url)
+    print_banner(settings, "one-time-secret")
+    first = capsys.readouterr().out
+    assert "one-time password: one-time-secret" in first
+    assert f"sign in as {settings.admin_email} with the one-time password" in first
+    print_banner(settings, None)
+    later = capsys.readouterr().out
+    assert f"Sign in: open http://{settings.host}:{settings.port}/" in later
+    assert "Admin > Users" in later and "one-time-secret" not in later

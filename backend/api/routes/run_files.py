@@ -12,15 +12,16 @@ import csv
 import io
 import json
 import zipfile
-from typing import Annotated, Literal
+from typing import Annotated, Any, Literal
 
 from fastapi import APIRouter, HTTPException, Path, Request, status
 from fastapi.responses import Response
 from sqlalchemy import select
+from sqlalchemy.orm import Session
 
 from backend.artifacts import ArtifactStore
 from backend.deps import Labeler, Researcher, SessionDep
-from backend.models import Metric, MetricKey, Role, Run
+from backend.models import TERMINAL, Dataset, Metric, MetricKey, Role, Run, RunStatus
 from backend.schemas.runs import RunNotes, RunPublic
 
 router = APIRouter(prefix="/runs", tags=["runs"])
@@ -107,6 +108,18 @@ def metrics_csv(session: SessionDep, run_id: int) -> str:
     return text.getvalue()
 
 
+def portable_config(session: Session, run: Run) -> dict[str, Any]:
+    """The run's config with its dataset named so that it reruns elsewhere: a
+    bundled or suite dataset by its registry name (``suite/hopper-2iwil``),
+    any other by its content hash (``sha256:<hex>``); never a server path."""
+    config = dict(run.config)
+    row = session.get(Dataset, run.dataset_id) if run.dataset_id else None
+    if row is not None:
+        portable = row.source in ("bundled", "suite")
+        config["dataset"] = row.name if portable else f"sha256:{row.content_hash}"
+    return config
+
+
 @router.get(
     "/{run_id}/files/{name}",
     responses={
@@ -131,7 +144,7 @@ def download(
     """
     run = _run(session, run_id)
     if name == "config":
-        body = json.dumps(run.config, indent=2).encode()
+        body = json.dumps(portable_config(session, run), indent=2).encode()
         return _attachment(body, "application/json", f"run-{run.id}-config.json")
     if name == "metrics.csv":
         body = metrics_csv(session, run.id).encode()
@@ -151,8 +164,11 @@ def download(
     if name == "policy":
         body_or_none = _zip_of(store, prefix, POLICY_FILES, "")
         missing = (
-            f"Run {run.id} has no final policy yet: it is written when the run "
-            "finishes."
+            f"Run {run.id} ended {run.status} before writing a final policy, so it "
+            "has none."
+            if run.status in TERMINAL and run.status != RunStatus.succeeded
+            else f"Run {run.id} has no final policy yet: it is written when the "
+            "run finishes."
         )
         if body_or_none is not None and not any(
             zipfile.ZipFile(io.BytesIO(body_or_none)).namelist().count(p)
