@@ -331,11 +331,21 @@ def cancel(session: Session, run: models.Run) -> None:
 
 
 def retry(session: Session, run: models.Run) -> None:
-    """Start a new attempt; a lost run resumes from its checkpoint (not committed)."""
+    """Start a new attempt; a lost run resumes from its checkpoint (not committed).
+
+    Only where a retry can change the outcome: errored (an unexpected error),
+    cancelled or lost runs. A failed run failed on its config or data, which a
+    retry repeats; it is cloned with a change instead.
+    """
+    if run.status == RunStatus.failed:
+        raise Conflict(
+            f"run {run.id} failed on its config or data, and a retry would fail "
+            "the same way: clone it with a change instead"
+        )
     if run.status not in TERMINAL or run.status == RunStatus.succeeded:
         raise Conflict(
-            f"run {run.id} is {run.status}; only failed, errored, cancelled or lost "
-            "runs are retried"
+            f"run {run.id} is {run.status}; only errored, cancelled or lost runs "
+            "are retried"
         )
     run.resume = run.status == RunStatus.lost
     if not run.resume:

@@ -5,7 +5,7 @@ from __future__ import annotations
 from datetime import datetime
 from typing import Any
 
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 
 
 class ConfigField(BaseModel):
@@ -33,6 +33,11 @@ class AlgorithmPublic(BaseModel):
     """A training method and the config fields its form sets (its own params only)."""
 
     name: str
+    reads_labels: bool = Field(
+        description="Reads labels: a label set, or labels simulated at "
+        "label_fraction from ground-truth confidence."
+    )
+    needs_next_obs: bool = Field(description="Cannot train on bare state-action pairs.")
     fields: list[ConfigField]
 
 

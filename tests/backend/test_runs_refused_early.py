@@ -89,3 +89,19 @@ def test_a_failed_run_says_it_has_no_policy(api, tmp_path) -> None:
     assert answer.json()["detail"] == (
         f"Run {run_id} ended failed before writing a final policy, so it has none."
     )
+
+
+def test_a_failed_run_is_not_retried_but_an_errored_one_is(api, tmp_path) -> None:
+    from backend.db import session_factory
+    from backend.models import Run
+
+    scored = _demos(tmp_path, "scored.npz", confidence=True)
+    ids = [_post(api, "gail", scored).json()["id"] for _ in range(2)]
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        session.get(Run, ids[0]).status = "failed"
+        session.get(Run, ids[1]).status = "errored"
+        session.commit()
+    refused = api.call("POST", f"/runs/{ids[0]}/retry")
+    assert refused.status_code == 409
+    assert "clone it with a change" in refused.json()["detail"]
+    assert api.call("POST", f"/runs/{ids[1]}/retry").status_code == 202

@@ -12,7 +12,9 @@ from backend.deps import Labeler
 from backend.schemas.meta import AlgorithmPublic, ConfigField
 from pcail.config import (
     ALGORITHMS,
+    NEEDS_NEXT_OBS,
     PARAMS_USED,
+    READS_LABELS,
     AlgoParams,
     PPOParams,
     TrainConfig,
@@ -86,7 +88,16 @@ def method_fields(algo: str) -> list[ConfigField]:
 @router.get("", response_model=list[AlgorithmPublic])
 def list_algorithms(_: Labeler) -> list[AlgorithmPublic]:
     """Every method with the config fields of its launch form."""
-    return [AlgorithmPublic(name=a, fields=method_fields(a)) for a in ALGORITHMS]
+    return [_public(a) for a in ALGORITHMS]
+
+
+def _public(name: str) -> AlgorithmPublic:
+    return AlgorithmPublic(
+        name=name,
+        reads_labels=name in READS_LABELS,
+        needs_next_obs=name in NEEDS_NEXT_OBS,
+        fields=method_fields(name),
+    )
 
 
 @router.get("/{name}", response_model=AlgorithmPublic)
@@ -97,4 +108,4 @@ def get_algorithm(name: str, _: Labeler) -> AlgorithmPublic:
             status.HTTP_404_NOT_FOUND,
             f"unknown algorithm {name!r}; choose from {', '.join(ALGORITHMS)}",
         )
-    return AlgorithmPublic(name=name, fields=method_fields(name))
+    return _public(name)
