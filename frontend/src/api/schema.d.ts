@@ -185,7 +185,8 @@ export interface paths {
         put?: never;
         /**
          * Create User
-         * @description Add a user with a role and an initial password.
+         * @description Add a user with a role and an initial password, which they must replace
+         *     at first sign-in unless ``must_change_password`` is false.
          */
         post: operations["create_user_api_v1_users_post"];
         delete?: never;
@@ -211,7 +212,9 @@ export interface paths {
          * Update User
          * @description Change a user's name, role, password or whether they may log in.
          *
-         *     A new password or a deactivation revokes every token of the user.
+         *     A new password or a deactivation revokes every token of the user. A
+         *     password an admin sets for someone else must be changed at their next
+         *     sign-in (unless ``must_change_password`` is false).
          */
         patch: operations["update_user_api_v1_users__user_id__patch"];
         trace?: never;
@@ -1502,6 +1505,16 @@ export interface components {
         AlgorithmPublic: {
             /** Name */
             name: string;
+            /**
+             * Reads Labels
+             * @description Reads labels: a label set, or labels simulated at label_fraction from ground-truth confidence.
+             */
+            reads_labels: boolean;
+            /**
+             * Needs Next Obs
+             * @description Cannot train on bare state-action pairs.
+             */
+            needs_next_obs: boolean;
             /** Fields */
             fields: components["schemas"]["ConfigField"][];
         };
@@ -2977,7 +2990,7 @@ export interface components {
         };
         /**
          * UserCreate
-         * @description A new user with their initial password.
+         * @description A new user with their initial password (to be changed at first sign-in).
          */
         UserCreate: {
             /** Email */
@@ -2994,6 +3007,12 @@ export interface components {
              * @description At least 10 characters, not a common password.
              */
             password: string;
+            /**
+             * Must Change Password
+             * @description The user must replace the password at first sign-in (default: an admin set it, so an admin knows it); false only for accounts handed over otherwise.
+             * @default true
+             */
+            must_change_password: boolean;
         };
         /**
          * UserPublic
@@ -3036,6 +3055,11 @@ export interface components {
             is_active?: boolean | null;
             /** Password */
             password?: string | null;
+            /**
+             * Must Change Password
+             * @description The user must replace the password at first sign-in (default: an admin set it, so an admin knows it); false only for accounts handed over otherwise. Set when a password is given and this is absent.
+             */
+            must_change_password?: boolean | null;
         };
         /** ValidationError */
         ValidationError: {
