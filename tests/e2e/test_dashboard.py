@@ -8,11 +8,13 @@ roles are checked on the same service. Screenshots of every page go to
 
 from __future__ import annotations
 
+import importlib.metadata
 import re
 
 import httpx
 from playwright.sync_api import expect
 
+import pcail
 from tests.e2e.stack import ROOT, shot
 
 BUNDLED = ROOT / "pcail" / "data" / "bundled" / "pendulum_mixture.npz"
@@ -165,6 +167,9 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
         "512 / 512 timesteps (100 %)"
     )
     expect(page.get_by_label("Run log")).to_contain_text(": eval return ")
+    versions = page.get_by_test_id("run-versions")
+    expect(versions).to_contain_text(f"pcail {pcail.__version__}")
+    expect(versions).to_contain_text(f"torch {importlib.metadata.version('torch')}")
     page.get_by_role("img", name="Histogram of confidence").wait_for()
     shot(page, "dashboard-run")
 
