@@ -1,17 +1,21 @@
 # The distributed run service: PostgreSQL, Redis (broker), MinIO (S3 artifacts),
 # a one-shot setup (migrations, first admin, bundled datasets), the API, and a
 # worker service to scale:  docker-compose up -d --scale worker=4
-# Every PCAIL_* setting is documented in docs/deploy.md.
+# Every PCAIL_* setting is documented in docs/deploy.md. There are no default
+# secrets: copy .env.example to .env and replace every change-me (the services
+# refuse to start with them unless PCAIL_DEV_MODE=1, docs/deploy.md). Put a TLS
+# reverse proxy in front of the api (docs/deploy.md, TLS and reverse proxy).
 version: "3.8"
 
 x-service-env: &service-env
-  PCAIL_DATABASE_URL: postgresql+psycopg://pcail:${POSTGRES_PASSWORD:-pcail}@postgres:5432/pcail
+  PCAIL_DATABASE_URL: postgresql+psycopg://pcail:${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD (.env.example)}@postgres:5432/pcail
   PCAIL_BROKER_URL: redis://redis:6379/0
   PCAIL_S3_BUCKET: ${PCAIL_S3_BUCKET:-pcail}
   PCAIL_S3_ENDPOINT_URL: http://minio:9000
   AWS_ACCESS_KEY_ID: ${MINIO_ROOT_USER:-pcail}
-  AWS_SECRET_ACCESS_KEY: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+  AWS_SECRET_ACCESS_KEY: ${MINIO_ROOT_PASSWORD:?set MINIO_ROOT_PASSWORD (.env.example)}
   PCAIL_HEARTBEAT_TIMEOUT_S: ${PCAIL_HEARTBEAT_TIMEOUT_S:-60}
+  PCAIL_DEV_MODE: ${PCAIL_DEV_MODE:-0}
 
 x-service: &service
   build:
@@ -25,7 +29,7 @@ services:
     image: postgres:16
     environment:
       POSTGRES_USER: pcail
-      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:-pcail}
+      POSTGRES_PASSWORD: ${POSTGRES_PASSWORD:?set POSTGRES_PASSWORD (.env.example)}
       POSTGRES_DB: pcail
     volumes:
       - postgres-data:/var/lib/postgresql/data
@@ -51,7 +55,7 @@ services:
     command: ["server", "/data", "--console-address", ":9001"]
     environment:
       MINIO_ROOT_USER: ${MINIO_ROOT_USER:-pcail}
-      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:?set MINIO_ROOT_PASSWORD (.env.example)}
     volumes:
       - minio-data:/data
     healthcheck:
@@ -72,7 +76,7 @@ services:
         && mc mb --ignore-existing "store/$$PCAIL_S3_BUCKET"
     environment:
       MINIO_ROOT_USER: ${MINIO_ROOT_USER:-pcail}
-      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:-pcail-secret}
+      MINIO_ROOT_PASSWORD: ${MINIO_ROOT_PASSWORD:?set MINIO_ROOT_PASSWORD (.env.example)}
       PCAIL_S3_BUCKET: ${PCAIL_S3_BUCKET:-pcail}
 
   setup:
@@ -96,6 +100,9 @@ services:
       <<: *service-env
       PCAIL_HOST: 0.0.0.0
       PCAIL_PORT: "8000"
+      # the reverse proxy's address: only its X-Forwarded-For / -Proto are
+      # believed (never "*" while the port is reachable without the proxy)
+      FORWARDED_ALLOW_IPS: ${FORWARDED_ALLOW_IPS:-127.0.0.1}
     ports:
       - "${PCAIL_PORT:-8000}:8000"
     depends_on:

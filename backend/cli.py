@@ -55,6 +55,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = Settings()
     from backend import server
 
+    if command in ("api", "worker", "setup"):
+        from backend.example_secrets import refuse_example_secrets
+
+        refuse_example_secrets(settings, os.environ)
+
     if command == "serve":
         server.serve_embedded(settings)
     elif command == "api":

@@ -18,7 +18,12 @@ ROOT = Path(__file__).resolve().parents[2]
     reason="docker-compose binary absent (Debian package docker-compose)",
 )
 def test_compose_file_is_valid_and_complete() -> None:
-    env = {**os.environ, "PCAIL_ADMIN_PASSWORD": "not-a-default"}
+    env = {
+        **os.environ,
+        "PCAIL_ADMIN_PASSWORD": "not-a-default",
+        "POSTGRES_PASSWORD": "a-real-db-secret",
+        "MINIO_ROOT_PASSWORD": "a-real-store-secret",
+    }
     out = subprocess.run(
         ["docker-compose", "-f", str(ROOT / "docker-compose.yml"), "config"],
         capture_output=True,
@@ -42,6 +47,30 @@ def test_compose_file_is_valid_and_complete() -> None:
     assert services["worker"]["restart"] == "unless-stopped"
     assert services["setup"]["environment"]["PCAIL_ADMIN_PASSWORD"] == "not-a-default"
     assert (ROOT / services["api"]["build"]["dockerfile"]).is_file()
+
+
+@pytest.mark.skipif(
+    shutil.which("docker-compose") is None,
+    reason="docker-compose binary absent (Debian package docker-compose)",
+)
+def test_compose_file_has_no_default_secrets(tmp_path) -> None:
+    env = {
+        k: v
+        for k, v in os.environ.items()
+        if k not in ("POSTGRES_PASSWORD", "MINIO_ROOT_PASSWORD")
+    }
+    refused = subprocess.run(
+        ["docker-compose", "-f", str(ROOT / "docker-compose.yml"), "config"],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=tmp_path,  # no .env here
+        timeout=60,
+    )
+    assert refused.returncode != 0
+    assert "set POSTGRES_PASSWORD" in refused.stderr + refused.stdout
+    text = (ROOT / "docker-compose.yml").read_text()
+    assert "pcail-secret" not in text and ":-pcail}@" not in text
 
 
 def test_deploy_doc_lists_every_setting() -> None:
