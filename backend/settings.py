@@ -9,7 +9,6 @@ lists every setting.
 
 from __future__ import annotations
 
-import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -121,10 +120,6 @@ class Settings(BaseSettings):
     refuse them."""
     hsts_seconds: int = Field(default=31_536_000, ge=0)
     """``Strict-Transport-Security`` max-age on answers served over HTTPS (0: none)."""
-    api_workers: int = Field(default_factory=lambda: os.cpu_count() or 1, ge=1, le=64)
-    """API processes (uvicorn workers) sharing the port; default the core count.
-    With more than one, each reads its settings from the environment, and the
-    login throttle and stream slots are kept in the database they share."""
     host: str = "127.0.0.1"
     """Address the embedded server listens on."""
     port: int = 8000
