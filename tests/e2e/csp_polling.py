@@ -3,7 +3,7 @@
 Playwright's own ``wait_for_function`` builds its predicate in the page with
 ``new Function``, which the service's Content-Security-Policy refuses
 (``script-src`` without ``'unsafe-eval'``, backend/csp.py). This one polls
-the expression from Python through ``evaluate_handle`` (the DevTools
+the expression from Python through ``evaluate`` (the DevTools
 protocol, which a page's CSP does not govern), with the same arguments,
 timeouts and result, so the browser tests run against the real policy
 instead of switching it off (``bypass_csp``).
@@ -34,12 +34,10 @@ def wait_for_function(
     page = self if isinstance(self, Page) else self.page
     limit = page._impl_obj._timeout_settings.timeout(timeout)
     deadline = time.monotonic() + limit / 1000 if limit else float("inf")
-    interval = polling / 1000 if isinstance(polling, int | float) else 0.05
+    interval = polling / 1000 if isinstance(polling, int | float) else 0.1
     while True:
-        handle = self.evaluate_handle(expression, arg)
-        if handle.evaluate("value => Boolean(value)"):
-            return handle
-        handle.dispose()
+        if self.evaluate(expression, arg):
+            return self.evaluate_handle(expression, arg)
         if time.monotonic() > deadline:
             raise TimeoutError(f"wait_for_function: Timeout {limit}ms exceeded.")
         time.sleep(interval)
