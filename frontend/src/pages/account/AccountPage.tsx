@@ -6,7 +6,6 @@
  * sign-in's without it).
  */
 import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
-import { ConfirmButton } from "../../components/ConfirmButton";
 import { useState, type FormEvent } from "react";
 import { api, unwrap, type Schemas } from "../../api/client";
 import { useAuth } from "../../auth";
@@ -232,11 +231,9 @@ function Tokens() {
               <td>{tokenState(t)}</td>
               <td>
                 {tokenState(t) === "active" && (
-                  <ConfirmButton
-                    label={`Revoke ${t.name}`}
-                    confirmLabel={`Confirm revoke ${t.name}`}
-                    onConfirm={() => revoke.mutate(t.id)}
-                  />
+                  <button type="button" onClick={() => revoke.mutate(t.id)}>
+                    Revoke {t.name}
+                  </button>
                 )}
               </td>
             </tr>

@@ -1,7 +1,7 @@
 /** The runs table: sortable headers, row selection and per-run actions. */
+import { useState } from "react";
 import { Link } from "react-router-dom";
 import type { RunPublic } from "../../api/client";
-import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
 import { formatCount, runProgress } from "../../lib/progress";
@@ -11,8 +11,7 @@ export type Sort = { key: SortKey; order: "asc" | "desc" };
 export type RunAction = "cancel" | "retry" | "clone" | "delete";
 
 const ACTIVE = new Set(["pending", "running"]);
-/** Where a retry can change the outcome; a failed run failed on its config or data (clone it). */
-const RETRYABLE = new Set(["errored", "cancelled", "lost"]);
+const RETRYABLE = new Set(["failed", "errored", "cancelled", "lost"]);
 
 /** Which actions a run offers in its state. */
 export function actionsFor(run: Pick<RunPublic, "status">): RunAction[] {
@@ -50,6 +49,7 @@ type Props = {
 };
 
 export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, onAction, busy }: Props) {
+  const [confirming, setConfirming] = useState<number | null>(null);
   return (
     <table className="grid" aria-label="Runs">
       <thead>
@@ -104,16 +104,14 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
                   {run.id}
                 </Link>
               </td>
-              <td className="clip" title={run.name || undefined}>
-                {run.name || <span className="muted">—</span>}
-              </td>
+              <td>{run.name || <span className="muted">—</span>}</td>
               <td>
                 <StatusBadge status={run.status} />
               </td>
               <td>{run.algo}</td>
               <td>{run.env_id}</td>
               <td className="num">{seed ?? "—"}</td>
-              <td className="clip" title={run.tags.join(", ") || undefined}>
+              <td>
                 {run.tags.map((t) => (
                   <span key={t} className="tag">
                     {t}
@@ -133,22 +131,27 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
               {canManage && (
                 <td className="actions">
                   {actionsFor(run).map((action) =>
-                    action === "delete" || action === "cancel" ? (
-                      <ConfirmButton
+                    action === "delete" && confirming === run.id ? (
+                      <button
                         key={action}
-                        label={action === "delete" ? "Delete" : "Cancel"}
-                        ariaLabel={`${action === "delete" ? "Delete" : "Cancel"} run ${run.id}`}
-                        confirmLabel={`Confirm ${action} run ${run.id}`}
+                        type="button"
+                        className="danger"
                         disabled={busy === run.id}
-                        onConfirm={() => onAction(action, run)}
-                      />
+                        onClick={() => {
+                          setConfirming(null);
+                          onAction("delete", run);
+                        }}
+                      >
+                        Confirm delete run {run.id}
+                      </button>
                     ) : (
                       <button
                         key={action}
                         type="button"
+                        className={action === "delete" ? "danger" : undefined}
                         disabled={busy === run.id}
                         aria-label={`${action[0].toUpperCase()}${action.slice(1)} run ${run.id}`}
-                        onClick={() => onAction(action, run)}
+                        onClick={() => (action === "delete" ? setConfirming(run.id) : onAction(action, run))}
                       >
                         {action[0].toUpperCase() + action.slice(1)}
                       </button>
