@@ -6,6 +6,7 @@
  * sign-in's without it).
  */
 import { useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
+import { ConfirmButton } from "../../components/ConfirmButton";
 import { useState, type FormEvent } from "react";
 import { api, unwrap, type Schemas } from "../../api/client";
 import { useAuth } from "../../auth";
@@ -231,9 +232,11 @@ function Tokens() {
               <td>{tokenState(t)}</td>
               <td>
                 {tokenState(t) === "active" && (
-                  <button type="button" onClick={() => revoke.mutate(t.id)}>
-                    Revoke {t.name}
-                  </button>
+                  <ConfirmButton
+                    label={`Revoke ${t.name}`}
+                    confirmLabel={`Confirm revoke ${t.name}`}
+                    onConfirm={() => revoke.mutate(t.id)}
+                  />
                 )}
               </td>
             </tr>

@@ -10,9 +10,11 @@ import { useEffect, useMemo, useState, type FormEvent } from "react";
 import { useNavigate, useSearchParams } from "react-router-dom";
 import { ApiError, api, unwrap } from "../../api/client";
 import { formatDuration } from "../../lib/format";
+import { cellLabel, storedText, usePaperCells, type PaperCell } from "../../lib/paperCells";
 import { FieldInput } from "./FieldInput";
 import { defaultDataset, expectedText, presetValues, scheduleWarning, type TaskPresets } from "./presets";
 import {
+  LABEL_FIELDS,
   PICKED,
   buildConfig,
   initialValues,
@@ -23,6 +25,7 @@ import {
   type Values,
 } from "./form";
 
+const NAME_LIMIT = 200;
 const GROUPS: { group: string; title: string; open: boolean }[] = [
   { group: "config", title: "Run", open: true },
   { group: "ppo", title: "PPO (the environment's defaults)", open: false },
@@ -73,6 +76,11 @@ export function LaunchPage() {
   const [loadedFrom, setLoadedFrom] = useState<number | null>(null);
   /** The chosen budget: a preset's name, or "custom" once the budget is edited (or cloned). */
   const [preset, setPreset] = useState<string>(fromId !== null ? "custom" : "quick");
+  const cells = usePaperCells();
+  const [cellKey, setCellKey] = useState("");
+  /** A paper cell being applied: its config fills the form once its method's fields are loaded. */
+  const [pendingCell, setPendingCell] = useState<PaperCell | null>(null);
+  const [fromCell, setFromCell] = useState<PaperCell | null>(null);
   const task = presetList.data?.find((t) => t.env_id === envId);
 
   const fields: ConfigField[] = useMemo(
@@ -84,6 +92,7 @@ export function LaunchPage() {
     [envs.data, envId],
   );
   const defaults = useMemo(() => initialValues(fields, ppoDefaults), [fields, ppoDefaults]);
+  const readsLabels = algorithms.data?.find((a) => a.name === algo)?.reads_labels ?? true;
 
   // Start from the defaults (the environment's PPO ones), or from the cloned run.
   useEffect(() => {
@@ -105,6 +114,28 @@ export function LaunchPage() {
     // Re-run when the field list, env defaults or the source change, not on each keystroke.
     // eslint-disable-next-line react-hooks/exhaustive-deps
   }, [fields, defaults, source.data, fromId]);
+
+  // The paper's cell: its method, task, dataset, budget and settings.
+  useEffect(() => {
+    if (!pendingCell || fields.length === 0 || algorithms.data?.find((a) => a.name === algo)?.fields !== fields) return;
+    setValues(initialValues(fields, ppoDefaults, pendingCell.config));
+    setPendingCell(null);
+  }, [pendingCell, fields, ppoDefaults, algo, algorithms.data]);
+
+  function applyCell(cell: PaperCell) {
+    const config = cell.config as { algo: string; tags?: string[] };
+    setSweep(false);
+    setAlgo(config.algo);
+    setEnvId(cell.env_id);
+    setDatasetId(cell.dataset_id ?? null);
+    setLabelSetId(null);
+    setPreset("custom");
+    setSeedsText("0");
+    setName(`paper-core ${cell.cell}`);
+    setTagsText((config.tags ?? []).join(", "));
+    setPendingCell(cell);
+    setFromCell(cell);
+  }
 
   // A preset fills in the budget (and follows the task); editing the budget makes it "custom".
   useEffect(() => {
@@ -203,7 +234,7 @@ export function LaunchPage() {
               )
             : await unwrap(
                 api.POST("/api/v1/runs", {
-                  body: { name, config: full, dataset_id: datasetId, label_set_id: labelSetId },
+                  body: { name, config: full, dataset_id: datasetId, label_set_id: readsLabels ? labelSetId : null },
                 }),
               );
         created.push(run.id);
@@ -240,6 +271,54 @@ export function LaunchPage() {
         <p role="status" className="error">
           The service refused the launch; the field it names is marked below.
         </p>
+      )}
+      {cells.data && cells.data.length > 0 && (
+        <div className="panel paper-cell" aria-labelledby="paper-cell-title">
+          <h2 id="paper-cell-title">The paper's cell</h2>
+          <p className="doc">
+            Start one seed of a <code>paper-core</code> cell: its task, dataset, budget and settings. The run's page then
+            shows the stored paper-core result beside it.
+          </p>
+          <div className="toolbar">
+            <select aria-label="Paper cell" value={cellKey} onChange={(e) => setCellKey(e.target.value)} className="cell-picker">
+              <option value="">choose a cell…</option>
+              {[...new Set(cells.data.map((c) => c.env_id))].map((env) => (
+                <optgroup key={env} label={env}>
+                  {cells.data!
+                    .filter((c) => c.env_id === env)
+                    .map((c) => (
+                      <option key={c.cell} value={c.cell} disabled={c.dataset_id === null}>
+                        {cellLabel(c)}
+                        {c.dataset_id === null ? " (dataset not here)" : ""}
+                      </option>
+                    ))}
+                </optgroup>
+              ))}
+            </select>
+            <button
+              type="button"
+              disabled={!cellKey}
+              onClick={() => {
+                const cell = cells.data!.find((c) => c.cell === cellKey);
+                if (cell) applyCell(cell);
+              }}
+            >
+              Use the paper's cell
+            </button>
+          </div>
+          {cells.data.some((c) => c.dataset_id === null) && (
+            <p className="muted">
+              Cells marked "dataset not here" need the public files: run <code>pcail data fetch</code> on the server and
+              restart it.
+            </p>
+          )}
+          {fromCell && (
+            <p role="status" data-testid="paper-cell-chosen">
+              From paper-core cell <strong>{fromCell.cell}</strong> ({fromCell.dataset_title}): stored result{" "}
+              {storedText(fromCell)}.
+            </p>
+          )}
+        </div>
       )}
       <div className="panel">
         <fieldset className="toolbar">
@@ -295,6 +374,7 @@ export function LaunchPage() {
                 </span>
               )}
             </div>
+            {readsLabels ? (
             <div className="field">
               <label htmlFor="pick-labels">Label set</label>
               <select
@@ -311,6 +391,11 @@ export function LaunchPage() {
               </select>
               {pickerProblem("label_set_id") && <span className="problem" role="alert">{pickerProblem("label_set_id")}</span>}
             </div>
+            ) : (
+              <p className="field muted" data-testid="no-labels">
+                {algo} reads no labels: no label set or label fraction to choose.
+              </p>
+            )}
           </div>
         ) : (
           <div className="form-grid">
@@ -412,7 +497,16 @@ export function LaunchPage() {
           </div>
           <div className="field">
             <label htmlFor="pick-name">Run name</label>
-            <input id="pick-name" value={name} maxLength={200} onChange={(e) => setName(e.target.value)} />
+            <input
+              id="pick-name"
+              value={name}
+              maxLength={NAME_LIMIT}
+              aria-describedby="pick-name-doc"
+              onChange={(e) => setName(e.target.value)}
+            />
+            <span className="doc" id="pick-name-doc">
+              At most {NAME_LIMIT} characters ({NAME_LIMIT - name.length} left)
+            </span>
           </div>
           <div className="field">
             <label htmlFor="pick-tags">Tags</label>
@@ -428,7 +522,7 @@ export function LaunchPage() {
           <summary>{title}</summary>
           <div className="form-grid">
             {fields
-              .filter((f) => f.group === group && !PICKED.has(f.name))
+              .filter((f) => f.group === group && !PICKED.has(f.name) && (readsLabels || !LABEL_FIELDS.has(f.name)))
               .map((f) => (
                 <FieldInput
                   key={f.name}

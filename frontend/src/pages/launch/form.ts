@@ -10,6 +10,9 @@ export type Values = Record<string, string>;
 /** Fields the form sets with its own pickers (not generated inputs). */
 export const PICKED = new Set(["algo", "env_id", "dataset", "label_file", "seed", "tags"]);
 
+/** Fields only the methods that read labels use (hidden for the others). */
+export const LABEL_FIELDS = new Set(["label_fraction", "label_threshold", "soft_labels", "stratified_labels"]);
+
 export function kind(field: ConfigField): "int" | "float" | "bool" | "choice" | "text" {
   if (field.choices) return "choice";
   // A nullable number ("float | None") is a number that may be left empty.

@@ -44,7 +44,10 @@ export function LabelSetName({ run }: { run: RunPublic }) {
     staleTime: 60_000,
     queryFn: () => unwrap(api.GET("/api/v1/labels/sets/{label_set_id}", { params: { path: { label_set_id: id! } } })),
   });
+  const algorithms = useQuery({ queryKey: ["algorithms"], queryFn: () => unwrap(api.GET("/api/v1/algorithms")), staleTime: Infinity });
+  const reads = algorithms.data?.find((a) => a.name === run.algo)?.reads_labels;
   const fraction = (run.config as { label_fraction?: number }).label_fraction;
+  if (id === null && reads === false) return <>no labels ({run.algo} reads none)</>;
   if (id === null) {
     return <>simulated, {fraction !== undefined ? `${Math.round(100 * fraction)} %` : "the default fraction"} of the steps</>;
   }

@@ -4,6 +4,7 @@ import { useEffect, useState } from "react";
 import { Link, useNavigate, useParams } from "react-router-dom";
 import { api, unwrap } from "../../api/client";
 import { allows, useAuth } from "../../auth";
+import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { ApiError } from "../../api/client";
 import { NotFound } from "../../components/NotFound";
@@ -12,6 +13,7 @@ import type { XAxis } from "../../lib/series";
 import { actionsFor } from "../runs/RunsTable";
 import { Rollouts } from "./Rollouts";
 import { LabelSetName, RunDownloads, RunNotes, RunProgress, RunVersions } from "./RunExtras";
+import { PaperResult } from "./PaperResult";
 import { RunCharts } from "./RunCharts";
 import { ACTIVE, useRun, useRunMetrics } from "./useRunData";
 import { Valuation } from "./Valuation";
@@ -81,7 +83,7 @@ function RunView({ runId }: { runId: number }) {
   return (
     <article aria-labelledby="run-title">
       <div className="toolbar">
-        <h1 id="run-title" style={{ flex: 1 }}>
+        <h1 id="run-title" className="clip" style={{ flex: 1 }} title={r.name || undefined}>
           Run {r.id}
           {r.name ? `: ${r.name}` : ""}
         </h1>
@@ -91,14 +93,16 @@ function RunView({ runId }: { runId: number }) {
               <button key={action} type="button" onClick={() => navigate(`/launch?from=${r.id}`)}>
                 Clone
               </button>
-            ) : (
-              <button
+            ) : action === "delete" || action === "cancel" ? (
+              <ConfirmButton
                 key={action}
-                type="button"
-                className={action === "delete" ? "danger" : undefined}
+                label={action === "delete" ? "Delete" : "Cancel"}
+                confirmLabel={`Confirm ${action} run ${r.id}`}
                 disabled={act.isPending}
-                onClick={() => act.mutate(action)}
-              >
+                onConfirm={() => act.mutate(action)}
+              />
+            ) : (
+              <button key={action} type="button" disabled={act.isPending} onClick={() => act.mutate(action)}>
                 {action[0].toUpperCase() + action.slice(1)}
               </button>
             ),
@@ -120,6 +124,7 @@ function RunView({ runId }: { runId: number }) {
         <div><dt>Tags</dt><dd>{r.tags.join(", ") || "—"}</dd></div>
         {r.parent_id && <div><dt>Cloned from</dt><dd><Link to={`/runs/${r.parent_id}`}>run {r.parent_id}</Link></dd></div>}
       </dl>
+      <PaperResult run={r} />
       {r.error && (
         <section className="panel" aria-labelledby="error-title">
           <h2 id="error-title" className="error">Error</h2>

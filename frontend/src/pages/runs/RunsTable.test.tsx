@@ -33,7 +33,9 @@ describe("RunsTable", () => {
 
   it("offers actions by state, none to a labeler", () => {
     expect(actionsFor({ status: "running" })).toEqual(["cancel", "clone"]);
-    expect(actionsFor({ status: "failed" })).toEqual(["retry", "clone", "delete"]);
+    expect(actionsFor({ status: "failed" })).toEqual(["clone", "delete"]);
+    expect(actionsFor({ status: "errored" })).toEqual(["retry", "clone", "delete"]);
+    expect(actionsFor({ status: "lost" })).toEqual(["retry", "clone", "delete"]);
     expect(actionsFor({ status: "succeeded" })).toEqual(["clone", "delete"]);
     render(
       <MemoryRouter>

@@ -1,7 +1,7 @@
 /** The runs table: sortable headers, row selection and per-run actions. */
-import { useState } from "react";
 import { Link } from "react-router-dom";
 import type { RunPublic } from "../../api/client";
+import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
 import { formatCount, runProgress } from "../../lib/progress";
@@ -11,7 +11,8 @@ export type Sort = { key: SortKey; order: "asc" | "desc" };
 export type RunAction = "cancel" | "retry" | "clone" | "delete";
 
 const ACTIVE = new Set(["pending", "running"]);
-const RETRYABLE = new Set(["failed", "errored", "cancelled", "lost"]);
+/** Where a retry can change the outcome; a failed run failed on its config or data (clone it). */
+const RETRYABLE = new Set(["errored", "cancelled", "lost"]);
 
 /** Which actions a run offers in its state. */
 export function actionsFor(run: Pick<RunPublic, "status">): RunAction[] {
@@ -49,7 +50,6 @@ type Props = {
 };
 
 export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, onAction, busy }: Props) {
-  const [confirming, setConfirming] = useState<number | null>(null);
   return (
     <table className="grid" aria-label="Runs">
       <thead>
@@ -104,14 +104,16 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
                   {run.id}
                 </Link>
               </td>
-              <td>{run.name || <span className="muted">—</span>}</td>
+              <td className="clip" title={run.name || undefined}>
+                {run.name || <span className="muted">—</span>}
+              </td>
               <td>
                 <StatusBadge status={run.status} />
               </td>
               <td>{run.algo}</td>
               <td>{run.env_id}</td>
               <td className="num">{seed ?? "—"}</td>
-              <td>
+              <td className="clip" title={run.tags.join(", ") || undefined}>
                 {run.tags.map((t) => (
                   <span key={t} className="tag">
                     {t}
@@ -131,27 +133,22 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
               {canManage && (
                 <td className="actions">
                   {actionsFor(run).map((action) =>
-                    action === "delete" && confirming === run.id ? (
-                      <button
+                    action === "delete" || action === "cancel" ? (
+                      <ConfirmButton
                         key={action}
-                        type="button"
-                        className="danger"
+                        label={action === "delete" ? "Delete" : "Cancel"}
+                        ariaLabel={`${action === "delete" ? "Delete" : "Cancel"} run ${run.id}`}
+                        confirmLabel={`Confirm ${action} run ${run.id}`}
                         disabled={busy === run.id}
-                        onClick={() => {
-                          setConfirming(null);
-                          onAction("delete", run);
-                        }}
-                      >
-                        Confirm delete run {run.id}
-                      </button>
+                        onConfirm={() => onAction(action, run)}
+                      />
                     ) : (
                       <button
                         key={action}
                         type="button"
-                        className={action === "delete" ? "danger" : undefined}
                         disabled={busy === run.id}
                         aria-label={`${action[0].toUpperCase()}${action.slice(1)} run ${run.id}`}
-                        onClick={() => (action === "delete" ? setConfirming(run.id) : onAction(action, run))}
+                        onClick={() => onAction(action, run)}
                       >
                         {action[0].toUpperCase() + action.slice(1)}
                       </button>
