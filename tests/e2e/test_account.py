@@ -97,6 +97,7 @@ def test_account_page_changes_the_password_and_manages_tokens(
     table.get_by_role("cell", name="ci script", exact=True).wait_for()
     shot(page, "account")
     page.get_by_role("button", name="Revoke ci script").click()
+    page.get_by_role("button", name="Confirm revoke ci script").click()
     table.get_by_role("cell", name="revoked", exact=True).wait_for()
     me = httpx.get(
         f"{stack.url}/api/v1/auth/me", headers={"Authorization": f"Bearer {secret}"}

@@ -20,7 +20,9 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
   chosen: number | null;
   onChoose: (id: number) => void;
 }) {
-  const rollout = rollouts.find((r) => r.id === chosen) ?? rollouts[rollouts.length - 1];
+  // By default the newest evaluation's first episode: the one that carries the demonstrations' scores.
+  const rollout =
+    rollouts.find((r) => r.id === chosen) ?? [...rollouts].reverse().find((r) => r.episode === 0) ?? rollouts[rollouts.length - 1];
   const recording = useQuery({
     queryKey: ["recording", runId, rollout?.id],
     enabled: rollout !== undefined,
@@ -41,7 +43,8 @@ export function Valuation({ runId, rollouts, chosen, onChoose }: {
         <select value={rollout.id} onChange={(e) => onChoose(Number(e.target.value))}>
           {rollouts.map((r) => (
             <option key={r.id} value={r.id}>
-              {String((r.info as { iteration?: number }).iteration ?? r.step)} (episode {r.episode})
+              {String((r.info as { iteration?: number }).iteration ?? r.step)} (episode {r.episode}
+              {r.episode === 0 ? ", with the demonstrations" : ""})
             </option>
           ))}
         </select>
