@@ -100,6 +100,8 @@ services:
       <<: *service-env
       PCAIL_HOST: 0.0.0.0
       PCAIL_PORT: "8000"
+      # API processes sharing the port (0: one per core of the container)
+      PCAIL_API_WORKERS: ${PCAIL_API_WORKERS:-0}
       # the reverse proxy's address: only its X-Forwarded-For / -Proto are
       # believed (never "*" while the port is reachable without the proxy)
       FORWARDED_ALLOW_IPS: ${FORWARDED_ALLOW_IPS:-127.0.0.1}

@@ -27,6 +27,7 @@ from backend.logs import redact_access_log
 from backend.middleware import RequestGuard, SecurityHeaders, token_check
 from backend.queue import RunQueue
 from backend.ratelimit import LoginLimiter
+from backend.run_feed import RunFeeds
 from backend.runs import TooManyActive
 from backend.settings import Settings, get_settings
 from backend.streams import StreamSlots
@@ -79,8 +80,12 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.settings = settings
     app.state.queue = RunQueue(settings)
     app.state.artifacts = make_store(settings)
-    app.state.stream_slots = StreamSlots(settings.sse_streams_per_user)
+    app.state.stream_slots = StreamSlots(
+        settings.sqlalchemy_url, settings.sse_streams_per_user
+    )
+    app.state.run_feeds = RunFeeds(settings.sqlalchemy_url, settings.sse_poll_s)
     app.state.login_limiter = LoginLimiter(
+        settings.sqlalchemy_url,
         account_failures=settings.login_failures_per_account,
         client_failures=settings.login_failures_per_client,
         lockout_s=settings.login_lockout_s,

@@ -19,6 +19,12 @@ _PG_UPSERT = text(
     "ON CONFLICT (run_id, key_id, step) DO UPDATE SET value = EXCLUDED.value"
 )
 """PostgreSQL upsert of a whole batch as three arrays: one statement, no row loop."""
+_SQLITE_UPSERT = (
+    "INSERT INTO metrics (run_id, key_id, step, value) VALUES (?, ?, ?, ?) "
+    "ON CONFLICT (run_id, key_id, step) DO UPDATE SET value = excluded.value"
+)
+"""SQLite upsert of one point, run by the driver's executemany over plain tuples
+(SQLAlchemy's per-row parameter handling cost most of the time)."""
 
 Point = tuple[int, str, float]
 """``(step, key, value)``."""
@@ -70,7 +76,8 @@ def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
 def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     """Upsert points of one run (a resumed run rewrites steps it had).
 
-    SQLite gets one executemany; PostgreSQL one statement over arrays.
+    SQLite gets one driver-level executemany of tuples; PostgreSQL one
+    statement over arrays.
 
     Non-finite values are dropped: neither JSON nor SQLite can carry them.
 
@@ -80,38 +87,23 @@ def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     finite = [p for p in points if math.isfinite(p[2])]
     if not finite:
         return 0
-    ids = intern_keys(session, (p[1] for p in finite))
+    ids = intern_keys(session, {p[1] for p in finite})
     _link_keys(session, run_id, ids.values())
-    rows = {
-        (ids[key], step): {
-            "run_id": run_id,
-            "key_id": ids[key],
-            "step": step,
-            "value": value,
-        }
-        for step, key, value in finite
-    }
+    rows = {(ids[key], step): value for step, key, value in finite}  # last wins
     if session.get_bind().dialect.name == "postgresql":
-        picked = list(rows.values())
-        columns = {
-            name: [r[name] for r in picked] for name in ("key_id", "step", "value")
-        }
         session.execute(
             _PG_UPSERT,
             {
                 "run": run_id,
-                "keys": columns["key_id"],
-                "steps": columns["step"],
-                "values": columns["value"],
+                "keys": [k for k, _ in rows],
+                "steps": [s for _, s in rows],
+                "values": list(rows.values()),
             },
         )
     else:
-        stmt = _insert(session, Metric)
-        stmt = stmt.on_conflict_do_update(
-            index_elements=["run_id", "key_id", "step"],
-            set_={"value": stmt.excluded.value},
+        session.connection().exec_driver_sql(
+            _SQLITE_UPSERT, [(run_id, k, s, v) for (k, s), v in rows.items()]
         )
-        session.execute(stmt, list(rows.values()))
     return len(rows)
 
 

@@ -565,3 +565,32 @@ class DriveEpisode(Base):
     min_clearance: Mapped[float] = mapped_column(Float)
     started_at: Mapped[datetime]
     ended_at: Mapped[datetime] = mapped_column(default=utcnow)
+
+
+class LoginFailure(Base):
+    """One wrong sign-in of a key (``account:<email>``, ``client:<address>``),
+    shared by every API process (backend.ratelimit)."""
+
+    __tablename__ = "login_failures"
+    __table_args__ = (
+        Index("ix_login_failures_key_at", "key", "at"),
+        Index("ix_login_failures_at", "at"),
+    )
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    key: Mapped[str] = mapped_column(String(300))
+    at: Mapped[float] = mapped_column(Float)
+    """Unix time of the failure."""
+
+
+class Lease(Base):
+    """A slot held until ``expires_at`` (Unix time) unless renewed: an open event
+    stream of a user, a sign-in being checked for an address (backend.leases)."""
+
+    __tablename__ = "leases"
+    __table_args__ = (Index("ix_leases_owner", "kind", "owner", "expires_at"),)
+
+    id: Mapped[int] = mapped_column(primary_key=True)
+    kind: Mapped[str] = mapped_column(String(16))
+    owner: Mapped[str] = mapped_column(String(300))
+    expires_at: Mapped[float] = mapped_column(Float)

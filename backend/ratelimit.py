@@ -1,67 +1,86 @@
 """Login throttling: per account and per client address, with back-off.
 
 Each key (an email, a client address) may fail ``free`` times within
-``window_s``; every failure after that locks the key for ``base_s`` seconds,
-doubled per further failure up to ``window_s``. A success clears the
-account's count (not the address's). At most ``in_flight`` logins of one
-address are checked at a time; more are refused at once. Locked and
-refused attempts are answered 429 with ``Retry-After`` and never reach the
-password hash. State is in memory, per API process, and bounded in size.
+``window_s``; every failure after that locks the key for ``base_s`` seconds
+from that failure, doubled per further failure up to ``window_s``:
+``lock = min(window_s, base_s * 2 ** (n - free - 1))`` for ``n`` failures in
+the window. A success clears the account's count (not the address's). At
+most ``in_flight`` logins of one address are checked at a time; more are
+refused at once. Locked and refused attempts are answered 429 with
+``Retry-After`` and never reach the password hash.
+
+State is in the database (``login_failures``, one row per failure under a
+SHA-256 of its key, rows older than the window deleted; ``leases`` for the
+in-flight checks), so every API process (``PCAIL_API_WORKERS``) counts the
+same failures.
 """
 
 from __future__ import annotations
 
+import hashlib
 import math
 import threading
 import time
-from dataclasses import dataclass, field
 
-MAX_KEYS = 50_000
-"""Keys kept at most; the oldest are dropped first."""
+from sqlalchemy import delete, func, select
 
-
-@dataclass
-class _Key:
-    failures: list[float] = field(default_factory=list)
-    locked_until: float = 0.0
+from backend.db import session_factory
+from backend.leases import Leases
+from backend.models import LoginFailure
 
 
 class Throttle:
     """Failure counts and lockouts of one kind of key."""
 
-    def __init__(self, free: int, base_s: float, window_s: float) -> None:
+    def __init__(
+        self, url: str, kind: str, free: int, base_s: float, window_s: float
+    ) -> None:
+        self.factory = session_factory(url)
+        self.kind = kind
         self.free = free
         self.base_s = base_s
         self.window_s = window_s
-        self._keys: dict[str, _Key] = {}
-        self._lock = threading.Lock()
+
+    def _key(self, key: str) -> str:
+        """A digest: any text (NUL, lone surrogates, any length) is a valid key,
+        and the table holds no email or address in the clear."""
+        raw = f"{self.kind}:{key}".encode("utf-8", "surrogatepass")
+        return hashlib.sha256(raw).hexdigest()
 
     def retry_after(self, key: str, now: float | None = None) -> float:
         """Seconds until ``key`` may try again (0: now)."""
-        now = time.monotonic() if now is None else now
-        with self._lock:
-            entry = self._keys.get(key)
-            return max(0.0, entry.locked_until - now) if entry else 0.0
+        now = time.time() if now is None else now
+        with self.factory() as session:
+            count, last = session.execute(
+                select(func.count(), func.max(LoginFailure.at)).where(
+                    LoginFailure.key == self._key(key),
+                    LoginFailure.at > now - self.window_s,
+                )
+            ).one()
+        over = count - self.free
+        if over <= 0:
+            return 0.0
+        lock = min(self.window_s, self.base_s * 2 ** (over - 1))
+        return max(0.0, last + lock - now)
 
     def fail(self, key: str, now: float | None = None) -> None:
-        """Count a failure of ``key``; lock it once past its free failures."""
-        now = time.monotonic() if now is None else now
-        with self._lock:
-            entry = self._keys.pop(key, None) or _Key()
-            self._keys[key] = entry  # most recent last
-            entry.failures = [t for t in entry.failures if now - t < self.window_s]
-            entry.failures.append(now)
-            over = len(entry.failures) - self.free
-            if over > 0:
-                lock = min(self.window_s, self.base_s * 2 ** (over - 1))
-                entry.locked_until = now + lock
-            while len(self._keys) > MAX_KEYS:
-                self._keys.pop(next(iter(self._keys)))
+        """Count a failure of ``key`` (and forget failures past every window)."""
+        now = time.time() if now is None else now
+        with self.factory() as session, session.begin():
+            session.add(LoginFailure(key=self._key(key), at=now))
+            session.execute(
+                delete(LoginFailure).where(
+                    LoginFailure.key == self._key(key),
+                    LoginFailure.at <= now - self.window_s,
+                )
+            )
 
     def clear(self, key: str) -> None:
         """Forget ``key``'s failures (a successful login)."""
-        with self._lock:
-            self._keys.pop(key, None)
+        with self.factory() as session, session.begin():
+            session.execute(
+                delete(LoginFailure).where(LoginFailure.key == self._key(key))
+            )
 
 
 class LoginLimiter:
@@ -69,6 +88,7 @@ class LoginLimiter:
 
     def __init__(
         self,
+        url: str,
         *,
         account_failures: int = 5,
         client_failures: int = 20,
@@ -76,10 +96,10 @@ class LoginLimiter:
         window_s: float = 900.0,
         in_flight: int = 4,
     ) -> None:
-        self.accounts = Throttle(account_failures, lockout_s, window_s)
-        self.clients = Throttle(client_failures, lockout_s, window_s)
-        self.in_flight = in_flight
-        self._busy: dict[str, int] = {}
+        self.accounts = Throttle(url, "account", account_failures, lockout_s, window_s)
+        self.clients = Throttle(url, "client", client_failures, lockout_s, window_s)
+        self.checks = Leases(url, "login", in_flight, ttl_s=60.0)
+        self._held: dict[str, list[int]] = {}
         self._lock = threading.Lock()
 
     def retry_after(self, account: str, client: str) -> int:
@@ -89,20 +109,22 @@ class LoginLimiter:
 
     def enter(self, client: str) -> bool:
         """Take an in-flight slot of ``client``; False when all are taken."""
+        lease = self.checks.take(client)
+        if lease is None:
+            return False
         with self._lock:
-            if self._busy.get(client, 0) >= self.in_flight:
-                return False
-            self._busy[client] = self._busy.get(client, 0) + 1
-            return True
+            self._held.setdefault(client, []).append(lease)
+        return True
 
     def leave(self, client: str) -> None:
         """Give back an in-flight slot."""
         with self._lock:
-            left = self._busy.get(client, 1) - 1
-            if left > 0:
-                self._busy[client] = left
-            else:
-                self._busy.pop(client, None)
+            held = self._held.get(client, [])
+            lease = held.pop() if held else None
+            if not held:
+                self._held.pop(client, None)
+        if lease is not None:
+            self.checks.give_back(lease)
 
     def failed(self, account: str, client: str) -> None:
         """Count a wrong password (or unknown account)."""

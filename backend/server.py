@@ -2,8 +2,9 @@
 
 ``python -m backend serve`` (what ``make run`` starts) applies the
 migrations, creates the first admin, registers the bundled datasets, starts
-one Celery worker subprocess (restarted when it dies) and the API, and
-prints the URL. Ctrl-C or SIGTERM stops both.
+one Celery worker subprocess (restarted when it dies) and the API
+(``PCAIL_API_WORKERS`` processes, default one per core), and prints the
+URL. Ctrl-C or SIGTERM stops both.
 """
 
 from __future__ import annotations
@@ -103,11 +104,23 @@ def sign_in_help(settings: Settings, url: str, *, first_start: bool) -> str:
 
 
 def serve_api(settings: Settings) -> None:
-    """Run the API in this process until interrupted."""
+    """Run the API until interrupted: in this process, or in
+    ``PCAIL_API_WORKERS`` uvicorn worker processes sharing the port (each
+    builds the app from the environment's settings)."""
     import uvicorn
 
     from backend.main import create_app
 
+    if settings.api_processes > 1:
+        uvicorn.run(
+            "backend.main:create_app",
+            factory=True,
+            workers=settings.api_processes,
+            host=settings.host,
+            port=settings.port,
+            log_level="info",
+        )
+        return
     uvicorn.run(
         create_app(settings), host=settings.host, port=settings.port, log_level="info"
     )

@@ -9,6 +9,7 @@ lists every setting.
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from pathlib import Path
 
@@ -120,10 +121,19 @@ class Settings(BaseSettings):
     refuse them."""
     hsts_seconds: int = Field(default=31_536_000, ge=0)
     """``Strict-Transport-Security`` max-age on answers served over HTTPS (0: none)."""
+    api_workers: int = Field(default=0, ge=0, le=64)
+    """API processes (uvicorn workers) sharing the port; 0 means one per core.
+    With more than one, each reads its settings from the environment; the
+    login throttle and the stream slots are in the database they share."""
     host: str = "127.0.0.1"
     """Address the embedded server listens on."""
     port: int = 8000
     """Port the embedded server listens on."""
+
+    @property
+    def api_processes(self) -> int:
+        """How many API processes to run (``api_workers``, or the core count)."""
+        return self.api_workers or os.cpu_count() or 1
 
     @property
     def sqlalchemy_url(self) -> str:

@@ -74,6 +74,37 @@ class RunPublic(RunBase):
         return [getattr(t, "tag", t) for t in value]
 
 
+class RunSummary(RunBase):
+    """A run as the run list shows it: no config, traceback or notes (those are
+    on ``GET /runs/{id}``), its seed lifted out of the config."""
+
+    id: int
+    algo: str
+    env_id: str
+    status: RunStatus
+    seed: int | None
+    tags: list[str]
+    dataset_id: int | None
+    label_set_id: int | None
+    sweep_id: int | None
+    parent_id: int | None
+    created_by_id: int | None
+    created_at: datetime
+    queued_at: datetime | None
+    started_at: datetime | None
+    finished_at: datetime | None
+    heartbeat_at: datetime | None
+    worker: str | None
+    attempt: int
+    cancel_requested: bool
+    progress_done: int
+    progress_total: int
+    error: str | None
+    score: float | None
+    iterations: int | None
+    timesteps: int | None
+
+
 class RunNotes(BaseModel):
     """A run's note (plain text, shown on its page)."""
 

@@ -64,7 +64,8 @@ class Run:
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> Run:
-        """Build from the API's ``RunPublic`` JSON."""
+        """Build from the API's ``RunPublic`` JSON, or a ``RunSummary`` of the
+        run list (no config: ``config`` is then empty, :meth:`Client.run` has it)."""
 
         def when(key: str) -> datetime | None:
             value = data.get(key)
@@ -73,6 +74,7 @@ class Run:
         names = {f.name for f in dataclasses.fields(cls)}
         values = {k: v for k, v in data.items() if k in names}
         values.update(
+            config=dict(data.get("config", {})),
             tags=tuple(data.get("tags", ())),
             created_at=when("created_at"),
             started_at=when("started_at"),
@@ -213,7 +215,8 @@ class Client:
         offset: int = 0,
         limit: int = 50,
     ) -> list[Run]:
-        """Runs, newest first, filtered."""
+        """Runs, newest first, filtered: summaries, with an empty ``config``
+        (:meth:`run` gives a run's whole record)."""
         params: dict[str, Any] = {"offset": offset, "limit": limit}
         if status:
             params["status"] = list(status)

@@ -5,7 +5,9 @@ from __future__ import annotations
 import asyncio
 import gzip
 import json
+import time
 from collections.abc import AsyncIterator
+from dataclasses import dataclass
 from typing import Annotated, Any, Literal
 
 from fastapi import (
@@ -19,7 +21,7 @@ from fastapi import (
 )
 from fastapi.concurrency import run_in_threadpool
 from fastapi.sse import EventSourceResponse, ServerSentEvent
-from pydantic import Field
+from pydantic import Field, TypeAdapter
 from sqlalchemy import func, select
 
 from backend import blind, metrics
@@ -39,21 +41,38 @@ from backend.deps import (
     check_owner,
     lookup_user,
 )
+from backend.etags import etagged
 from backend.models import TERMINAL, Rollout, Run, RunStatus, RunTag, User
+from backend.run_feed import RunFeeds, Tick
 from backend.schemas.common import Page
 from backend.schemas.runs import (
+    MetricSeries,
     RolloutPublic,
     RunClone,
     RunCreate,
     RunLog,
     RunMetrics,
     RunPublic,
+    RunSummary,
 )
 from backend.settings import Settings
 from backend.streams import StreamCaller, StreamSlots
 
 router = APIRouter(prefix="/runs", tags=["runs"])
-MaxPoints = Annotated[int, Query(ge=2, le=100_000, description="Points per series.")]
+Points = Annotated[
+    int | None,
+    Query(
+        ge=2,
+        le=100_000,
+        description="At most this many points per series (default 2000): a longer "
+        "series comes back in equal step buckets, each with its last step, mean, "
+        "minimum and maximum (``mins``, ``maxs``), so peaks survive.",
+    ),
+]
+MaxPoints = Annotated[
+    int | None,
+    Query(ge=2, le=100_000, deprecated=True, description="Old name of ``points``."),
+]
 Since = Annotated[
     int | None, Query(ge=-1, le=2**62, description="Only points after this step.")
 ]
@@ -133,10 +152,15 @@ RunIds = Annotated[
 ]
 
 
-@router.get("", response_model=Page[RunPublic])
+@router.get(
+    "",
+    response_model=Page[RunSummary],
+    responses={304: {"description": "Not modified: the ``ETag`` sent matches."}},
+)
 def list_runs(
+    request: Request,
     session: SessionDep,
-    user: Labeler,
+    _: Labeler,
     status_: Annotated[list[RunStatus] | None, Query(alias="status")] = None,
     algo: str | None = None,
     env_id: str | None = None,
@@ -156,11 +180,14 @@ def list_runs(
     order: Annotated[Literal["asc", "desc"], Query()] = "desc",
     offset: Offset = 0,
     limit: Limit = 50,
-) -> Page[RunPublic]:
+) -> Response:
     """Runs filtered by status, method, task, tag, sweep, name or id; sorted.
 
     The default is newest first; runs without a value of the sort column
-    (no score yet) come last in either order.
+    (no score yet) come last in either order. Each run is a summary (no
+    config, traceback or notes: ``GET /runs/{id}`` has them). The answer
+    carries an ``ETag``; a request whose ``If-None-Match`` matches it gets
+    304 and no body (browsers do this by themselves).
     """
     where: list[Any] = []
     if status_:
@@ -182,15 +209,32 @@ def list_runs(
     column = SORTABLE[sort]
     direction = column.asc() if order == "asc" else column.desc()
     tie = Run.id.asc() if order == "asc" else Run.id.desc()
-    rows = session.scalars(
-        select(Run)
+    rows = session.execute(
+        select(*_SUMMARY_COLUMNS, Run.config["seed"].as_integer().label("seed"))
         .where(*where)
         .order_by(column.is_(None), direction, tie)
         .offset(offset)
         .limit(limit)
-    )
+    ).mappings()
+    data = [dict(r, tags=[]) for r in rows]
+    by_id = {r["id"]: r for r in data}
+    if by_id:
+        tags = select(RunTag.run_id, RunTag.tag).where(RunTag.run_id.in_(by_id))
+        for run_id, name in session.execute(tags.order_by(RunTag.tag)):
+            by_id[run_id]["tags"].append(name)
     count = session.scalar(select(func.count()).select_from(Run).where(*where))
-    return Page(data=[_public(r, blind.is_blind(user)) for r in rows], count=count or 0)
+    body = _SUMMARY_PAGE.dump_json(
+        _SUMMARY_PAGE.validate_python({"data": data, "count": count or 0})
+    )
+    return etagged(request, body)
+
+
+_SUMMARY_COLUMNS = [
+    getattr(Run, name)
+    for name in RunSummary.model_fields
+    if name not in ("seed", "tags")
+]
+_SUMMARY_PAGE = TypeAdapter(Page[RunSummary])
 
 
 @router.get("/{run_id}", response_model=RunPublic)
@@ -297,11 +341,12 @@ def get_metrics(
     _: Labeler,
     keys: Annotated[list[str] | None, Query(max_length=100)] = None,
     since: Since = None,
-    max_points: MaxPoints = 2000,
+    points: Points = None,
+    max_points: MaxPoints = None,
 ) -> RunMetrics:
     """Series by key (``prefix/*`` for groups; all when none), after ``since``."""
     run = _get(session, run_id)
-    return _series(session, run.id, keys or [], since, max_points)
+    return _series(session, run.id, keys or [], since, points or max_points or 2000)
 
 
 @router.get("/{run_id}/alpha", response_model=RunMetrics)
@@ -310,11 +355,13 @@ def alpha_trace(
     session: SessionDep,
     _: Labeler,
     since: Since = None,
-    max_points: MaxPoints = 2000,
+    points: Points = None,
+    max_points: MaxPoints = None,
 ) -> RunMetrics:
     """The phase-aware schedule trace: every ``schedule/*`` series."""
     run = _get(session, run_id)
-    return _series(session, run.id, ["schedule/*"], since, max_points)
+    points = points or max_points or 2000
+    return _series(session, run.id, ["schedule/*"], since, points)
 
 
 def _series(
@@ -380,13 +427,24 @@ def rollout_recording(
     return json.loads(gzip.decompress(raw))
 
 
+@dataclass(frozen=True)
+class _Slot:
+    """A stream's caller and the lease of the slot it holds."""
+
+    caller: StreamCaller
+    lease: int
+
+
 async def _stream_slot(
     request: Request, caller: StreamCallerDep
-) -> AsyncIterator[StreamCaller]:
+) -> AsyncIterator[_Slot]:
     """One of the caller's stream slots, held until the stream ends (429 if none)."""
     slots: StreamSlots = request.app.state.stream_slots
-    with slots.hold(caller.user_id):
-        yield caller
+    lease = await run_in_threadpool(slots.take, caller.user_id)
+    try:
+        yield _Slot(caller, lease)
+    finally:
+        await run_in_threadpool(slots.give_back, lease)
 
 
 def _existing_run_id(run_id: Id, settings: SettingsDep, _: StreamCallerDep) -> int:
@@ -403,7 +461,7 @@ def _existing_run_id(run_id: Id, settings: SettingsDep, _: StreamCallerDep) -> i
 )
 async def run_events(
     run_id: Annotated[int, Depends(_existing_run_id)],
-    caller: Annotated[StreamCaller, Depends(_stream_slot)],
+    slot: Annotated[_Slot, Depends(_stream_slot)],
     request: Request,
     settings: SettingsDep,
     since: Since = None,
@@ -414,18 +472,33 @@ async def run_events(
     token stops being valid (revoked, signed out, user deactivated). Browsers
     pass the token as ``?access_token=`` (EventSource sends no headers) or
     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
-    streams open (429 beyond). No database connection is held between polls.
+    streams open across every API process (429 beyond). After its first
+    read (everything after ``since``), a stream takes the run's shared feed
+    (backend.run_feed: one poll per run and process, whatever the number of
+    streams); no database connection is held between polls.
     """
-    poll = _Poller(settings, run_id, since, caller)
-    while not await request.is_disconnected():
+    poll = _Poller(settings, run_id, since, slot.caller)
+    slots: StreamSlots = request.app.state.stream_slots
+    feeds: RunFeeds = request.app.state.run_feeds
+    renewed = time.monotonic()
+    async with feeds.subscribe(run_id, slot.caller.token) as ticks:
         run, batch = await run_in_threadpool(poll.step)
-        if run is not None:
-            yield ServerSentEvent(event="status", data=run)
-        if batch is not None:
-            yield ServerSentEvent(event="metrics", data=batch)
-        if poll.finished:
-            return
-        await asyncio.sleep(settings.sse_poll_s)
+        while True:
+            if run is not None:
+                yield ServerSentEvent(event="status", data=run)
+            if batch is not None:
+                yield ServerSentEvent(event="metrics", data=batch)
+            if poll.finished or await request.is_disconnected():
+                return
+            if time.monotonic() - renewed > slots.leases.ttl_s / 3:
+                await run_in_threadpool(slots.renew, [slot.lease])
+                renewed = time.monotonic()
+            try:
+                tick = await asyncio.wait_for(ticks.get(), 1 + 4 * settings.sse_poll_s)
+            except TimeoutError:
+                run, batch = None, None
+                continue
+            run, batch = poll.take(tick)
 
 
 class _Poller:
@@ -443,33 +516,43 @@ class _Poller:
         self.finished = False
 
     def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
+        """The stream's first read: the run and every point after ``since``."""
         with self.factory() as session:
             run = session.get(Run, self.run_id)
             if run is None or lookup_user(session, self.caller.token) is None:
                 self.finished = True
                 return None, None
-            changed = run.status != self.status
-            self.status = run.status
-            self.finished = run.status in TERMINAL
-            series = []
             keys = metrics.run_keys(session, self.run_id)
-            floor = min(
-                (self.cursors.get(k, self.since) or -1 for k in keys), default=None
-            )
-            for found in metrics.read_series(
-                session, self.run_id, keys, floor, 100_000
-            ):
-                cursor = self.cursors.get(found.key, self.since)
-                if cursor is not None:
-                    kept = [i for i, s in enumerate(found.steps) if s > cursor]
-                    found.steps = [found.steps[i] for i in kept]
-                    found.values = [found.values[i] for i in kept]
-                if found.steps:
-                    self.cursors[found.key] = found.steps[-1]
-                    series.append(found)
-            last = max((s.steps[-1] for s in series), default=None)
-            batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
-            return (
-                _public(run, self.caller.blind) if changed else None,
-                batch if series else None,
-            )
+            found = metrics.read_series(session, self.run_id, keys, self.since, 100_000)
+            return self._news(RunPublic.model_validate(run), found)
+
+    def take(self, tick: Tick) -> tuple[RunPublic | None, RunMetrics | None]:
+        """What a feed's tick adds for this stream (it ends if its token did)."""
+        if tick.run is None or self.caller.token in tick.invalid_tokens:
+            self.finished = True
+            return None, None
+        return self._news(tick.run, tick.series)
+
+    def _news(
+        self, run: RunPublic, found: list[MetricSeries]
+    ) -> tuple[RunPublic | None, RunMetrics | None]:
+        changed = run.status != self.status
+        self.status = run.status
+        self.finished = run.status in TERMINAL
+        series = []
+        for one in found:
+            cursor = self.cursors.get(one.key, self.since)
+            kept = [i for i, s in enumerate(one.steps) if cursor is None or s > cursor]
+            if kept:
+                steps = [one.steps[i] for i in kept]
+                values = [one.values[i] for i in kept]
+                self.cursors[one.key] = steps[-1]
+                series.append(MetricSeries(key=one.key, steps=steps, values=values))
+        last = max((s.steps[-1] for s in series), default=None)
+        batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
+        shown = None
+        if changed:
+            shown = run.model_copy()
+            if self.caller.blind:
+                shown.config = blind.without_paths(shown.config)
+        return shown, batch if series else None

@@ -13,6 +13,8 @@ import type { components, paths } from "./schema";
 
 export type Schemas = components["schemas"];
 export type RunPublic = Schemas["RunPublic"];
+/** A run as the run list gives it: no config, traceback or notes (`RunPublic` has them). */
+export type RunSummary = Schemas["RunSummary"];
 export type UserPublic = Schemas["UserPublic"];
 export type Role = Schemas["Role"];
 

@@ -815,7 +815,10 @@ export interface paths {
          * @description Runs filtered by status, method, task, tag, sweep, name or id; sorted.
          *
          *     The default is newest first; runs without a value of the sort column
-         *     (no score yet) come last in either order.
+         *     (no score yet) come last in either order. Each run is a summary (no
+         *     config, traceback or notes: ``GET /runs/{id}`` has them). The answer
+         *     carries an ``ETag``; a request whose ``If-None-Match`` matches it gets
+         *     304 and no body (browsers do this by themselves).
          */
         get: operations["list_runs_api_v1_runs_get"];
         put?: never;
@@ -1055,7 +1058,10 @@ export interface paths {
          *     token stops being valid (revoked, signed out, user deactivated). Browsers
          *     pass the token as ``?access_token=`` (EventSource sends no headers) or
          *     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
-         *     streams open (429 beyond). No database connection is held between polls.
+         *     streams open across every API process (429 beyond). After its first
+         *     read (everything after ``since``), a stream takes the run's shared feed
+         *     (backend.run_feed: one poll per run and process, whatever the number of
+         *     streams); no database connection is held between polls.
          */
         get: operations["run_events_api_v1_runs__run_id__events_get"];
         put?: never;
@@ -2315,10 +2321,10 @@ export interface components {
             /** Count */
             count: number;
         };
-        /** Page[RunPublic] */
-        Page_RunPublic_: {
+        /** Page[RunSummary] */
+        Page_RunSummary_: {
             /** Data */
-            data: components["schemas"]["RunPublic"][];
+            data: components["schemas"]["RunSummary"][];
             /** Count */
             count: number;
         };
@@ -2703,6 +2709,70 @@ export interface components {
          * @enum {string}
          */
         RunStatus: "pending" | "running" | "succeeded" | "failed" | "errored" | "cancelled" | "lost";
+        /**
+         * RunSummary
+         * @description A run as the run list shows it: no config, traceback or notes (those are
+         *     on ``GET /runs/{id}``), its seed lifted out of the config.
+         */
+        RunSummary: {
+            /**
+             * Name
+             * @default
+             */
+            name: string;
+            /** Id */
+            id: number;
+            /** Algo */
+            algo: string;
+            /** Env Id */
+            env_id: string;
+            status: components["schemas"]["RunStatus"];
+            /** Seed */
+            seed: number | null;
+            /** Tags */
+            tags: string[];
+            /** Dataset Id */
+            dataset_id: number | null;
+            /** Label Set Id */
+            label_set_id: number | null;
+            /** Sweep Id */
+            sweep_id: number | null;
+            /** Parent Id */
+            parent_id: number | null;
+            /** Created By Id */
+            created_by_id: number | null;
+            /**
+             * Created At
+             * Format: date-time
+             */
+            created_at: string;
+            /** Queued At */
+            queued_at: string | null;
+            /** Started At */
+            started_at: string | null;
+            /** Finished At */
+            finished_at: string | null;
+            /** Heartbeat At */
+            heartbeat_at: string | null;
+            /** Worker */
+            worker: string | null;
+            /** Attempt */
+            attempt: number;
+            /** Cancel Requested */
+            cancel_requested: boolean;
+            /** Progress Done */
+            progress_done: number;
+            /** Progress Total */
+            progress_total: number;
+            /** Error */
+            error: string | null;
+            /** Score */
+            score: number | null;
+            /** Iterations */
+            iterations: number | null;
+            /** Timesteps */
+            timesteps: number | null;
+        };
         /**
          * SegmentCreate
          * @description A segment to add.
@@ -4641,8 +4711,15 @@ export interface operations {
                     [name: string]: unknown;
                 };
                 content: {
-                    "application/json": components["schemas"]["Page_RunPublic_"];
+                    "application/json": components["schemas"]["Page_RunSummary_"];
                 };
+            };
+            /** @description Not modified: the ``ETag`` sent matches. */
+            304: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
             };
             /** @description Validation Error */
             422: {
@@ -4888,8 +4965,13 @@ export interface operations {
                 keys?: string[] | null;
                 /** @description Only points after this step. */
                 since?: number | null;
-                /** @description Points per series. */
-                max_points?: number;
+                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
+                points?: number | null;
+                /**
+                 * @deprecated
+                 * @description Old name of ``points``.
+                 */
+                max_points?: number | null;
             };
             header?: never;
             path: {
@@ -4925,8 +5007,13 @@ export interface operations {
             query?: {
                 /** @description Only points after this step. */
                 since?: number | null;
-                /** @description Points per series. */
-                max_points?: number;
+                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
+                points?: number | null;
+                /**
+                 * @deprecated
+                 * @description Old name of ``points``.
+                 */
+                max_points?: number | null;
             };
             header?: never;
             path: {

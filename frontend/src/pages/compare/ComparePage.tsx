@@ -56,7 +56,14 @@ export function ComparePage() {
   const runs = useQuery({
     queryKey: ["runs", "compare", ids],
     enabled: ids.length > 0,
-    queryFn: () => unwrap(api.GET("/api/v1/runs", { params: { query: { ids, limit: 500, sort: "id", order: "asc" } } })),
+    // The run list's summaries carry no config (the diff needs it): each full record.
+    queryFn: async () => {
+      const got = await Promise.allSettled(
+        ids.map((id) => unwrap(api.GET("/api/v1/runs/{run_id}", { params: { path: { run_id: id } } }))),
+      );
+      const data = got.flatMap((r) => (r.status === "fulfilled" ? [r.value] : []));
+      return { data: data.sort((a, b) => a.id - b.id) };
+    },
   });
   const metrics = useQueries({
     queries: ids.map((id) => ({
@@ -64,7 +71,7 @@ export function ComparePage() {
       queryFn: () =>
         unwrap(
           api.GET("/api/v1/runs/{run_id}/metrics", {
-            params: { path: { run_id: id }, query: { keys: KEYS, max_points: 2000 } },
+            params: { path: { run_id: id }, query: { keys: KEYS, points: 2000 } },
           }),
         ),
     })),

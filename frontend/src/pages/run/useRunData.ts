@@ -33,7 +33,7 @@ export function useRunMetrics(runId: number, run: RunPublic | undefined) {
     let live = true;
     unwrap(
       api.GET("/api/v1/runs/{run_id}/metrics", {
-        params: { path: { run_id: runId }, query: { max_points: 5000 } },
+        params: { path: { run_id: runId }, query: { points: 5000 } },
       }),
     ).then(
       (body) => {

@@ -2,7 +2,7 @@
 import { keepPreviousData, useMutation, useQuery, useQueryClient } from "@tanstack/react-query";
 import { useState } from "react";
 import { Link, useNavigate, useSearchParams } from "react-router-dom";
-import { api, unwrap, type RunPublic } from "../../api/client";
+import { api, unwrap, type RunSummary } from "../../api/client";
 import { allows, useAuth } from "../../auth";
 import { RunsTable, type RunAction, type Sort, type SortKey } from "./RunsTable";
 
@@ -81,7 +81,7 @@ export function RunsPage() {
   });
 
   const act = useMutation({
-    mutationFn: async ({ action, run }: { action: RunAction; run: RunPublic }) => {
+    mutationFn: async ({ action, run }: { action: RunAction; run: RunSummary }) => {
       const path = { params: { path: { run_id: run.id } } };
       if (action === "cancel") await unwrap(api.POST("/api/v1/runs/{run_id}/cancel", path));
       if (action === "retry") await unwrap(api.POST("/api/v1/runs/{run_id}/retry", path));
@@ -93,7 +93,7 @@ export function RunsPage() {
     onSettled: () => queryClient.invalidateQueries({ queryKey: ["runs"] }),
   });
 
-  function onAction(action: RunAction, run: RunPublic) {
+  function onAction(action: RunAction, run: RunSummary) {
     if (action === "clone") navigate(`/launch?from=${run.id}`);
     else act.mutate({ action, run });
   }

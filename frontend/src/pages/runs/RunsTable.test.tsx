@@ -1,19 +1,19 @@
 import { fireEvent, render, screen, within } from "@testing-library/react";
 import { MemoryRouter } from "react-router-dom";
 import { describe, expect, it, vi } from "vitest";
-import type { RunPublic } from "../../api/client";
+import type { RunSummary } from "../../api/client";
 import { RunsTable, actionsFor } from "./RunsTable";
 
-function run(over: Partial<RunPublic>): RunPublic {
+function run(over: Partial<RunSummary>): RunSummary {
   return {
-    id: 1, name: "", algo: "pcail", env_id: "Pendulum-v1", status: "running", config: { seed: 3 }, tags: ["smoke"],
+    id: 1, name: "", algo: "pcail", env_id: "Pendulum-v1", status: "running", seed: 3, tags: ["smoke"],
     dataset_id: 1, label_set_id: null, sweep_id: null, parent_id: null, created_by_id: 1,
     created_at: "2026-01-01T00:00:00Z", queued_at: null, started_at: "2026-01-01T00:00:00Z",
-    finished_at: "2026-01-01T00:02:05Z", heartbeat_at: null, worker: null, attempt: 1, resume: false,
-    cancel_requested: false, progress_done: 256, progress_total: 512, error: null, traceback: null,
+    finished_at: "2026-01-01T00:02:05Z", heartbeat_at: null, worker: null, attempt: 1,
+    cancel_requested: false, progress_done: 256, progress_total: 512, error: null,
     score: -150.25, iterations: null, timesteps: null,
     ...over,
-  } as RunPublic;
+  } as RunSummary;
 }
 
 const noop = () => {};

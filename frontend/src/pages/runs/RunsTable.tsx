@@ -1,6 +1,6 @@
 /** The runs table: sortable headers, row selection and per-run actions. */
 import { Link } from "react-router-dom";
-import type { RunPublic } from "../../api/client";
+import type { RunSummary } from "../../api/client";
 import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
@@ -15,7 +15,7 @@ const ACTIVE = new Set(["pending", "running"]);
 const RETRYABLE = new Set(["errored", "cancelled", "lost"]);
 
 /** Which actions a run offers in its state. */
-export function actionsFor(run: Pick<RunPublic, "status">): RunAction[] {
+export function actionsFor(run: Pick<RunSummary, "status">): RunAction[] {
   const out: RunAction[] = [];
   if (ACTIVE.has(run.status)) out.push("cancel");
   if (RETRYABLE.has(run.status)) out.push("retry");
@@ -38,14 +38,14 @@ const COLUMNS: { key: SortKey | null; label: string; num?: boolean }[] = [
 ];
 
 type Props = {
-  runs: RunPublic[];
+  runs: RunSummary[];
   selected: Set<number>;
   onToggle: (id: number) => void;
   sort: Sort;
   onSort: (sort: Sort) => void;
   /** Researchers and admins manage runs; labelers only look. */
   canManage: boolean;
-  onAction: (action: RunAction, run: RunPublic) => void;
+  onAction: (action: RunAction, run: RunSummary) => void;
   busy?: number | null;
 };
 
@@ -87,7 +87,7 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
       </thead>
       <tbody>
         {runs.map((run) => {
-          const seed = (run.config as { seed?: number }).seed;
+          const seed = run.seed;
           const p = runProgress(run);
           return (
             <tr key={run.id} data-run-id={run.id} data-status={run.status}>
