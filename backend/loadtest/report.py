@@ -36,6 +36,9 @@ def _table(result: dict) -> list[str]:
                 f"| {server} | {sc['load']:.1f} |"
             )
         for failure in sc["rows"].get("_failures", []):
+            if failure.startswith("locust recorded nothing"):
+                failure = "no request completed within the run time (+10 s)"
+            failure = failure.replace("|", "/").replace("\n", " ")
             lines.append(f"| {name} | error: {failure} | | | | | | | | | |")
     return lines
 

@@ -7,6 +7,7 @@ Subcommands::
     pcail bench speed [--out DIR] [--timesteps N] [--no-imitation]
     pcail bench peer [--tasks K ...] [--sides S ...] [--seeds N ...] [--jobs N]
     pcail bench list
+    pcail bench service [--label L] [--databases D ...] [--users N] [--seconds S]
 
 ``--out``/``--root`` default to ``runs/bench/<suite>``, except the ``cpu`` suite's
 committed store ``benchmarks/results/bench/cpu``; speed results go to the
@@ -19,6 +20,8 @@ from __future__ import annotations
 
 import argparse
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 from pcail.bench.suites import SUITES, Suite, get_suite
@@ -104,6 +107,20 @@ def register(subparsers: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
     listing = sub.add_parser("list", help="the suites and their sizes")
     listing.set_defaults(func=_list)
+
+    service = sub.add_parser(
+        "service",
+        help="the run service under a lab's load (locust; docs/benchmarks.md)",
+    )
+    service.add_argument("--label", default="after", help="name of the measurement")
+    service.add_argument("--databases", nargs="+", default=["sqlite", "postgresql"])
+    service.add_argument("--users", default="50", help="concurrent clients")
+    service.add_argument("--seconds", default="20", help="per scenario")
+    service.add_argument("--only", nargs="*", default=(), help="only these scenarios")
+    service.add_argument("--target", help="a running service on 127.0.0.1")
+    service.add_argument("--tokens", nargs="*", default=(), help="with --target")
+    service.add_argument("--out", default="docs/results/service")
+    service.set_defaults(func=_service)
     return bench
 
 
@@ -192,6 +209,19 @@ def _peer(args: argparse.Namespace) -> int:
     path = write_report(tasks, records, Path(args.out), stale=stale)
     print(f"report: {path}")
     return 1 if failures else 0
+
+
+def _service(args: argparse.Namespace) -> int:
+    """Run ``backend.loadtest.bench`` (the service extra and locust: the
+    library itself never imports the web stack)."""
+    command = [sys.executable, "-m", "backend.loadtest.bench", "--label", args.label]
+    command += ["--databases", *args.databases, "--users", args.users]
+    command += ["--seconds", args.seconds, "--out", args.out]
+    if args.only:
+        command += ["--only", *args.only]
+    if args.target:
+        command += ["--target", args.target, "--tokens", *args.tokens]
+    return subprocess.call(command)
 
 
 def _list(args: argparse.Namespace) -> int:
