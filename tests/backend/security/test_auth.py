@@ -115,7 +115,11 @@ def test_password_change_and_deactivation_revoke_tokens(api) -> None:
     script = api.call(
         "POST",
         "/auth/tokens",
-        json={"name": "script", "expires_in_days": 30, "current_password": "password-1"},
+        json={
+            "name": "script",
+            "expires_in_days": 30,
+            "current_password": "password-1",
+        },
     ).json()["token"]
     r = api.call(
         "PATCH",
