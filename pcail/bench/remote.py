@@ -23,7 +23,7 @@ from typing import Any
 from pcail.bench.runner import Job, Outcome, plan
 from pcail.bench.store import SuiteStore, compact_run, comparable
 from pcail.bench.suites import Suite
-from pcail.config import ConfigError, TrainConfig
+from pcail.config import METHOD_VERSIONS, ConfigError, TrainConfig
 
 
 def _client(url: str, token: str | None) -> Any:
@@ -68,6 +68,8 @@ def _write_local(
         "env_id": config.env_id,
         "seed": config.seed,
         "remote_id": run.id,
+        # the service runs a release of this code: ``versions`` names its commit
+        "method_version": METHOD_VERSIONS.get(config.algo, 1),
         "versions": versions,
     }
     (folder / "result.json").write_text(json.dumps(result, indent=2))

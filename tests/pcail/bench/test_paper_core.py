@@ -87,6 +87,8 @@ def test_ablation_is_issue_15s_matrix_and_shares_paper_core_cells():
     runs = ABLATION.runs()
     assert {r.method for r in runs} == {
         "pcail",
+        "pcail+demo-range",
+        "pcail+likelihood",
         "pcail-d",
         "pcail-s",
         "gail",
@@ -96,9 +98,10 @@ def test_ablation_is_issue_15s_matrix_and_shares_paper_core_cells():
     assert len({r.seed for r in runs}) == 5
     core = {r.run_id: r for r in PAPER_CORE.runs()}
     shared = [r for r in runs if r.run_id in core]
-    assert {r.task.dataset.key for r in runs if r.run_id not in core} == {
+    own = [r for r in runs if r.run_id not in core]
+    assert {r.task.dataset.key for r in own if "+" not in r.method} == {
         "pendulum-bundled"
-    }
+    }  # and the project's variants of PCAIL, on every dataset
     for spec in shared:
         mine = comparable(ABLATION.config(spec, "d").to_dict())
         assert mine == comparable(PAPER_CORE.config(core[spec.run_id], "d").to_dict())
@@ -126,9 +129,12 @@ def test_usv_table_reads_the_demonstrators_from_a_fresh_store(tmp_path):
 
     text = write_report(get_suite("paper-core"), tmp_path).read_text()
     row = next(x for x in text.splitlines() if x.startswith("| demonstrators"))
-    success, efficiency, safety = (float(c) for c in row.strip("|").split("|")[1:])
+    cells = [float(c) for c in row.strip("|").split("|")[1:]]
+    success, efficiency, safety, collision, timeout, length = cells
     # the simulated operators sit near the paper's human ones (62 %, 1.48, 82 %)
     assert 0.4 < success < 0.8 and 1.2 < efficiency < 1.8 and 0.6 < safety < 1.0
+    assert success + collision + timeout == pytest.approx(1.0, abs=0.011)
+    assert 50 < length <= 400  # steps; 400 is the task's limit
 
 
 def test_label_draw_stales_only_the_cells_that_read_labels():
@@ -147,7 +153,7 @@ def test_a_promise_default_stales_only_the_cells_that_read_the_promise():
     for method in ABLATION.methods:
         config = ABLATION.config(by_method[method], "d").to_dict()
         old = {**config, "params": {**config["params"], "promise_horizon": 3}}
-        stale = method in ("pcail", "pcail-s")
+        stale = method.startswith("pcail") and method != "pcail-d"
         assert (comparable(old) != comparable(config)) is stale, method
     pcail_d = ABLATION.config(by_method["pcail-d"], "d").to_dict()
     changed = {**pcail_d, "params": {**pcail_d["params"], "lambda_cons": 9.0}}

@@ -39,6 +39,7 @@ def test_tasks_cover_the_issue_and_cells_are_seed_major():
         "hopper-2iwil",
         "hopper-expert",
         "halfcheetah-expert",
+        "swimmer-expert",
     ]
     expert = peer_tasks()[2]
     assert expert.expert_return is not None and expert.expert_return > 2000
@@ -195,7 +196,7 @@ def test_report_has_a_table_and_a_figure_per_measured_task(tmp_path):
     assert "| -525 +- 35 | -535 +- 35 |" in text  # second half, then stochastic
     assert "| imitation | 1 | 20 | -600 +- 0 | -600 one seed: no interval |" in text
     assert (tmp_path / "figures" / "pendulum-pngail.png").stat().st_size > 5000
-    assert text.count("Not measured yet.") == 3
+    assert text.count("Not measured yet.") == 4
 
 
 def test_cli_refuses_an_unknown_task_by_name(capsys):
@@ -296,3 +297,18 @@ def test_a_failing_peer_script_comes_back_as_an_error_not_an_exception(
     assert job["env_id"] == "Hopper-v5" and job["ppo"]["n_envs"] == 8
     assert "norm_reward" not in job["ppo"]  # the library never scales it
     assert job["eval_every"] == 1  # one 2048-step iteration: the final evaluation
+
+
+def test_swimmer_ppo_runs_our_settings_beside_rl_zoos_recipe():
+    swimmer = next(t for t in peer_tasks() if t.key == "swimmer-expert")
+    assert swimmer.sides == ("ours", "ppo", "ppo-zoo")
+    ours, zoo = (Cell(swimmer, side, 0) for side in ("ppo", "ppo-zoo"))
+    zoo_ppo = cell_settings(zoo)["ppo"]
+    assert (zoo_ppo["n_envs"], zoo_ppo["n_steps"], zoo_ppo["batch_size"]) == (
+        1,
+        2048,
+        64,
+    )
+    assert zoo_ppo["gamma"] == 0.9999 and zoo_ppo["target_kl"] == 0.0
+    assert ppo_of(zoo).norm_reward is False  # rl-zoo normalises observations only
+    assert cell_settings(ours) != cell_settings(zoo)
