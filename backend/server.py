@@ -99,7 +99,7 @@ def sign_in_help(settings: Settings, url: str, *, first_start: bool) -> str:
     )
     return (
         f"Sign in: open {url}/ and sign in as {settings.admin_email} {how}. "
-        "Add users under Admin > Users in the dashboard."
+        "Add users with POST /api/v1/users (docs/api.md, \"Users\")."
     )
 
 

@@ -154,14 +154,16 @@ class Client:
             json={"current_password": current, "new_password": new},
         )
 
-    def create_token(self, name: str, expires_in_days: int = 90) -> str:
-        """A new API token for scripts (its secret is returned once)."""
-        body = self._request(
-            "POST",
-            "/auth/tokens",
-            json={"name": name, "expires_in_days": expires_in_days},
-        )
-        return body["token"]
+    def create_token(
+        self, name: str, expires_in_days: int = 90, current_password: str | None = None
+    ) -> str:
+        """A new API token for scripts (its secret is returned once). A token may
+        not outlive the one that makes it (a sign-in lasts hours) unless
+        ``current_password`` confirms it is the account's owner."""
+        body: dict[str, Any] = {"name": name, "expires_in_days": expires_in_days}
+        if current_password is not None:
+            body["current_password"] = current_password
+        return self._request("POST", "/auth/tokens", json=body)["token"]
 
     # -- datasets --------------------------------------------------------------
     def register_dataset(

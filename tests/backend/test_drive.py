@@ -164,7 +164,7 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
     assert meta["episode"] == 1 and meta["devices"] == ["keyboard"]
     assert meta["layout_seed"] == SEED and meta["end_reason"] == "done"
     assert meta["path_efficiency"] == pytest.approx(metrics["path_efficiency"])
-    assert rows[1]["ret"] == pytest.approx(metrics["return"])
+    assert "ret" not in rows[1]  # a labeler sees no return (docs/api.md)
 
     dataset = api.call("GET", f"/datasets/{ds_id}").json()
     assert dataset["n_trajectories"] == 2

@@ -90,7 +90,9 @@ def test_sweep_over_config_fields_makes_every_combination_or_nothing(
     assert r.status_code == 202, r.text
     sweep = r.json()
     assert sweep["grid"]["fields"] == body["fields"]
-    runs = api.call("GET", "/runs", params={"sweep_id": sweep["id"]}).json()["data"]
+    listed = api.call("GET", "/runs", params={"sweep_id": sweep["id"]}).json()["data"]
+    # the list holds summaries; each run's own endpoint has its config
+    runs = [api.call("GET", f"/runs/{run['id']}").json() for run in listed]
     got = sorted(
         (run["config"]["params"]["disc_lr"], run["config"]["ppo"]["n_steps"])
         for run in runs

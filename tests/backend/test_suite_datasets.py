@@ -68,4 +68,4 @@ def test_start_up_says_how_to_sign_in(tmp_path, sqlite_url, capsys) -> None:
     print_banner(settings, None)
     later = capsys.readouterr().out
     assert f"Sign in: open http://{settings.host}:{settings.port}/" in later
-    assert "Admin > Users" in later and "one-time-secret" not in later
+    assert "POST /api/v1/users" in later and "one-time-secret" not in later

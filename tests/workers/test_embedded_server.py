@@ -116,7 +116,9 @@ def test_embedded_server_end_to_end(tmp_path, capsys) -> None:
         assert client.metrics(run.id, ["eval/return_mean"])["eval/return_mean"]
         assert client.versions(run.id)["pcail"] == pcail.__version__
 
-        token = client.create_token("cli")
+        with pytest.raises(RemoteError, match="outlive"):  # a sign-in lasts hours
+            client.create_token("cli")
+        token = client.create_token("cli", current_password="embedded-admin-pass-1")
         assert _cli("remote", "--url", url, "--token", token, "wait", str(run.id)) == 0
         assert _cli("remote", "--url", url, "--token", token, "runs") == 0
         assert (
