@@ -95,15 +95,17 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
     assert _field(page, "total_timesteps").get_attribute("aria-invalid") == "true"
     shot(page, "dashboard-launch-invalid")
 
-    # A task without data lists none of another task's and says where to get some.
+    # A task without data lists none of another task's and says where to get
+    # some (a gymnasium task outside the suites: the paper's tasks have the
+    # suites' datasets wherever the public files were fetched).
     _field(page, "total_timesteps").fill("512")
     expect(page.get_by_role("radio", name=re.compile("^Custom"))).to_be_checked()
-    _field(page, "Environment").select_option("Hopper-v5")
+    _field(page, "Environment").select_option("InvertedPendulum-v5")
     expect(_field(page, "Dataset").locator("option")).to_have_count(1)
     hint = page.get_by_role("note").filter(has_text="pcail data import")
     expect(hint).to_be_visible()
     page.get_by_role("button", name="Launch", exact=True).click()
-    expect(page.get_by_text("there is no Hopper-v5 dataset yet")).to_be_visible()
+    expect(page.get_by_text("there is no InvertedPendulum-v5 dataset yet")).to_be_visible()
     shot(page, "dashboard-launch-no-data")
 
     # A value only the server can judge (a dataset deleted meanwhile) comes

@@ -209,7 +209,8 @@ def test_launch_presets_and_the_schedule_warning(stack, browser_page) -> None:
     for name in ("Standard", "Paper budget"):
         expect(budget.get_by_text(name, exact=True)).to_be_visible()
     expect(page.get_by_test_id("budget-expected")).to_contain_text("steps/s")
-    expect(page.get_by_test_id("schedule-warning")).to_have_count(0)
+    # a quick look never reaches PCAIL's schedule window, and says so
+    expect(page.get_by_test_id("schedule-warning")).to_have_count(1)
     # two of Pendulum's 2048-transition iterations
     page.get_by_label("total_timesteps", exact=True).fill("4096")
     warning = page.get_by_test_id("schedule-warning")
@@ -217,7 +218,7 @@ def test_launch_presets_and_the_schedule_warning(stack, browser_page) -> None:
     expect(warning).to_contain_text("alpha stays at alpha0")
     shot(page, "research-launch-presets")
     budget.get_by_role("radio", name=re.compile("^Paper budget")).check()
-    paper_budget = "1001472"  # 489 iterations of 2048
+    paper_budget = "614400"  # paper-core's Pendulum budget: 300 iterations of 2048
     expect(page.get_by_label("total_timesteps", exact=True)).to_have_value(paper_budget)
     expect(warning).to_have_count(0)
 
