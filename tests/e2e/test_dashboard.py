@@ -105,7 +105,9 @@ def test_launch_a_pcail_run_from_the_form_and_watch_it_train(
     hint = page.get_by_role("note").filter(has_text="pcail data import")
     expect(hint).to_be_visible()
     page.get_by_role("button", name="Launch", exact=True).click()
-    expect(page.get_by_text("there is no InvertedPendulum-v5 dataset yet")).to_be_visible()
+    expect(
+        page.get_by_text("there is no InvertedPendulum-v5 dataset yet")
+    ).to_be_visible()
     shot(page, "dashboard-launch-no-data")
 
     # A value only the server can judge (a dataset deleted meanwhile) comes
