@@ -80,8 +80,9 @@ def test_service_sweep_submits_a_field_sweep(tmp_path) -> None:
         thread.join(10)
     assert "sweep 1: 4 runs" in printed
     assert "params.disc_lr=0.0003 (pending)" in printed
-    with api.client:
-        runs = api.call("GET", "/runs").json()["data"]
+    with api.client:  # the list holds summaries; a run's own endpoint its config
+        listed = api.call("GET", "/runs").json()["data"]
+        runs = [api.call("GET", f"/runs/{r['id']}").json() for r in listed]
     assert sorted((r["algo"], r["config"]["params"]["disc_lr"]) for r in runs) == [
         ("bc", 1e-4),
         ("bc", 3e-4),
