@@ -30,17 +30,17 @@ $(WEB_STAMP): $(NPM_STAMP) $(WEB_SOURCES)
 frontend: $(WEB_STAMP)
 
 run: $(STAMP) $(WEB_STAMP)
-	$(PY) -m backend serve
+	$(PY) -m pcail_service serve
 
 test: $(STAMP) $(WEB_STAMP)
-	$(VENV)/bin/ruff check pcail backend workers alembic tests benchmarks
+	$(VENV)/bin/ruff check pcail pcail_service pcail_workers tests benchmarks
 	cd frontend && npm test
 	$(PY) -m pytest -q -p no:cacheprovider
 
 lint: $(STAMP)
-	$(VENV)/bin/ruff check pcail backend workers alembic tests benchmarks
-	$(VENV)/bin/ruff format --check pcail backend workers alembic tests benchmarks
-	$(VENV)/bin/mypy pcail backend workers
+	$(VENV)/bin/ruff check pcail pcail_service pcail_workers tests benchmarks
+	$(VENV)/bin/ruff format --check pcail pcail_service pcail_workers tests benchmarks
+	$(VENV)/bin/mypy pcail pcail_service pcail_workers
 
 clean:
 	rm -rf $(VENV) runs frontend/node_modules frontend/dist

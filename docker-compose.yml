@@ -20,7 +20,7 @@ x-service-env: &service-env
 x-service: &service
   build:
     context: .
-    dockerfile: backend/Dockerfile
+    dockerfile: pcail_service/Dockerfile
   image: pcail-service:latest
   restart: unless-stopped
 
@@ -82,7 +82,7 @@ services:
   setup:
     <<: *service
     restart: "no"
-    command: ["python", "-m", "backend", "setup"]
+    command: ["python", "-m", "pcail_service", "setup"]
     environment:
       <<: *service-env
       PCAIL_ADMIN_EMAIL: ${PCAIL_ADMIN_EMAIL:-admin@localhost}
@@ -95,7 +95,7 @@ services:
 
   api:
     <<: *service
-    command: ["python", "-m", "backend", "api"]
+    command: ["python", "-m", "pcail_service", "api"]
     environment:
       <<: *service-env
       PCAIL_HOST: 0.0.0.0
@@ -124,7 +124,7 @@ services:
 
   worker:
     <<: *service
-    command: ["python", "-m", "backend", "worker"]
+    command: ["python", "-m", "pcail_service", "worker"]
     environment:
       <<: *service-env
     # a worker that dies (kill -9, OOM) is started again; its run is marked
@@ -143,7 +143,7 @@ services:
         - -m
         - celery
         - -A
-        - workers.celery_app
+        - pcail_workers.celery_app
         - inspect
         - ping
         - --timeout=5

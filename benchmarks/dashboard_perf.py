@@ -115,11 +115,11 @@ class Service:
         import uvicorn
         from argon2 import PasswordHasher
 
-        from backend import security
-        from backend.db import session_factory
-        from backend.main import create_app
-        from backend.server import prepare
-        from backend.settings import Settings
+        from pcail_service import security
+        from pcail_service.db import session_factory
+        from pcail_service.main import create_app
+        from pcail_service.server import prepare
+        from pcail_service.settings import Settings
 
         security._hasher = PasswordHasher(time_cost=1, memory_cost=8, parallelism=1)
         settings = Settings(
@@ -152,7 +152,7 @@ class Service:
 
     @staticmethod
     def _add_runs(factory, n: int) -> None:
-        from backend.models import Run, RunTag
+        from pcail_service.models import Run, RunTag
 
         algos = ["pcail", "gail", "2iwil", "icgail", "airl"]
         envs = ["Hopper-v5", "Walker2d-v5", "HalfCheetah-v5", "Pendulum-v1"]

@@ -25,9 +25,9 @@ def main() -> None:
     args = parser.parse_args()
     from argon2 import PasswordHasher
 
-    from backend import security
-    from tests.backend.conftest import make_settings, start_api
-    from tests.backend.test_drive import (
+    from pcail_service import security
+    from tests.pcail_service.conftest import make_settings, start_api
+    from tests.pcail_service.test_drive import (
         FAST,
         SEED,
         aim_at_target,

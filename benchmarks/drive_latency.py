@@ -1,6 +1,6 @@
 """Drive page: input-to-screen latency on loopback, and the server's CPU per driver.
 
-Starts the API alone (``python -m backend api``, one uvicorn process, SQLite)
+Starts the API alone (``python -m pcail_service api``, one uvicorn process, SQLite)
 serving the built dashboard (``make frontend`` first), then
 
 1. **latency**: headless Chromium (Debian's ``/usr/bin/chromium``) drives the
@@ -212,7 +212,7 @@ def main() -> None:
         setup(env)
         port = free_port()
         with process(
-            [sys.executable, "-m", "backend", "--port", str(port), "api"],
+            [sys.executable, "-m", "pcail_service", "--port", str(port), "api"],
             env,
             Path(tmp) / "api.log",
         ) as api:

@@ -1,7 +1,7 @@
 """Agreement of a simulated three-labeler campaign on the USV operator data.
 
 Run: ``python benchmarks/labeling_agreement.py [--dataset FILE] [--out MD]``.
-The campaign is planned as the service plans one (``backend.campaigns.plan``:
+The campaign is planned as the service plans one (``pcail_service.campaigns.plan``:
 20 % of the transitions in 20-step segments, half of the items to all three
 labelers, 30 hidden gold items to everyone); three simulated labelers answer
 every item assigned to them right with probability 0.95, 0.85 and 0.70
@@ -22,10 +22,10 @@ from pathlib import Path
 
 import numpy as np
 
-from backend.campaigns import plan, truth_label
 from pcail.data.agreement import agreement
 from pcail.data.label_noise import simulated_answers
 from pcail.data.loading import load_dataset
+from pcail_service.campaigns import plan, truth_label
 
 ACCURACY = {"ann (0.95)": 0.95, "ben (0.85)": 0.85, "cai (0.70)": 0.70}
 DEFAULT = Path("benchmarks/results/bench/paper-core/datasets/usv-operators-s0.npz")

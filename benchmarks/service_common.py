@@ -42,7 +42,7 @@ def database(kind: str) -> Iterator[str]:
     try:
         yield f"{url}/{name}"
     finally:
-        from backend.db import get_engine
+        from pcail_service.db import get_engine
 
         get_engine(f"{url}/{name}").dispose()
         with psycopg.connect(PG_ADMIN, autocommit=True) as conn:
@@ -96,7 +96,7 @@ def process(
 def setup(env: dict[str, str]) -> None:
     """Migrations, admin, bundled datasets."""
     subprocess.run(
-        [sys.executable, "-m", "backend", "setup"],
+        [sys.executable, "-m", "pcail_service", "setup"],
         env=env,
         check=True,
         capture_output=True,

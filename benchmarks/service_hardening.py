@@ -1,6 +1,6 @@
 """The run service under attack and under read load, on loopback (issue 16's figures).
 
-Starts the API alone (``python -m backend api``, one uvicorn process) from a
+Starts the API alone (``python -m pcail_service api``, one uvicorn process) from a
 source tree (this one, or ``--tree`` for the code before a change) and
 measures, each bounded in count and time:
 
@@ -68,7 +68,7 @@ def _setup(env: dict, tree: Path) -> None:
     import subprocess
 
     subprocess.run(
-        [sys.executable, "-m", "backend", "setup"],
+        [sys.executable, "-m", "pcail_service", "setup"],
         env=env,
         cwd=tree,
         check=True,
@@ -199,7 +199,7 @@ def attacks(tree: Path) -> list[str]:
         _setup(env, tree)
         url = f"http://127.0.0.1:{port}"
         with process(
-            [sys.executable, "-m", "backend", "api"], env, Path(tmp) / "api.log"
+            [sys.executable, "-m", "pcail_service", "api"], env, Path(tmp) / "api.log"
         ) as api:
             token = login(url)
             quiet = []
@@ -254,7 +254,7 @@ def read_load(tree: Path, kind: str, clients: int, rounds: int) -> str:
         _setup(env, tree)
         url = f"http://127.0.0.1:{port}"
         with process(
-            [sys.executable, "-m", "backend", "api"], env, Path(tmp) / "api.log"
+            [sys.executable, "-m", "pcail_service", "api"], env, Path(tmp) / "api.log"
         ):
             token = login(url)
             _store_runs(url, token, 100)
@@ -276,7 +276,7 @@ def main() -> None:
     )
     args = parser.parse_args()
     tree = args.tree.resolve()
-    os.chdir(tree)  # ``python -m backend`` imports the tree it starts in
+    os.chdir(tree)  # ``python -m pcail_service`` imports the tree it starts in
     lines = [
         "# The run service under attack and read load "
         f"(benchmarks/service_hardening.py {args.label})",

@@ -19,9 +19,9 @@ from pathlib import Path
 from service_common import ROOT, database
 from sqlalchemy import text
 
-from backend import metrics, migrate
-from backend.db import session_factory
-from backend.models import Run
+from pcail_service import metrics, migrate
+from pcail_service.db import session_factory
+from pcail_service.models import Run
 
 KEYS = [f"group{g}/metric{k}" for g in range(8) for k in range(5)]
 

@@ -1,6 +1,6 @@
 """API latency under 50 concurrent clients on loopback: run creation, metric reads.
 
-Starts the API (``python -m backend api``, one uvicorn process) on SQLite
+Starts the API (``python -m pcail_service api``, one uvicorn process) on SQLite
 with the filesystem broker and on PostgreSQL with Redis; 50 asyncio clients
 each create runs and read a preloaded run's metrics (two keys of 20,000
 points downsampled to 500, and an incremental ``since`` poll), all at once.
@@ -34,8 +34,8 @@ from service_common import (
     setup,
 )
 
-from backend import metrics
-from backend.db import session_factory
+from pcail_service import metrics
+from pcail_service.db import session_factory
 
 
 def preload(db_url: str, run_id: int, steps: int) -> None:
@@ -88,7 +88,7 @@ def measure(kind: str, clients: int, requests: int) -> dict[str, list[float]]:
         setup(env)
         url = f"http://127.0.0.1:{port}"
         with process(
-            [sys.executable, "-m", "backend", "api"], env, Path(tmp) / "api.log"
+            [sys.executable, "-m", "pcail_service", "api"], env, Path(tmp) / "api.log"
         ):
             token = login(url)
             headers = {"Authorization": f"Bearer {token}"}

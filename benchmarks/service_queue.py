@@ -49,8 +49,8 @@ def measure(kind: str, runs: int) -> dict[str, list[float]]:
         env = service_env(Path(tmp), db_url, broker, PCAIL_PORT=str(port))
         setup(env)
         url = f"http://127.0.0.1:{port}"
-        api = [sys.executable, "-m", "backend", "api"]
-        worker = [sys.executable, "-m", "backend", "worker"]
+        api = [sys.executable, "-m", "pcail_service", "api"]
+        worker = [sys.executable, "-m", "pcail_service", "worker"]
         with (
             process(api, env, Path(tmp) / "api.log"),
             process(worker, env, Path(tmp) / "worker.log"),

@@ -1,4 +1,5 @@
-"""backend/Dockerfile builds the dashboard with Node from the lock file and ships it.
+"""pcail_service/Dockerfile builds the dashboard with Node from the lock file and
+ships it.
 
 Containers cannot run on the test machine. What can be checked without them:
 the stages and their order here, and the build steps themselves, run the same
@@ -43,7 +44,7 @@ def test_the_image_installs_the_wheel_with_the_service_extra_and_nothing_else():
     copies = [w[1:] for w in final if w[0] == "COPY"]
     assert copies == [["--from=wheel", "/wheels", "/wheels"]]
     assert any(re.search(r"pip install .*\[service\]", r) for r in _runs(""))
-    assert final[-1] == ["CMD", '["python",', '"-m",', '"backend",', '"api"]']
+    assert final[-1] == ["CMD", '["python",', '"-m",', '"pcail_service",', '"api"]']
 
 
 def test_copied_paths_exist_and_local_builds_stay_out_of_the_context():

@@ -58,10 +58,10 @@ def test_the_library_imports_and_parses_its_cli_without_the_web_stack():
 
 
 def dockerfile_stage(name: str) -> list[list[str]]:
-    """The instructions of one stage of backend/Dockerfile, split into words."""
+    """The instructions of one stage of pcail_service/Dockerfile, split into words."""
     stages: dict[str, list[list[str]]] = {}
     current: list[list[str]] = []
-    for line in (ROOT / "backend" / "Dockerfile").read_text().splitlines():
+    for line in (ROOT / "pcail_service" / "Dockerfile").read_text().splitlines():
         words = line.split()
         if not words or words[0].startswith("#"):
             continue
@@ -133,14 +133,16 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
         if p.is_file()
     }
     assert weights == committed and "pcail/experts/weights/experts.json" in weights
-    migrations = {p.name for p in (ROOT / "alembic/versions").glob("*.py")}
+    migrations = {
+        p.name for p in (ROOT / "pcail_service/migrations/versions").glob("*.py")
+    }
     assert {
-        "backend/migrations/env.py",
-        *(f"backend/migrations/versions/{m}" for m in migrations),
-        "backend/dashboard/index.html",
+        "pcail_service/migrations/env.py",
+        *(f"pcail_service/migrations/versions/{m}" for m in migrations),
+        "pcail_service/dashboard/index.html",
         "pcail/data/bundled/pendulum_mixture.npz",
         "pcail/data/public_datasets.json",
-        "backend/data/common_passwords.txt",
+        "pcail_service/data/common_passwords.txt",
     } <= names
     meta = next(n for n in names if n.endswith(".dist-info/METADATA"))
     requires = [
@@ -166,12 +168,13 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
     work.mkdir()
     probe = (
         "import json, pcail, backend, workers\n"
-        "from backend.migrate import migrations_dir\n"
-        "from backend.frontend import dashboard_dir\n"
+        "from pcail_service.migrate import migrations_dir\n"
+        "from pcail_service.frontend import dashboard_dir\n"
         "from pcail.data.bundle import bundled_dataset_path\n"
         "from pcail.experts.policy import ExpertPolicy, weights_dir\n"
         "ExpertPolicy.load('Hopper-v5')\n"
-        "print(json.dumps([pcail.__file__, backend.__file__, workers.__file__,\n"
+        "print(json.dumps([pcail.__file__, pcail_service.__file__,\n"
+        "    pcail_workers.__file__,\n"
         "    str(migrations_dir()), str(dashboard_dir()),\n"
         "    str(bundled_dataset_path('pendulum_mixture')),\n"
         "    str(weights_dir('Ant-v5'))]))\n"
@@ -216,10 +219,12 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
         "PCAIL_BROKER_POLL_S": "0.1",
     }
     (work / "var").mkdir(mode=0o700)
-    _run(python, "-m", "backend", "migrate", cwd=work, env=service_env, timeout=120)
+    _run(
+        python, "-m", "pcail_service", "migrate", cwd=work, env=service_env, timeout=120
+    )
     script = (
         "from alembic.script import ScriptDirectory\n"
-        "from backend.migrate import alembic_config\n"
+        "from pcail_service.migrate import alembic_config\n"
         "print(ScriptDirectory.from_config(alembic_config('')).get_current_head())"
     )
     head = _run(python, "-c", script, cwd=work, env=env, timeout=60).strip()
@@ -229,7 +234,7 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
         ]
 
     server = subprocess.Popen(
-        [str(python), "-m", "backend", "serve"],
+        [str(python), "-m", "pcail_service", "serve"],
         cwd=work,
         env=service_env,
         stdout=subprocess.PIPE,

@@ -212,9 +212,15 @@ def _peer(args: argparse.Namespace) -> int:
 
 
 def _service(args: argparse.Namespace) -> int:
-    """Run ``backend.loadtest.bench`` (the service extra and locust: the
+    """Run ``pcail_service.loadtest.bench`` (the service extra and locust: the
     library itself never imports the web stack)."""
-    command = [sys.executable, "-m", "backend.loadtest.bench", "--label", args.label]
+    command = [
+        sys.executable,
+        "-m",
+        "pcail_service.loadtest.bench",
+        "--label",
+        args.label,
+    ]
     command += ["--databases", *args.databases, "--users", args.users]
     command += ["--seconds", args.seconds, "--out", args.out]
     if args.only:

@@ -2,7 +2,7 @@
 
 Playwright's own ``wait_for_function`` builds its predicate in the page with
 ``new Function``, which the service's Content-Security-Policy refuses
-(``script-src`` without ``'unsafe-eval'``, backend/csp.py). This one polls
+(``script-src`` without ``'unsafe-eval'``, pcail_service/csp.py). This one polls
 the expression from Python through ``evaluate`` (the DevTools
 protocol, which a page's CSP does not govern), with the same arguments,
 timeouts and result, so the browser tests run against the real policy

@@ -77,11 +77,11 @@ class Stack:
         import uvicorn
         from argon2 import PasswordHasher
 
-        from backend import security
-        from backend.db import session_factory
-        from backend.main import create_app
-        from backend.server import prepare, worker_command
-        from backend.settings import Settings
+        from pcail_service import security
+        from pcail_service.db import session_factory
+        from pcail_service.main import create_app
+        from pcail_service.server import prepare, worker_command
+        from pcail_service.settings import Settings
 
         security._hasher = PasswordHasher(time_cost=1, memory_cost=8, parallelism=1)
         self.tmp = tmp
@@ -151,7 +151,7 @@ class Stack:
 
     def open_as(self, page: Any, role: str, path: str = "/") -> None:
         """Open ``path`` already signed in as ``role`` (its session cookies set)."""
-        from backend.deps import CSRF_COOKIE, SESSION_COOKIE, csrf_of
+        from pcail_service.deps import CSRF_COOKIE, SESSION_COOKIE, csrf_of
 
         token = self.tokens[role]
         page.context.add_cookies(
@@ -202,8 +202,8 @@ class Stack:
 
         from sqlalchemy import select
 
-        from backend import metrics
-        from backend.models import Run, User
+        from pcail_service import metrics
+        from pcail_service.models import Run, User
 
         done = steps_per_iteration * len(returns)
         now = datetime.now(UTC)

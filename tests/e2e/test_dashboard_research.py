@@ -61,7 +61,7 @@ def _whole(axes: list[dict]) -> None:
 
 
 def _add_metrics(stack, run_id: int, points: list[tuple[int, str, float]]) -> None:
-    from backend import metrics
+    from pcail_service import metrics
 
     with stack.factory() as session:
         metrics.write_points(session, run_id, points)
@@ -115,7 +115,7 @@ def test_charts_show_signs_and_thousands_and_a_log_scale(stack, browser_page) ->
 
 
 def test_progress_shows_timesteps_speed_and_eta(stack, browser_page) -> None:
-    from backend.models import Run
+    from pcail_service.models import Run
 
     now = datetime.now(UTC)
     with stack.factory() as session:
@@ -226,7 +226,7 @@ def test_launch_presets_and_the_schedule_warning(stack, browser_page) -> None:
 def test_run_page_names_labels_offers_downloads_and_keeps_notes(
     stack, browser_page
 ) -> None:
-    from backend.models import Run
+    from pcail_service.models import Run
 
     with stack.http("researcher") as client:
         me = client.get("/auth/me").json()["id"]
@@ -279,7 +279,7 @@ def test_run_page_names_labels_offers_downloads_and_keeps_notes(
 def test_compare_any_metric_grouped_by_tag_with_a_config_diff(
     stack, browser_page
 ) -> None:
-    from backend.models import Run, RunTag
+    from pcail_service.models import Run, RunTag
 
     made = []
     for seed, tag in ((0, "lr-high"), (1, "lr-high"), (2, "lr-low")):

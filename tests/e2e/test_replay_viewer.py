@@ -2,7 +2,7 @@
 
 The service runs in this process (uvicorn on a free loopback port, SQLite,
 artifacts on disk); rollouts reach it the way a worker's do, through
-``workers.reporter.DatabaseReporter.on_rollout``. The browser is Debian's
+``pcail_workers.reporter.DatabaseReporter.on_rollout``. The browser is Debian's
 ``chromium`` driven by Playwright (never a downloaded one) with software
 WebGL; the test is skipped where it is not installed. Screenshots of a
 Hopper and a USV replay are written to ``test-artifacts/`` for review.
@@ -42,11 +42,11 @@ class Service:
         import uvicorn
         from argon2 import PasswordHasher
 
-        from backend import security
-        from backend.db import session_factory
-        from backend.main import create_app
-        from backend.server import prepare
-        from backend.settings import Settings
+        from pcail_service import security
+        from pcail_service.db import session_factory
+        from pcail_service.main import create_app
+        from pcail_service.server import prepare
+        from pcail_service.settings import Settings
 
         security._hasher = PasswordHasher(time_cost=1, memory_cost=8, parallelism=1)
         self.settings = Settings(
@@ -80,7 +80,7 @@ class Service:
         self.http.headers["Authorization"] = f"Bearer {self.token}"
 
     def add_run(self, env_id: str) -> Any:
-        from backend.models import Run
+        from pcail_service.models import Run
 
         with self.factory() as session, session.begin():
             run = Run(name="replay", algo="gail", env_id=env_id, config={})
@@ -92,7 +92,7 @@ class Service:
 
     def report(self, run: Any, recording: dict[str, Any]) -> int:
         """Store a rollout as the worker does; returns its id."""
-        from workers.reporter import DatabaseReporter
+        from pcail_workers.reporter import DatabaseReporter
 
         DatabaseReporter(self.factory, self.app.state.artifacts, run).on_rollout(
             recording

@@ -27,7 +27,7 @@ from typing import Any, ClassVar
 import httpx
 import pytest
 
-from backend.deps import CSRF_COOKIE, SESSION_COOKIE
+from pcail_service.deps import CSRF_COOKIE, SESSION_COOKIE
 from tests.e2e import test_replay_viewer as replays
 
 PASSWORD = replays.PASSWORD

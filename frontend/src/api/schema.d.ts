@@ -541,7 +541,7 @@ export interface paths {
         };
         /**
          * Get Suggestion
-         * @description The trajectory whose confidence estimate is least certain (``backend.suggest``).
+         * @description The trajectory whose confidence estimate is least certain (``suggest``).
          *
          *     A kernel-weighted vote of the live labels estimates every unlabeled
          *     step's confidence; the trajectory with the highest mean binary entropy
@@ -1060,7 +1060,7 @@ export interface paths {
          *     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
          *     streams open across every API process (429 beyond). After its first
          *     read (everything after ``since``), a stream takes the run's shared feed
-         *     (backend.run_feed: one poll per run and process, whatever the number of
+         *     (pcail_service.run_feed: one poll per run and process, whatever the number of
          *     streams); no database connection is held between polls.
          */
         get: operations["run_events_api_v1_runs__run_id__events_get"];
@@ -1750,7 +1750,7 @@ export interface components {
             rule: components["schemas"]["CampaignRule"];
             /**
              * Use Suggestion
-             * @description Order each queue by the uncertainty suggestion (backend.suggest).
+             * @description Order each queue by the uncertainty suggestion (pcail_service.suggest).
              * @default true
              */
             use_suggestion: boolean;
@@ -1807,7 +1807,7 @@ export interface components {
             rule: components["schemas"]["CampaignRule"];
             /**
              * Use Suggestion
-             * @description Order each queue by the uncertainty suggestion (backend.suggest).
+             * @description Order each queue by the uncertainty suggestion (pcail_service.suggest).
              * @default true
              */
             use_suggestion: boolean;

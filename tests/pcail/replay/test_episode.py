@@ -21,7 +21,7 @@ from tests.pcail.replay.recorded import record
 
 
 def as_stored_by_the_worker(recording: dict) -> dict:
-    """The JSON round trip of ``workers.reporter.DatabaseReporter.on_rollout``."""
+    """The JSON round trip of ``pcail_workers.reporter.DatabaseReporter.on_rollout``."""
     return json.loads(json.dumps(recording, default=lambda a: a.tolist()))
 
 

@@ -1,6 +1,6 @@
 /**
  * The operator's controls as numbers: keyboard and gamepad to throttle and
- * steering, and the twin-thruster mixing (a copy of backend/drive/mixing.py).
+ * steering, and the twin-thruster mixing (a copy of pcail_service/drive/mixing.py).
  *
  * Throttle in [-1, 1] is forward positive; steering in [-1, 1] is positive to
  * starboard (a clockwise turn). Pure functions of the key set and of a

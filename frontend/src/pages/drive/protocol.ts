@@ -1,5 +1,5 @@
 /**
- * The drive websocket's messages (backend/drive/connection.py is the other side)
+ * The drive websocket's messages (pcail_service/drive/connection.py is the other side)
  * and the socket's URL.
  */
 

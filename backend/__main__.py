@@ -1,5 +1,0 @@
-"""``python -m backend``: the run service's command line (see :mod:`backend.cli`)."""
-
-from backend.cli import main
-
-raise SystemExit(main())

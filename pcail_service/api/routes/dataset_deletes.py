@@ -1,0 +1,168 @@
+"""Deleting what was uploaded or recorded by mistake.
+
+A dataset is deleted by its owner (or an admin) when no run trains or
+trained on it; a recording dataset's last driven episode is deleted the same
+way (only the last: the indices of the others, which label sets refer to,
+never change). Refusals say why and what to do.
+"""
+
+from __future__ import annotations
+
+from fastapi import APIRouter, HTTPException, Request, Response, status
+from sqlalchemy import delete, func, select, update
+
+from pcail.data import load_dataset
+from pcail_service import datasets as registry
+from pcail_service.artifacts import ArtifactStore
+from pcail_service.deps import Labeler, SessionDep, SettingsDep
+from pcail_service.drive import recording
+from pcail_service.models import (
+    Dataset,
+    DriveEpisode,
+    LabelSegment,
+    LabelSet,
+    Role,
+    Run,
+    Trajectory,
+    User,
+)
+
+router = APIRouter(prefix="/datasets", tags=["datasets"])
+
+
+def _owned(
+    session: SessionDep, dataset_id: int, user: User, *, driver: int | None = None
+) -> Dataset:
+    row = session.get(Dataset, dataset_id)
+    if row is None:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND, f"There is no dataset {dataset_id}."
+        )
+    if user.role != Role.admin and user.id not in (row.created_by_id, driver):
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            f"Only the owner of dataset {row.name!r} or an admin may delete from it.",
+        )
+    return row
+
+
+def _unused(session: SessionDep, row: Dataset, what: str) -> None:
+    runs = list(
+        session.scalars(
+            select(Run.id).where(Run.dataset_id == row.id).order_by(Run.id).limit(6)
+        )
+    )
+    if runs:
+        shown = ", ".join(str(r) for r in runs[:5]) + (", ..." if len(runs) > 5 else "")
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"Cannot delete {what}: runs {shown} use dataset {row.name!r}. "
+            "Delete those runs first.",
+        )
+
+
+@router.delete("/{dataset_id}", status_code=status.HTTP_204_NO_CONTENT)
+def delete_dataset(
+    dataset_id: int, request: Request, session: SessionDep, user: Labeler
+) -> Response:
+    """Delete a dataset, its label sets and its file (owner or admin, unused)."""
+    row = _owned(session, dataset_id, user)
+    _unused(session, row, f"dataset {row.name!r}")
+    key = row.artifact_key
+    session.delete(row)
+    session.commit()
+    if key and not session.scalar(
+        select(func.count()).select_from(Dataset).where(Dataset.artifact_key == key)
+    ):
+        store: ArtifactStore = request.app.state.artifacts
+        store.delete_prefix(key)
+    return Response(status_code=status.HTTP_204_NO_CONTENT)
+
+
+@router.delete(
+    "/{dataset_id}/trajectories/{index}", status_code=status.HTTP_204_NO_CONTENT
+)
+def delete_last_recorded_trajectory(
+    dataset_id: int,
+    index: int,
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    user: Labeler,
+) -> Response:
+    """Delete the last driven episode of a recording dataset.
+
+    Its driver, the dataset's owner or an admin may.
+    """
+    driver = session.scalar(
+        select(DriveEpisode.user_id).where(
+            DriveEpisode.dataset_id == dataset_id, DriveEpisode.trajectory == index
+        )
+    )
+    row = _owned(session, dataset_id, user, driver=driver)
+    if not recording.is_recording(row):
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"Dataset {row.name!r} is not a recording: its trajectories are "
+            "deleted only with the whole dataset.",
+        )
+    last = row.n_trajectories - 1
+    if index != last:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"Only the last recorded episode (trajectory {last}) can be deleted: "
+            "the others keep their numbers, which labels refer to.",
+        )
+    _unused(session, row, f"trajectory {index}")
+    labeled = session.scalar(
+        select(func.count())
+        .select_from(LabelSegment)
+        .join(LabelSet, LabelSet.id == LabelSegment.label_set_id)
+        .where(LabelSet.dataset_id == row.id, LabelSegment.trajectory == index)
+    )
+    if labeled:
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"Trajectory {index} has {labeled} labeled segments; delete them on "
+            "the Labeling page first.",
+        )
+    store: ArtifactStore = request.app.state.artifacts
+    current = load_dataset(
+        registry.local_file(row, store, settings.work_root / "cache")
+    )
+    start = int(current.episode_starts[-1])
+    kept = {
+        name: getattr(current, name)[:start]
+        for name in recording.ARRAYS
+        if getattr(current, name) is not None
+    }
+    shorter = current.replace(
+        episode_starts=current.episode_starts[:-1],
+        traj_meta=tuple(current.traj_meta[:-1]),
+        **kept,
+    )
+    values = recording._store_version(store, row.name, shorter)
+    done = session.execute(
+        update(Dataset)
+        .where(Dataset.id == row.id, Dataset.content_hash == row.content_hash)
+        .values(**values)
+    )
+    if done.rowcount != 1:  # type: ignore[attr-defined]
+        session.rollback()
+        raise HTTPException(
+            status.HTTP_409_CONFLICT,
+            f"Dataset {row.name!r} changed meanwhile (a new episode?); reload and "
+            "try again.",
+        )
+    session.execute(
+        delete(Trajectory).where(
+            Trajectory.dataset_id == row.id, Trajectory.index == index
+        )
+    )
+    session.execute(
+        delete(DriveEpisode).where(
+            DriveEpisode.dataset_id == row.id, DriveEpisode.trajectory == index
+        )
+    )
+    session.commit()
+    return Response(status_code=status.HTTP_204_NO_CONTENT)

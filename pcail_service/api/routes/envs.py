@@ -1,0 +1,58 @@
+"""The tasks runs can train on: the ones ``PCAIL_ALLOWED_ENVS`` lists."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+
+from fastapi import APIRouter, HTTPException, Request, status
+
+from pcail.config import ConfigError
+from pcail.data.env_ids import env_dims
+from pcail.tasks import ppo_defaults
+from pcail_service.deps import Labeler
+from pcail_service.env_policy import env_allowed, listed_envs
+from pcail_service.schemas.meta import EnvPublic
+
+router = APIRouter(prefix="/envs", tags=["envs"])
+
+
+@functools.lru_cache(maxsize=256)
+def _public(env_id: str) -> EnvPublic:
+    """The task's widths (known ones from the table, others by building the
+    task once: an allowed id is trusted) and its PPO defaults."""
+    dims = env_dims(env_id)
+    if dims is None:
+        from pcail.tasks import describe_task
+
+        try:
+            task = describe_task(env_id)
+            dims = (int(task.obs_shape[0]), int(task.act_shape[0]))
+        except (ConfigError, IndexError):
+            dims = None
+    return EnvPublic(
+        env_id=env_id,
+        obs_dim=dims[0] if dims else None,
+        act_dim=dims[1] if dims else None,
+        ppo_defaults=dataclasses.asdict(ppo_defaults(env_id)[0]),
+    )
+
+
+@router.get("", response_model=list[EnvPublic])
+def list_envs(request: Request, _: Labeler) -> list[EnvPublic]:
+    """Every allowed task (patterns such as ``my_robots:*`` are not listed),
+    with its widths and PPO defaults."""
+    return [_public(e) for e in listed_envs(request.app.state.settings.allowed_envs)]
+
+
+@router.get("/{env_id:path}", response_model=EnvPublic)
+def get_env(env_id: str, request: Request, _: Labeler) -> EnvPublic:
+    """One allowed task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``)."""
+    allowed = request.app.state.settings.allowed_envs
+    if not env_allowed(env_id, allowed) or "*" in env_id:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND,
+            f"unknown environment {env_id!r}; choose from "
+            f"{', '.join(listed_envs(allowed))}",
+        )
+    return _public(env_id)

@@ -1,0 +1,257 @@
+"""FastAPI dependencies: settings, a database session, the caller and their role."""
+
+from __future__ import annotations
+
+import hmac
+from collections.abc import Callable, Iterator, Mapping
+from datetime import UTC, datetime
+from http.cookies import CookieError, SimpleCookie
+from typing import Annotated
+from urllib.parse import urlsplit
+
+from fastapi import Depends, HTTPException, Path, Query, Request, status
+from fastapi.security import OAuth2PasswordBearer
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from pcail_service.db import session_factory
+from pcail_service.models import ApiToken, Role, User
+from pcail_service.security import token_hash
+from pcail_service.settings import Settings
+from pcail_service.streams import StreamCaller
+
+oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
+
+
+def get_settings_dep(request: Request) -> Settings:
+    """The settings the app was made with."""
+    return request.app.state.settings
+
+
+SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
+
+
+def get_db(settings: SettingsDep) -> Iterator[Session]:
+    """A session for one request; the route commits what it changes."""
+    with session_factory(settings.sqlalchemy_url)() as session:
+        yield session
+
+
+SessionDep = Annotated[Session, Depends(get_db)]
+
+
+SESSION_COOKIE = "pcail_session"
+"""HttpOnly cookie holding the dashboard's session token."""
+CSRF_COOKIE = "pcail_csrf"
+"""Readable cookie holding the session's CSRF token (sent back as a header)."""
+CSRF_HEADER = "x-csrf-token"
+SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
+
+
+def csrf_of(token: str) -> str:
+    """The CSRF token bound to a session token (derived, never stored)."""
+    return token_hash("csrf:" + token)[:32]
+
+
+def _cookies(raw: str) -> dict[str, str]:
+    jar = SimpleCookie()
+    try:
+        jar.load(raw)
+    except CookieError:
+        return {}
+    return {k: m.value for k, m in jar.items()}
+
+
+def token_of_headers(headers: Mapping[bytes, bytes]) -> str | None:
+    """The bearer token of raw ASGI headers, else the session cookie's."""
+    auth = headers.get(b"authorization", b"").decode("latin-1")
+    scheme, _, value = auth.partition(" ")
+    if scheme.lower() == "bearer" and value.strip():
+        return value.strip()
+    return _cookies(headers.get(b"cookie", b"").decode("latin-1")).get(SESSION_COOKIE)
+
+
+def lookup_user(session: Session, token: str | None) -> User | None:
+    """The active user of an unexpired, unrevoked token, or None."""
+    if not token or len(token) > 200:
+        return None
+    row = session.scalar(
+        select(ApiToken).where(ApiToken.token_hash == token_hash(token))
+    )
+    if (
+        row is None
+        or row.revoked_at is not None
+        or row.expires_at <= datetime.now(UTC)
+        or not row.user.is_active
+    ):
+        return None
+    return row.user
+
+
+def _unauthorized() -> HTTPException:
+    return HTTPException(
+        status.HTTP_401_UNAUTHORIZED,
+        "missing, invalid or expired token",
+        headers={"WWW-Authenticate": "Bearer"},
+    )
+
+
+def _user_of(session: Session, token: str | None) -> User:
+    user = lookup_user(session, token)
+    if user is None:
+        raise _unauthorized()
+    return user
+
+
+def request_token(request: Request, bearer: str | None) -> str | None:
+    """The request's token: the bearer header, else the session cookie.
+
+    A write authenticated by the cookie must echo the session's CSRF token
+    in ``X-CSRF-Token`` (a page of another site cannot read it).
+    """
+    if bearer:
+        return bearer
+    token = request.cookies.get(SESSION_COOKIE)
+    if token and request.method not in SAFE_METHODS:
+        sent = request.headers.get(CSRF_HEADER, "")
+        if not hmac.compare_digest(sent, csrf_of(token)):
+            raise HTTPException(
+                status.HTTP_403_FORBIDDEN,
+                "missing or wrong X-CSRF-Token header for a cookie-signed request",
+            )
+    return token
+
+
+CROSS_SITE = "a sign-in from a page of another site is refused"
+
+
+def same_origin_sign_in(request: Request, settings: SettingsDep) -> None:
+    """Refuse a sign-in posted by a page of another site (login CSRF).
+
+    Browsers say where a request comes from: ``Sec-Fetch-Site`` must be
+    ``same-origin`` or ``none`` (typed address) when sent, and ``Origin``,
+    when sent, must be this service (its ``Host``) or one of
+    ``PCAIL_CORS_ORIGINS``. Scripts send neither and are let through.
+
+    Raises:
+        HTTPException: 403 naming the rule.
+    """
+    site = request.headers.get("sec-fetch-site")
+    origin = request.headers.get("origin")
+    allowed = origin is not None and origin in settings.cors_origins
+    if site is not None and site not in ("same-origin", "none") and not allowed:
+        raise HTTPException(status.HTTP_403_FORBIDDEN, CROSS_SITE)
+    if origin is not None and not allowed:
+        host = request.headers.get("host", "")
+        if origin == "null" or urlsplit(origin).netloc.lower() != host.lower():
+            raise HTTPException(status.HTTP_403_FORBIDDEN, CROSS_SITE)
+
+
+SameOriginSignIn = Depends(same_origin_sign_in)
+"""For the sign-in routes (every other write is guarded by the CSRF token)."""
+
+
+def get_current_user(
+    request: Request,
+    session: SessionDep,
+    token: Annotated[str | None, Depends(oauth2)],
+) -> User:
+    """The active user whose unexpired, unrevoked token came with the request.
+
+    A user who still has a one-time password may only read who they are and
+    change it.
+    """
+    user = _user_of(session, request_token(request, token))
+    if user.must_change_password and request.url.path not in PASSWORD_ROUTES:
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            "change your one-time password first (POST /api/v1/auth/password)",
+        )
+    return user
+
+
+PASSWORD_ROUTES = frozenset(
+    {"/api/v1/auth/me", "/api/v1/auth/password", "/api/v1/auth/session"}
+)
+"""Routes open to a user who must still replace a one-time password."""
+
+CurrentUser = Annotated[User, Depends(get_current_user)]
+
+
+def get_stream_caller(
+    request: Request,
+    settings: SettingsDep,
+    token: Annotated[str | None, Depends(oauth2)],
+    access_token: Annotated[
+        str | None,
+        Query(
+            description="The bearer token, for scripts that cannot send headers "
+            "(browsers use the session cookie). Never written to the access log."
+        ),
+    ] = None,
+) -> StreamCaller:
+    """The caller of an event stream, looked up in a session closed at once.
+
+    The token may also come as ``?access_token=``; the stream keeps it to
+    re-check at every poll. No database session outlives this call.
+    """
+    secret = request_token(request, token) or access_token
+    with session_factory(settings.sqlalchemy_url)() as session:
+        user = _user_of(session, secret)
+        return StreamCaller(
+            user_id=user.id, token=str(secret), blind=user.role == Role.labeler
+        )
+
+
+StreamCallerDep = Annotated[StreamCaller, Depends(get_stream_caller)]
+"""Any role may read a stream; the token may come as ``?access_token=``."""
+
+_GRANTS: dict[Role, frozenset[Role]] = {
+    Role.admin: frozenset({Role.admin, Role.researcher, Role.labeler}),
+    Role.researcher: frozenset({Role.researcher, Role.labeler}),
+    Role.labeler: frozenset({Role.labeler}),
+}
+"""The roles whose permissions each role has (an admin may do everything)."""
+
+
+def require(role: Role) -> Callable[[User], User]:
+    """A dependency that lets through only users who hold ``role``'s permissions."""
+
+    def check(user: CurrentUser) -> User:
+        if role not in _GRANTS[Role(user.role)]:
+            raise HTTPException(
+                status.HTTP_403_FORBIDDEN, f"this needs the {role.value} role"
+            )
+        return user
+
+    return check
+
+
+Labeler = Annotated[User, Depends(require(Role.labeler))]
+Researcher = Annotated[User, Depends(require(Role.researcher))]
+Admin = Annotated[User, Depends(require(Role.admin))]
+
+Offset = Annotated[int, Query(ge=0, le=2**31 - 1, description="Rows to skip.")]
+Limit = Annotated[int, Query(ge=1, le=500, description="Rows to return.")]
+
+MAX_ID = 2**31 - 1
+"""Largest row id (PostgreSQL's integer); larger path ids are a 422, not a 500."""
+Id = Annotated[int, Path(ge=-MAX_ID, le=MAX_ID, description="A row id.")]
+"""A row id in a path."""
+
+
+def check_owner(user: User, owner_id: int | None, what: str) -> None:
+    """Refuse a change to ``what`` unless ``user`` made it or is an admin.
+
+    Raises:
+        HTTPException: 403 naming the rule.
+    """
+    if user.role != Role.admin and owner_id != user.id:
+        raise HTTPException(
+            status.HTTP_403_FORBIDDEN,
+            f"{what} belongs to another user; only its owner or an admin may change it",
+        )
+
+
+QueryId = Annotated[int | None, Query(ge=-MAX_ID, le=MAX_ID)]
+"""An optional row id in a query string."""

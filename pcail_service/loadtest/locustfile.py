@@ -1,0 +1,142 @@
+"""What a simulated dashboard user requests, one scenario per locust run.
+
+Read from the environment (set by :mod:`pcail_service.loadtest.bench`):
+``PCAIL_LOAD_SCENARIO`` (``runs``, ``run_page``, ``compare``, ``static``,
+``health``), ``PCAIL_LOAD_TOKENS`` (JSON list: the lab users' tokens, shared
+round-robin), ``PCAIL_LOAD_RUNS`` (JSON list of run ids with series),
+``PCAIL_LOAD_MAX_TASKS`` (each user stops after this many tasks: the count
+bound beside locust's ``--run-time``) and ``PCAIL_LOAD_WAIT_S`` (a user's
+pause between tasks, uniform in [0.5, 1.5] times it: a person's dashboard
+refreshing).
+
+A task is what one page asks for: ``run_page`` is the run, its metric keys,
+every series (``points`` 1,000), the alpha trace and the rollouts, also
+reported together as ``run page data (5 requests)``; ``compare`` is
+the run, keys and returns of 10 runs, together as ``compare data (10 runs)``.
+Like a browser, a user sends back the ``ETag`` it got (``If-None-Match``).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import os
+import random
+import re
+import time
+
+from locust import HttpUser, between, events, task
+from locust.exception import StopUser
+
+SCENARIO = os.environ.get("PCAIL_LOAD_SCENARIO", "runs")
+TOKENS = json.loads(os.environ.get("PCAIL_LOAD_TOKENS", "[]"))
+RUNS = json.loads(os.environ.get("PCAIL_LOAD_RUNS", "[]"))
+MAX_TASKS = int(os.environ.get("PCAIL_LOAD_MAX_TASKS", "60"))
+WAIT_S = float(os.environ.get("PCAIL_LOAD_WAIT_S", "1.0"))
+API = "/api/v1"
+_numbers = itertools.count()
+
+
+class DashboardUser(HttpUser):
+    """One person with the dashboard open on the scenario's page."""
+
+    wait_time = between(0.5 * WAIT_S, 1.5 * WAIT_S)
+
+    def on_start(self) -> None:
+        number = next(_numbers)
+        self.client.headers["Authorization"] = f"Bearer {TOKENS[number % len(TOKENS)]}"
+        self.rng = random.Random(number)
+        self.tasks_done = 0
+        self.etags: dict[str, str] = {}
+        self.assets: list[str] = []
+
+    def _fetch(self, path: str, name: str, **params) -> None:
+        headers = {}
+        if path in self.etags and not params:
+            headers["If-None-Match"] = self.etags[path]
+        with self.client.get(
+            path, params=params or None, headers=headers, name=name, catch_response=True
+        ) as r:
+            if r.status_code not in (200, 304):
+                r.failure(f"{r.status_code}: {r.text[:200]}")
+            elif "etag" in r.headers and not params:
+                self.etags[path] = r.headers["etag"]
+
+    def _timed(self, name: str, calls) -> None:
+        start = time.perf_counter()
+        error = None
+        try:
+            for call in calls:
+                call()
+        except Exception as exc:  # reported as the group's failure
+            error = exc
+        events.request.fire(
+            request_type="PAGE",
+            name=name,
+            response_time=(time.perf_counter() - start) * 1000,
+            response_length=0,
+            exception=error,
+            context={},
+        )
+
+    @task
+    def page(self) -> None:
+        if self.tasks_done >= MAX_TASKS:
+            raise StopUser()
+        self.tasks_done += 1
+        getattr(self, SCENARIO)()
+
+    def runs(self) -> None:
+        self._fetch(f"{API}/runs?limit=50", "GET /runs?limit=50")
+
+    def run_page(self) -> None:
+        run = self.rng.choice(RUNS)
+        base = f"{API}/runs/{run}"
+        self._timed(
+            "run page data (5 requests)",
+            [
+                lambda: self._fetch(base, "GET /runs/{id}"),
+                lambda: self._fetch(
+                    f"{base}/metrics/keys", "GET /runs/{id}/metrics/keys"
+                ),
+                lambda: self._fetch(
+                    f"{base}/metrics",
+                    "GET /runs/{id}/metrics (all keys)",
+                    points=1000,
+                    max_points=1000,
+                ),
+                lambda: self._fetch(f"{base}/alpha", "GET /runs/{id}/alpha"),
+                lambda: self._fetch(f"{base}/rollouts", "GET /runs/{id}/rollouts"),
+            ],
+        )
+
+    def compare(self) -> None:
+        picked = self.rng.sample(RUNS, 10)
+        calls = []
+        for run in picked:
+            base = f"{API}/runs/{run}"
+            calls += [
+                lambda base=base: self._fetch(base, "GET /runs/{id}"),
+                lambda base=base: self._fetch(
+                    f"{base}/metrics/keys", "GET /runs/{id}/metrics/keys"
+                ),
+                lambda base=base: self._fetch(
+                    f"{base}/metrics",
+                    "GET /runs/{id}/metrics (eval/return_mean)",
+                    keys="eval/return_mean",
+                    points=1000,
+                    max_points=1000,
+                ),
+            ]
+        self._timed("compare data (10 runs)", calls)
+
+    def static(self) -> None:
+        if not self.assets:
+            index = self.client.get("/", name="GET / (index.html)").text
+            self.assets = re.findall(r'(?:src|href)="(/assets/[^"]+)"', index)
+        self._fetch("/", "GET / (index.html)")
+        for asset in self.assets:
+            self._fetch(asset, "GET /assets/* (js, css)")
+
+    def health(self) -> None:
+        self._fetch(f"{API}/health", "GET /health")

@@ -1,0 +1,111 @@
+"""Cheap reads: the run list's summaries and ETags, downsampled series by ``points``."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+
+import pytest
+
+from pcail_service import metrics
+from pcail_service.db import session_factory
+from pcail_service.models import Run, RunTag
+from tests.pcail_service.conftest import make_settings, start_api
+
+
+@pytest.fixture
+def api(tmp_path, db_url) -> Iterator:
+    """The service on SQLite and on PostgreSQL."""
+    service = start_api(make_settings(tmp_path, db_url))
+    with service.client:
+        yield service
+
+
+@pytest.fixture
+def runs(api) -> list[int]:
+    ids = []
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        for seed in (3, 4):
+            run = Run(
+                name=f"seed {seed}",
+                algo="gail",
+                env_id="Pendulum-v1",
+                config={
+                    "seed": seed,
+                    "dataset": "/srv/data/secret.npz",
+                    "big": [0] * 500,
+                },
+                traceback="Traceback: boom",
+                notes="a note",
+                tags=[RunTag(tag="b"), RunTag(tag="a")],
+            )
+            session.add(run)
+            session.flush()
+            ids.append(run.id)
+        session.commit()
+    return ids
+
+
+def test_run_list_is_a_summary_and_the_run_has_the_whole_record(api, runs) -> None:
+    page = api.call("GET", "/runs", "labeler").json()
+    assert page["count"] == 2
+    first = page["data"][0]
+    assert first["id"] == runs[1] and first["seed"] == 4
+    assert first["tags"] == ["a", "b"]
+    for left_out in ("config", "traceback", "notes"):
+        assert left_out not in first
+    assert first["progress_total"] == 0 and first["status"] == "pending"
+    full = api.call("GET", f"/runs/{runs[1]}").json()
+    assert full["config"]["seed"] == 4 and full["traceback"] == "Traceback: boom"
+    assert len(full["config"]["big"]) == 500
+
+
+def test_run_list_etag_answers_304_until_a_run_changes(api, runs) -> None:
+    first = api.call("GET", "/runs", params={"limit": 50})
+    tag = first.headers["etag"]
+    assert first.headers["cache-control"] == "private, no-cache"
+    again = api.call(
+        "GET", "/runs", params={"limit": 50}, headers={"If-None-Match": tag}
+    )
+    assert again.status_code == 304 and again.content == b""
+    assert again.headers["etag"] == tag
+    other = api.call(
+        "GET", "/runs", params={"limit": 1}, headers={"If-None-Match": tag}
+    )
+    assert other.status_code == 200  # another page, another tag
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        session.get(Run, runs[0]).progress_done = 7
+        session.commit()
+    changed = api.call(
+        "GET", "/runs", params={"limit": 50}, headers={"If-None-Match": tag}
+    )
+    assert changed.status_code == 200 and changed.headers["etag"] != tag
+    by_id = {r["id"]: r for r in changed.json()["data"]}
+    assert by_id[runs[0]]["progress_done"] == 7
+
+
+def test_points_downsamples_keeping_every_extreme(api, runs) -> None:
+    run_id = runs[0]
+    values = [float((s * 7919) % 1000) for s in range(5000)]
+    values[1234], values[4321] = 5000.0, -5000.0  # one spike each way
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        metrics.write_points(
+            session, run_id, [(s, "eval/return_mean", v) for s, v in enumerate(values)]
+        )
+        session.commit()
+    body = api.call(
+        "GET", f"/runs/{run_id}/metrics", params={"points": 100, "keys": "eval/*"}
+    ).json()
+    series = body["series"][0]
+    assert series["downsampled"] and len(series["steps"]) == 100
+    assert max(series["maxs"]) == 5000.0 and min(series["mins"]) == -5000.0
+    assert series["steps"][-1] == 4999 and body["last_step"] == 4999
+    assert series["values"][0] == pytest.approx(sum(values[:50]) / 50)
+    old_name = api.call(
+        "GET", f"/runs/{run_id}/metrics", params={"max_points": 100}
+    ).json()
+    assert old_name["series"] == body["series"]
+    whole = api.call("GET", f"/runs/{run_id}/metrics", params={"points": 5000}).json()
+    assert whole["series"][0]["values"] == values
+    assert not whole["series"][0]["downsampled"]
+    refused = api.call("GET", f"/runs/{run_id}/metrics", params={"points": 1})
+    assert refused.status_code == 422
