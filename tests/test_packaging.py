@@ -144,6 +144,8 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
         "pcail/data/public_datasets.json",
         "pcail_service/data/common_passwords.txt",
     } <= names
+    tops = {n.split("/")[0] for n in names if "/" in n and ".dist-info" not in n}
+    assert tops == {"pcail", "pcail_service", "pcail_workers"}  # nothing generic
     meta = next(n for n in names if n.endswith(".dist-info/METADATA"))
     requires = [
         line
@@ -167,7 +169,7 @@ def test_the_wheel_installs_and_runs_outside_the_checkout(tmp_path):
     work = tmp_path / "work"
     work.mkdir()
     probe = (
-        "import json, pcail, backend, workers\n"
+        "import json, pcail, pcail_service, pcail_workers\n"
         "from pcail_service.migrate import migrations_dir\n"
         "from pcail_service.frontend import dashboard_dir\n"
         "from pcail.data.bundle import bundled_dataset_path\n"
