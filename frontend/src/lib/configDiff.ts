@@ -12,16 +12,28 @@ export function flatten(value: unknown, prefix = "", out: Flat = {}): Flat {
   return out;
 }
 
-export type DiffRow = { key: string; values: (string | null)[] };
+/** A row: each config's value (missing: null) and whether its method reads the field. */
+export type DiffRow = { key: string; values: (string | null)[]; read: boolean[] };
 
-/** Rows of the keys whose values are not the same in every config (missing: null). */
-export function configDiff(configs: unknown[], { all = false } = {}): DiffRow[] {
+/**
+ * Rows of the keys whose values are not the same in every config that reads
+ * them (missing: null). `reads[i](key)` says whether config i's method reads
+ * a field (all do when absent): a field only some methods read differs only
+ * where two of those differ (PCAIL's `params.window` is no difference from
+ * GAIL runs).
+ */
+export function configDiff(
+  configs: unknown[],
+  { all = false, reads = [] }: { all?: boolean; reads?: ((key: string) => boolean)[] } = {},
+): DiffRow[] {
   const flats = configs.map((c) => flatten(c));
   const keys = [...new Set(flats.flatMap((f) => Object.keys(f)))].sort();
   const rows: DiffRow[] = [];
   for (const key of keys) {
     const values = flats.map((f) => (key in f ? f[key] : null));
-    if (all || new Set(values).size > 1) rows.push({ key, values });
+    const read = flats.map((_, i) => reads[i]?.(key) ?? true);
+    const readValues = values.filter((_, i) => read[i]);
+    if (all ? read.some(Boolean) : new Set(readValues).size > 1) rows.push({ key, values, read });
   }
   return rows;
 }

@@ -31,6 +31,20 @@ describe("meanBand", () => {
     expect(band.hi[2]).toBe(10);
   });
 
+  it("stops where the shortest curve stops with `common`", () => {
+    const band = meanBand(
+      [
+        { x: [0, 10], y: [0, 10] },
+        { x: [0, 5], y: [4, 4] },
+      ],
+      3,
+      { common: true },
+    );
+    expect(band.x).toEqual([0, 2.5, 5]);
+    expect(band.n).toEqual([2, 2, 2]);
+    expect(band.mean[2]).toBe(4.5);
+  });
+
   it("is empty without data", () => {
     expect(meanBand([{ x: [], y: [] }]).x).toEqual([]);
   });

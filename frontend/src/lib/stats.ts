@@ -18,13 +18,17 @@ export function std(values: number[]): number {
 /**
  * Mean and a ±1 std band of several curves on a common x grid of `points`
  * values over the x range the curves share in part; at each x only curves
- * covering it count (`n` says how many).
+ * covering it count (`n` says how many). With `common`, the grid spans only
+ * the range every curve covers: the mean stops where the shortest curve stops.
  */
-export function meanBand(curves: Curve[], points = 100): Band {
+export function meanBand(curves: Curve[], points = 100, { common = false } = {}): Band {
   const live = curves.filter((c) => c.x.length > 0);
   if (live.length === 0) return { x: [], mean: [], lo: [], hi: [], n: [] };
-  const x0 = Math.min(...live.map((c) => c.x[0]));
-  const x1 = Math.max(...live.map((c) => c.x[c.x.length - 1]));
+  const starts = live.map((c) => c.x[0]);
+  const ends = live.map((c) => c.x[c.x.length - 1]);
+  const x0 = common ? Math.max(...starts) : Math.min(...starts);
+  const x1 = common ? Math.min(...ends) : Math.max(...ends);
+  if (x1 < x0) return { x: [], mean: [], lo: [], hi: [], n: [] };
   const count = x1 > x0 ? points : 1;
   const band: Band = { x: [], mean: [], lo: [], hi: [], n: [] };
   for (let i = 0; i < count; i++) {

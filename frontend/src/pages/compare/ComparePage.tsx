@@ -4,12 +4,16 @@
  * the one a sweep varied (`group=field&field=params.disc_lr`) or not at all,
  * with the mean and a ±1 std band across a group's runs; the final scores as
  * a methods x tasks table; and the fields where the runs' configs differ.
+ * Runs are pooled only when they share the settings that change a score
+ * (`comparable.ts`): the page says which runs it kept apart and why, a mean
+ * stops where its shortest run stops, the diff shows only the fields each
+ * method reads, and ids that name no run are reported.
  */
 import { useQueries, useQuery } from "@tanstack/react-query";
 import { useMemo, useState } from "react";
 import { Link, useSearchParams } from "react-router-dom";
 import type uPlot from "uplot";
-import { api, unwrap, type RunPublic } from "../../api/client";
+import { api, ApiError, unwrap, type RunPublic } from "../../api/client";
 import { Chart, PALETTE } from "../../components/Chart";
 import { ScoreTableView } from "./ScoreTableView";
 import { StatusBadge } from "../../components/StatusBadge";
@@ -18,6 +22,7 @@ import { GROUP_LABEL, groupsOf, type GroupBy } from "./groups";
 import { formatNumber } from "../../lib/format";
 import { alignCurves, byKey, smooth, xValues } from "../../lib/series";
 import { groupBy as groupOf, meanBand, scoreTable, type Curve } from "../../lib/stats";
+import { mismatchMessage, parseIds, poolRuns, readsField, scoreSettings, splitMessage } from "./comparable";
 
 const DEFAULT_METRIC = "eval/return_mean";
 
@@ -27,10 +32,7 @@ function metricTitle(metric: string): string {
 
 export function ComparePage() {
   const [params, setParams] = useSearchParams();
-  const ids = (params.get("ids") ?? "")
-    .split(",")
-    .map(Number)
-    .filter((n) => Number.isInteger(n) && n > 0);
+  const { ids, bad: badIds } = parseIds(params.get("ids") ?? "");
   const [smoothing, setSmoothing] = useState(0);
   const [showRuns, setShowRuns] = useState(false);
   const [idsText, setIdsText] = useState(ids.join(", "));
@@ -62,9 +64,15 @@ export function ComparePage() {
         ids.map((id) => unwrap(api.GET("/api/v1/runs/{run_id}", { params: { path: { run_id: id } } }))),
       );
       const data = got.flatMap((r) => (r.status === "fulfilled" ? [r.value] : []));
-      return { data: data.sort((a, b) => a.id - b.id) };
+      const missing = got.flatMap((r, i) =>
+        r.status === "rejected" ? [{ id: ids[i], why: r.reason instanceof ApiError && r.reason.status === 404 ? "no such run" : String((r.reason as Error).message) }] : [],
+      );
+      return { data: data.sort((a, b) => a.id - b.id), missing };
     },
   });
+  const algorithms = useQuery({ queryKey: ["algorithms"], queryFn: () => unwrap(api.GET("/api/v1/algorithms")), staleTime: Infinity });
+  const methods = algorithms.data ?? [];
+  const settingsOf = (r: RunPublic) => scoreSettings(r, methods.find((m) => m.name === r.algo));
   const metrics = useQueries({
     queries: ids.map((id) => ({
       queryKey: ["metrics", id, KEYS],
@@ -92,14 +100,23 @@ export function ComparePage() {
 
   const list: RunPublic[] = runs.data?.data ?? [];
   const byEnv = groupOf(list, (r) => r.env_id);
-  const groupNames = [...new Set(list.flatMap((r) => groupsOf(r, groupBy, groupField)))];
+  const chartPools = new Map([...byEnv].map(([env, runs]) => [env, poolRuns(runs, (r) => groupsOf(r, groupBy, groupField), settingsOf)]));
+  const groupNames = [...new Set([...chartPools.values()].flatMap((p) => p.pools.map((pool) => pool.name)))];
   const color = (group: string) => PALETTE[groupNames.indexOf(group) % PALETTE.length];
-  const groupRuns = (runs: RunPublic[]) => {
-    const out = new Map<string, RunPublic[]>();
-    for (const r of runs) for (const g of groupsOf(r, groupBy, groupField)) out.set(g, [...(out.get(g) ?? []), r]);
-    return out;
-  };
-  const diff = configDiff(list.map((r) => r.config), { all: allFields });
+  // Table I rows are methods, pooled the same way per task.
+  const tablePools = [...byEnv.values()].flatMap((runs) => poolRuns(runs, (r) => [r.algo], settingsOf).pools);
+  const tableRuns = tablePools.flatMap((p) => p.runs.map((r) => ({ algo: p.name, env_id: r.env_id, score: r.score })));
+  const notices = [
+    ...[...chartPools].flatMap(([env, { pools, splits }]) => [
+      ...splits.map((s) => `On ${env}, ${splitMessage(s)}`),
+      ...(groupBy === "run" ? [] : [mismatchMessage(env, pools)].filter((m): m is string => m !== null)),
+    ]),
+  ];
+  const missing = [
+    ...badIds.map((b) => `"${b}" is not a run id`),
+    ...(runs.data?.missing ?? []).map((m) => `run ${m.id}: ${m.why}`),
+  ];
+  const diff = configDiff(list.map((r) => r.config), { all: allFields, reads: list.map((r) => readsField(methods, r.algo)) });
 
   return (
     <section aria-labelledby="compare-title">
@@ -108,7 +125,7 @@ export function ComparePage() {
         className="toolbar"
         onSubmit={(e) => {
           e.preventDefault();
-          setParams({ ids: idsText.replace(/\s+/g, "") });
+          setParams({ ids: idsText.trim().split(/[\s,]+/).join(",") });
         }}
       >
         <label>
@@ -160,19 +177,37 @@ export function ComparePage() {
       </form>
       {ids.length === 0 && <p className="muted">Select runs in the <Link to="/runs">runs table</Link> and press Compare.</p>}
       {runs.error && <p role="alert" className="error">{(runs.error as Error).message}</p>}
+      {missing.length > 0 && (
+        <p role="alert" className="warning" data-testid="bad-ids">
+          Not compared: {missing.join("; ")}.
+        </p>
+      )}
+      {notices.length > 0 && (
+        <ul className="notices" aria-label="Runs kept apart">
+          {notices.map((n) => (
+            <li key={n} className="warning">
+              {n}
+            </li>
+          ))}
+        </ul>
+      )}
 
       <div className="charts">
-        {[...byEnv].map(([env, group]) => {
+        {[...chartPools].map(([env, { pools }]) => {
           const lines: { x: number[]; y: number[] }[] = [];
           const series: uPlot.Series[] = [];
           const bands: uPlot.Band[] = [];
-          for (const [algo, members] of groupRuns(group)) {
-            const own = members
-              .map((r) => curves.get(r.id))
-              .filter((c): c is Curve => c !== undefined)
-              .map((c) => ({ x: c.x, y: smooth(c.y, smoothing) }));
+          const cut: string[] = [];
+          for (const { name: algo, runs: members } of pools) {
+            const withCurves = members.filter((r) => curves.has(r.id));
+            const own = withCurves.map((r) => curves.get(r.id)!).map((c) => ({ x: c.x, y: smooth(c.y, smoothing) }));
             if (own.length === 0) continue;
-            const band = meanBand(own);
+            const band = meanBand(own, 100, { common: true });
+            const ends = own.map((c) => c.x[c.x.length - 1]);
+            if (Math.min(...ends) < Math.max(...ends)) {
+              const shortest = withCurves[ends.indexOf(Math.min(...ends))];
+              cut.push(`${algo}'s mean stops at ${Math.min(...ends).toLocaleString("en")} timesteps, where run ${shortest.id} stops`);
+            }
             const base = series.length + 1;
             lines.push({ x: band.x, y: band.mean }, { x: band.x, y: band.hi }, { x: band.x, y: band.lo });
             series.push(
@@ -201,6 +236,7 @@ export function ComparePage() {
               xLabel="timesteps"
               yLabel={metric === DEFAULT_METRIC ? "return" : metric}
               height={280}
+              caption={cut.length ? `${cut.join("; ")} (each mean averages all its runs).` : undefined}
             />
           );
         })}
@@ -209,25 +245,31 @@ export function ComparePage() {
       {list.length > 0 && (
         <>
           <h2>Final scores (mean ± std over runs)</h2>
-          <ScoreTableView table={scoreTable(list)} />
+          <ScoreTableView table={scoreTable(tableRuns)} />
           <h2>Runs</h2>
           <table className="grid" aria-label="Compared runs">
             <thead>
               <tr>
-                <th className="num">ID</th><th>Status</th><th>Algorithm</th><th>Environment</th><th className="num">Seed</th><th className="num">Score</th>
+                <th className="num">ID</th><th>Status</th><th>Algorithm</th><th>Environment</th><th>Dataset</th><th className="num">Budget</th><th>Labels</th><th className="num">Seed</th><th className="num">Score</th>
               </tr>
             </thead>
             <tbody>
-              {list.map((r) => (
+              {list.map((r) => {
+                const settings = settingsOf(r);
+                return (
                 <tr key={r.id}>
                   <td className="num"><Link to={`/runs/${r.id}`}>{r.id}</Link></td>
                   <td><StatusBadge status={r.status} /></td>
                   <td>{r.algo}</td>
                   <td>{r.env_id}</td>
+                  <td className="clip" title={settings.dataset}>{settings.dataset}</td>
+                  <td className="num">{settings.budget}</td>
+                  <td>{settings.labels}</td>
                   <td className="num">{String((r.config as { seed?: number }).seed ?? "—")}</td>
                   <td className="num">{formatNumber(r.score)}</td>
                 </tr>
-              ))}
+                );
+              })}
             </tbody>
           </table>
           <h2 id="diff-title">Config differences</h2>
@@ -252,8 +294,8 @@ export function ComparePage() {
                     <tr key={row.key}>
                       <th scope="row">{row.key}</th>
                       {row.values.map((v, i) => (
-                        <td key={list[i].id} className={v === null ? "muted" : undefined}>
-                          {v ?? "—"}
+                        <td key={list[i].id} className={v === null || !row.read[i] ? "muted" : undefined}>
+                          {row.read[i] ? (v ?? "—") : `not read by ${list[i].algo}`}
                         </td>
                       ))}
                     </tr>
