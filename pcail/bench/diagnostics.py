@@ -64,16 +64,21 @@ def policy_cell(method: str, pm: list[float], sub: list[float]) -> str:
 def diagnostics_section(suite: Suite, store: SuiteStore) -> list[str]:
     """One table row per (dataset, method) with finished runs."""
     lines = [
-        "Medians over seeds of each run's second-half median. approx_kl over "
-        f"{KL_LIMIT} means the generator left its trust region. D(policy) is "
-        f"held to {POLICY_MEDIAN_LIMIT} for the methods that weight every "
+        "Medians over seeds of each run's second-half median. approx_kl is "
+        "PPO's estimate of how far one update moves the policy (the KL "
+        f"divergence between the policy before and after it); over {KL_LIMIT} "
+        "the generator left its trust region. D is the discriminator's output "
+        "(1: rated as policy, 0: rated as demonstration); D(policy) its "
+        "median on the policy's samples, held to "
+        f"{POLICY_MEDIAN_LIMIT} for the methods that weight every "
         "demonstration alike (gail, airl, 2iwil, icgail): over it, the "
         "discriminator has won and the learned reward vanished. The "
         "confidence-weighted methods' optimum, D* = (p_pi + (1 - c) p_E) / "
         "(p_pi + p_E) >= 1 - c, puts the demonstrations they rate low near 1 "
         "by design, so their D(policy) is read against D on their own labeled "
         "sub-optimal class and marked where it lies above it; wgail reads no "
-        "labels. std is the policy's final action std.",
+        "labels. final std is the policy's action standard deviation at the "
+        "end (the exploration left).",
         "",
         "| dataset | method | runs | approx_kl | D(policy) | D(labeled sub-optimal) "
         "| D(labeled optimal) | final std |",

@@ -1,4 +1,5 @@
-"""Numbers from the PCAIL paper and from issue 4 that this project has here.
+"""Numbers from the PCAIL paper, and earlier measurements with the ``imitation``
+library, that this project has here.
 
 Only figures somebody has written down in the project are listed; every
 other cell of the paper's tables and plots is "not available here", and the
@@ -21,12 +22,13 @@ PAPER_USV_OPERATORS = {
 """The paper's human operators on the USV task (as quoted in
 ``pcail/envs/usv/demos.py``, to which the simulated operators are calibrated)."""
 
-ISSUE_REFERENCES = (
+IMITATION_REFERENCES = (
     "BC on all 2IWIL Hopper pairs: 134-388 (3 seeds)",
     "BC on the pairs with confidence > 0.5: 2721-3434 (3 seeds)",
     "GAIL on all pairs after 500k steps: 283-751",
 )
-"""Measurements with the ``imitation`` library quoted in issue 4 (Hopper)."""
+"""Measurements with the ``imitation`` library on the 2IWIL Hopper pairs, made
+before this project had its own trainer (quoted in issue 4)."""
 
 PAPER_USV_PCAIL = {
     "success_rate": 0.87,

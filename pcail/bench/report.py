@@ -1,7 +1,9 @@
 """``report.md`` and its figures from a suite's stored runs (and speed results).
 
-Sections: set-up (datasets, budgets, iterations, runs done), claims in plain
-words (reproduced / not reproduced / not yet measured), learning curves,
+Sections: set-up (datasets, budgets, iterations, runs done, the methods that
+cannot run on a dataset and why), claims in plain words (reproduced / not
+reproduced / not yet measured / not testable here), every method across
+tasks on a normalised scale (:mod:`pcail.bench.references`), learning curves,
 the baseline table with the paper's numbers beside ours, the ablation table
 (Table I's shape), which methods beat confidence-weighted BC, label-fraction
 robustness, the USV task metrics against the demonstrators, training speed,
@@ -21,32 +23,70 @@ from pcail.bench import figures, tables
 from pcail.bench.datasets import DatasetUnavailable, dataset_path
 from pcail.bench.diagnostics import diagnostics_section
 from pcail.bench.paper import (
-    ISSUE_REFERENCES,
+    IMITATION_REFERENCES,
     PAPER_BUDGET,
     PAPER_SCORES,
     PAPER_USV_OPERATORS,
     PAPER_USV_PCAIL,
 )
 from pcail.bench.records import TASK_METRICS, RunRecord, load_records
+from pcail.bench.references import LEARNS_AT, REFERENCES
 from pcail.bench.signals import signals_section
-from pcail.bench.stats import FIRM_SEEDS, CellStats
+from pcail.bench.stats import FIRM_SEEDS, CellStats, aggregate_iqm
 from pcail.bench.store import SuiteStore
-from pcail.bench.suites import Suite, TaskSpec, applies, get_suite
+from pcail.bench.suites import Suite, TaskSpec, applies, cannot_run, get_suite
 from pcail.envs import USV_ENV_ID
 
 NA = "not available here"
+CANNOT_RUN = "cannot run"
+NOT_YET = "no runs yet"
+METRIC_NAMES = {
+    "success_rate": "success rate",
+    "path_efficiency": "path efficiency",
+    "safety_rate": "safety rate",
+    "collision_rate": "collision rate",
+    "timeout_rate": "timeout rate",
+    "length_mean": "episode length",
+}
+"""The USV table's column names for :data:`TASK_METRICS`."""
 
 
-def _cell(s: CellStats | None) -> str:
-    return "-" if s is None else f"{s.mean:.1f} ± {s.std:.1f} (n={s.n})"
+def _cell(s: CellStats | None, blank: str = NOT_YET) -> str:
+    return blank if s is None else f"{s.mean:.1f} ± {s.std:.1f} (n={s.n})"
 
 
-def _iqm(s: CellStats | None) -> str:
+def _iqm(s: CellStats | None, blank: str = NOT_YET) -> str:
     if s is None:
-        return "-"
+        return blank
     if s.ci is None:
         return f"{s.iqm:.1f} (one seed: no interval)"
     return f"{s.iqm:.1f} [{s.ci[0]:.1f}, {s.ci[1]:.1f}]"
+
+
+def cannot_run_cells(suite: Suite) -> dict[tuple[str, str], str]:
+    """(dataset, method) -> why the method cannot run on that dataset."""
+    return {
+        (task.dataset.key, m): why
+        for task in suite.tasks
+        for m in suite.methods
+        if (why := cannot_run(m, task)) is not None
+    }
+
+
+def _blank(absent: Mapping[tuple[str, str], str], dataset: str, method: str) -> str:
+    """What an empty cell says: that the method cannot run there, or not yet."""
+    return CANNOT_RUN if (dataset, method) in absent else NOT_YET
+
+
+def _absent_lines(absent: Mapping[tuple[str, str], str]) -> list[str]:
+    """One line per method and reason naming the datasets it cannot run on."""
+    by_reason: dict[tuple[str, str], list[str]] = {}
+    for (dataset, method), why in absent.items():
+        by_reason.setdefault((method, why), []).append(dataset)
+    return [
+        f"- {method} cannot run on {', '.join(datasets)}: {why}."
+        for (method, why), datasets in by_reason.items()
+    ]
 
 
 def _row(cells: Sequence[str]) -> str:
@@ -72,16 +112,48 @@ def demonstrator_metrics(path: Path) -> dict[str, float]:
 
 def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> list[str]:
     total = len(suite.runs())
+    absent = cannot_run_cells(suite)
+    stale = _stale(suite, store, records)
     lines = [
         f"Suite `{suite.name}`: {suite.description}.",
         "",
-        f"{len(records)} of {total} runs finished; seeds {list(suite.seeds)}; "
-        f"score = mean eval return of the last 5 evaluations "
+        f"Methods: {', '.join(suite.methods)}; seeds {list(suite.seeds)}. "
+        f"The suite has {total} runs: each method on each dataset it can run "
+        "on, at each seed and labeled fraction"
+        + (
+            f" ({len(absent)} method-dataset "
+            f"{'pair' if len(absent) == 1 else 'pairs'} cannot run, listed below). "
+            if absent
+            else ". "
+        )
+        + f"{len(records)} of the {total} are measured under the current code and "
+        "settings and make this report"
+        + (
+            f"; {stale} more hold a result from earlier settings, which is left "
+            "out (they rerun with the command below)."
+            if stale
+            else "."
+        ),
+        "",
+        *(
+            ["Method-dataset pairs that cannot run:", "", *_absent_lines(absent), ""]
+            if absent
+            else []
+        ),
+        "A run's score is the mean return of its last 5 evaluations "
         f"({suite.eval_episodes} deterministic episodes every "
-        f"{suite.eval_every} iterations).",
+        f"{suite.eval_every} training iterations).",
         "",
         *_header(
-            ["dataset", "task", "data", "timesteps", "iterations", "labeled", "done"]
+            [
+                "dataset",
+                "task",
+                "data",
+                "timesteps",
+                "iterations",
+                "labeled",
+                "runs measured",
+            ]
         ),
     ]
     for task in suite.tasks:
@@ -97,21 +169,33 @@ def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> lis
                     str(task.total_timesteps),
                     str(task.iterations),
                     ", ".join(f"{100 * f:g} %" for f in task.label_fractions),
-                    f"{done}/{cells}",
+                    f"{done} of {cells}",
                 ]
             )
         )
     lines += [
         "",
-        "PCAIL's phase-aware scheduler moves alpha only after `window` = "
-        f"{suite.params.window} iterations; a task with fewer iterations measures "
-        "promise-only PCAIL.",
+        "PCAIL's phase-aware scheduler moves its weight alpha (between the "
+        "promise and the confidence of each demonstration) only after a window "
+        f"of {suite.params.window} iterations; a task with fewer iterations "
+        "measures PCAIL on the promise alone.",
         "",
         f"Reproduce: `pcail bench run --suite {suite.name}` then "
-        f"`pcail bench report --suite {suite.name}` (results in `{store.root}`).",
+        f"`pcail bench report --suite {suite.name}`. The runs are stored in "
+        f"`{store.root}` (one folder per run: its config, result and metrics).",
         *_superseded(suite),
     ]
     return lines
+
+
+def _stale(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> int:
+    """Runs of the suite whose folder holds a result the report does not count
+    (made under other settings or an earlier version of the method)."""
+    current = {r.run_id for r in records}
+    return sum(
+        s.run_id not in current and store.result(s.run_id) is not None
+        for s in suite.runs()
+    )
 
 
 def _superseded(suite: Suite) -> list[str]:
@@ -140,6 +224,14 @@ def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:
         f"{FIRM_SEEDS} seeds in each cell). A suite far below the paper's budget "
         "(1M timesteps) tests the claims at that budget only.",
         "",
+        "A claim is *not testable here* on a dataset where none of the methods "
+        "it compares learns the task: a method learns it when its IQM over "
+        f"seeds lies above the random policy's return by at least "
+        f"{100 * LEARNS_AT:g} % of the way from the random policy to the best "
+        'demonstrator (the references are listed under "Across tasks"). '
+        "Which of several policies that do not learn ends higher says nothing "
+        "about the methods.",
+        "",
     ]
     by_claim: dict[str, list[tables.ClaimRow]] = {}
     for row in rows:
@@ -151,12 +243,22 @@ def _claims(suite: Suite, rows: Sequence[tables.ClaimRow]) -> list[str]:
 
 
 def _baselines(
-    table: tables.Table, datasets: Sequence[str], methods: Sequence[str]
+    table: tables.Table,
+    datasets: Sequence[str],
+    methods: Sequence[str],
+    absent: Mapping[tuple[str, str], str],
 ) -> list[str]:
     lines = ["Final return, mean ± std over seeds (n seeds):", ""]
     lines += _header(["method", *datasets])
     for m in methods:
-        lines.append(_row([m, *(_cell(table.get((d, m))) for d in datasets)]))
+        lines.append(
+            _row(
+                [
+                    m,
+                    *(_cell(table.get((d, m)), _blank(absent, d, m)) for d in datasets),
+                ]
+            )
+        )
     lines.append(
         _row(
             [
@@ -173,9 +275,21 @@ def _baselines(
     lines += ["", "Interquartile mean over seeds [95 % bootstrap CI] (rliable):", ""]
     lines += _header(["method", *datasets])
     for m in methods:
-        lines.append(_row([m, *(_iqm(table.get((d, m))) for d in datasets)]))
+        lines.append(
+            _row(
+                [
+                    m,
+                    *(_iqm(table.get((d, m)), _blank(absent, d, m)) for d in datasets),
+                ]
+            )
+        )
     lines += [
         "",
+        *(
+            [f"{CANNOT_RUN}: see the set-up for why.", ""]
+            if any(d in datasets for d, _ in absent)
+            else []
+        ),
         f"The paper's numbers for the baselines and for the other tasks: {NA}. "
         "The paper's MuJoCo figures are after 1M timesteps.",
     ]
@@ -230,8 +344,9 @@ def _versus(
         + (", ".join(winners) if winners else "none")
         + ".",
         "",
-        "For reference, measured with the `imitation` library (issue 4): "
-        + "; ".join(ISSUE_REFERENCES)
+        "For reference, measured earlier with the `imitation` library on the "
+        "same Hopper pairs (not with this project's trainer): "
+        + "; ".join(IMITATION_REFERENCES)
         + ".",
         "",
         "BC methods: final score (mean of the last 5 evaluations) / best "
@@ -336,7 +451,7 @@ def _usv(
     table = tables.metric_table(
         records, key, task.label_fractions[0], suite.methods, TASK_METRICS
     )
-    lines = _header(["method", *TASK_METRICS])
+    lines = _header(["method", *(METRIC_NAMES[n] for n in TASK_METRICS)])
     try:  # made (seconds) where a fresh clone's store does not hold it yet
         demo = demonstrator_metrics(dataset_path(task.dataset, store.root))
         lines.append(
@@ -402,6 +517,88 @@ def _usv(
     return lines, tables.metric_claim(table, key, demo)
 
 
+def _across(
+    records: Sequence[RunRecord],
+    main: Mapping[str, float],
+    methods: Sequence[str],
+    absent: Mapping[tuple[str, str], str],
+    fig_dir: Path,
+    rel: str,
+) -> list[str]:
+    """Every method across tasks on the normalised scale, and its references."""
+    norm = tables.normalised_scores(records, main, methods, REFERENCES)
+    lines = [
+        "Each run's score is put on its task's scale, 0 at the random policy "
+        "(the mean return of uniformly random actions over the evaluation "
+        "protocol's first 10 episodes) and 1 at the best demonstrator (the "
+        "mean return of the best policy or operator behind the data, or a "
+        "stand-in where the data record none), so that tasks can be pooled. "
+        "A method learns a task when its IQM reaches "
+        f"{LEARNS_AT:g} on this scale.",
+        "",
+        *_header(
+            [
+                "dataset",
+                "random policy",
+                "best demonstrator",
+                f"learned at ({LEARNS_AT:g})",
+                "source",
+            ]
+        ),
+    ]
+    for d in main:
+        ref = REFERENCES.get(d)
+        if ref is None:
+            lines.append(_row([d, "-", "-", "-", "no reference: not pooled"]))
+            continue
+        bar = ref.random + LEARNS_AT * (ref.best - ref.random)
+        lines.append(
+            _row(
+                [
+                    d,
+                    f"{ref.random:.1f}",
+                    f"{ref.best:.1f}",
+                    f"{bar:.1f}",
+                    ref.best_source,
+                ]
+            )
+        )
+    lines.append("")
+    if not norm.datasets:
+        return [*lines, "No task with reference returns has runs yet: none pooled."]
+    if not norm.scores:
+        return [*lines, "Not yet measured: no method has runs on every task."]
+    intervals = aggregate_iqm(norm.scores)
+    seeds = {m: len(x) for m, x in norm.scores.items()}
+    figures.aggregate(intervals, len(norm.datasets), seeds, fig_dir / "aggregate.png")
+    lines += [
+        f"Over {len(norm.datasets)} tasks ({', '.join(norm.datasets)}): the IQM "
+        "of every run's normalised score, all tasks pooled, with the 95 % "
+        "interval of a stratified bootstrap (seeds resampled within each task; "
+        "rliable). A method counts only the seeds it finished on every one of "
+        "these tasks.",
+        "",
+        f"![Every method across tasks]({rel}/aggregate.png)",
+        "",
+        *_header(["method", "seeds", "normalised IQM [95 % CI]"]),
+        *(
+            _row([m, str(seeds[m]), f"{x:.2f} [{lo:.2f}, {hi:.2f}]"])
+            for m, (x, lo, hi) in intervals.items()
+        ),
+    ]
+    if norm.missing:
+        lines += ["", "Left out:", ""]
+        for m, where in norm.missing.items():
+            cannot = [d for d in where if (d, m) in absent]
+            later = [d for d in where if (d, m) not in absent]
+            why = [
+                *([f"{CANNOT_RUN} on {', '.join(cannot)}"] if cannot else []),
+                *([f"no runs yet on {', '.join(later)}"] if later else []),
+            ] or ["no seed finished on every task"]
+            lines.append(f"- {m}: {'; '.join(why)}.")
+    return lines
+
+
 def _speed(path: Path | None) -> list[str]:
     if path is None or not path.is_file():
         return ["Not yet measured: run `pcail bench speed`."]
@@ -438,6 +635,7 @@ def write_report(
     datasets = list(main)
     table = tables.score_table(records, main, suite.methods)
     baselines = [m for m in suite.methods if m not in tables.ABLATIONS]
+    absent = cannot_run_cells(suite)
     timesteps = {t.dataset.key: t.total_timesteps for t in suite.tasks}
 
     curves: list[str] = []
@@ -449,7 +647,7 @@ def write_report(
             if r.dataset == key and r.label_fraction in (None, main[key])
         ]
         if not runs:
-            curves.append(f"{key}: not yet measured.")
+            curves += [f"{key}: not yet measured.", ""]
             continue
         figures.learning_curves(
             runs,
@@ -471,6 +669,7 @@ def write_report(
                 "pcail",
                 [m for m in baselines if applies(m, task)],
                 "PCAIL beats every baseline (Fig. 3, 7)",
+                REFERENCES,
             )
         ),
         *tables.best_method_claim(
@@ -479,6 +678,7 @@ def write_report(
             "pcail",
             ["pcail-d", "pcail-s"],
             "Both parts of PCAIL matter: PCAIL beats PCAIL\\D and PCAIL\\S (Table I)",
+            REFERENCES,
         ),
         *(
             row
@@ -488,6 +688,7 @@ def write_report(
                 records,
                 [task.dataset.key],
                 [m for m in suite.methods if applies(m, task)],
+                references=REFERENCES,
             )
         ),
         *([] if swept else tables.robustness_claim(records, [], suite.methods)),
@@ -497,7 +698,8 @@ def write_report(
             datasets,
             "pcail",
             ["bc-conf"],
-            "PCAIL beats confidence-weighted BC (issue 4)",
+            "PCAIL beats confidence-weighted BC (a baseline this project adds)",
+            REFERENCES,
         ),
         *tables.paper_claim(table, timesteps, PAPER_SCORES, PAPER_BUDGET),
     ]
@@ -505,8 +707,12 @@ def write_report(
     sections: list[tuple[str, list[str]]] = [
         ("Set-up", _setup(suite, store, records)),
         ("Claims", _claims(suite, claims)),
+        (
+            "Across tasks",
+            _across(records, main, suite.methods, absent, fig_dir, rel),
+        ),
         ("Learning curves", curves),
-        ("Baselines", _baselines(table, datasets, suite.methods)),
+        ("Baselines", _baselines(table, datasets, suite.methods, absent)),
         ("Ablation (Table I)", _ablation(table, datasets)),
         ("PCAIL's signals", signals_section(suite, store, fig_dir, rel)),
         ("Trust diagnostics", diagnostics_section(suite, store)),

@@ -65,6 +65,7 @@ def _fmt(x: float, digits: int = 2) -> str:
 
 def _figure(key: str, runs: list[list[dict[str, Any]]], path: Path) -> Path:
     from pcail.bench.figures import _pyplot, _save
+    from pcail.bench.style import OKABE_ITO as C
 
     plt = _pyplot()
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.4))
@@ -77,21 +78,29 @@ def _figure(key: str, runs: list[list[dict[str, Any]]], path: Path) -> Path:
             return np.nanmean(values, axis=0)
 
     x = np.arange(n)
-    axes[0].plot(x, mean_of("schedule/alpha"), label="alpha")
+    axes[0].plot(x, mean_of("schedule/alpha"), color=C["blue"], label="alpha")
     axes[0].set_ylim(-0.05, 1.05)
     rbar = axes[0].twinx()  # the return on its own scale (raw by default)
-    rbar.plot(x, mean_of("schedule/rbar"), color="tab:orange", alpha=0.7)
-    rbar.set_ylabel("Rbar (orange)", fontsize=8)
+    rbar.plot(x, mean_of("schedule/rbar"), color=C["orange"], linestyle="--")
+    rbar.set_ylabel("smoothed return (dashed)", fontsize=8)
     axes[0].set_title("schedule")
     # The first target after H iterations of the prior meets a head still at
     # the prior (R^2 far below 0): the axis shows [-1, 1], where it is read.
     r2 = np.clip(mean_of("assess/promise_r2"), -R2_AXIS, R2_AXIS)
-    axes[1].plot(x, r2, color="tab:green")
+    axes[1].plot(x, r2, color=C["bluish green"])
     axes[1].axhline(0.05, color="grey", linestyle=":")
     axes[1].set_ylim(-R2_AXIS - 0.05, R2_AXIS + 0.05)
     axes[1].set_title("promise R^2 (held-out anchors, clipped to [-1, 1])")
-    for g in GROUPS:
-        axes[2].plot(x, mean_of(f"assess/target_mean_{g}"), label=g)
+    for g, color, dash in zip(
+        GROUPS, (C["blue"], C["vermillion"], C["black"]), ("-", "--", ":"), strict=True
+    ):
+        axes[2].plot(
+            x,
+            mean_of(f"assess/target_mean_{g}"),
+            color=color,
+            linestyle=dash,
+            label=g,
+        )
     axes[2].set_title("mean demonstration target")
     for ax in axes:
         ax.set_xlabel("iteration")
@@ -144,11 +153,16 @@ def signals_section(
         path = _figure(key, runs, fig_dir / f"signals_{key}.png")
         figures += [f"![{key}]({rel}/{path.name})", ""]
     return [
-        "Medians over PCAIL's seeds at the main label fraction. 'alpha left 1 "
-        "at' is the first iteration with alpha < 1 (the phase change; '-' if "
-        "never). A promise R^2 under 0.05 means the promise head predicts "
-        "nothing on held-out anchors. Targets are 1 - p while alpha is 1: "
-        "near 0 treats a demonstration as expert-like.",
+        "Medians over PCAIL's seeds at the main label fraction. PCAIL's "
+        "discriminator target for a demonstration is alpha (1 - promise) + "
+        "(1 - alpha) (1 - confidence) (the paper's Eq. 12): alpha is the "
+        "schedule's weight, 1 at the start (promise alone), lowered while the "
+        f"smoothed return rises over {suite.params.window} iterations and "
+        "raised while it falls. 'alpha left 1 at' is the first iteration with "
+        "alpha < 1 (the phase change; '-' if never). The promise R^2 is how "
+        "well the promise head predicts its target on demonstrations held out "
+        "from its training; under 0.05 it predicts nothing. A target near 0 "
+        "treats a demonstration as expert-like.",
         "",
         *lines,
         "",

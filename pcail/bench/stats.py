@@ -13,6 +13,10 @@ For the scores ``x_1..x_n`` of one (dataset, method, label fraction) cell:
   return that score, which says nothing about how firm it is. Two seeds
   have one, but it is just the span of the two scores, so a comparison is
   called firm (:meth:`CellStats.clearly_above`) only from ``FIRM_SEEDS``.
+
+Across tasks (:func:`aggregate_iqm`), rliable's aggregate: the IQM of every
+run's normalised score on every task pooled, with the 95 % interval of a
+stratified bootstrap (seeds resampled within each task).
 """
 
 from __future__ import annotations
@@ -69,6 +73,21 @@ def iqm_ci(
     scores = np.asarray(values, dtype=float)
     if len(scores) < 2:
         return None
+    (_, low, high) = aggregate_iqm({"cell": scores[:, None]}, reps, seed)["cell"]
+    return low, high
+
+
+def aggregate_iqm(
+    scores: dict[str, np.ndarray], reps: int = CI_REPS, seed: int = 0
+) -> dict[str, tuple[float, float, float]]:
+    """rliable's IQM and its 95 % stratified-bootstrap interval per method.
+
+    Args:
+        scores: method -> array (runs, tasks).
+
+    Returns:
+        method -> (iqm, low, high).
+    """
     from rliable import library, metrics
 
     # rliable's StratifiedBootstrap draws its resamples from numpy's global
@@ -79,16 +98,18 @@ def iqm_ci(
     try:
         with warnings.catch_warnings():  # arch's notice about random_state
             warnings.simplefilter("ignore", FutureWarning)
-            _, intervals = library.get_interval_estimates(
-                {"cell": scores[:, None]},
+            points, intervals = library.get_interval_estimates(
+                scores,
                 lambda s: np.array([metrics.aggregate_iqm(s)]),
                 reps=reps,
                 random_state=np.random.RandomState(seed),
             )
     finally:
         np.random.set_state(outside)
-    low, high = intervals["cell"][:, 0]
-    return float(low), float(high)
+    return {
+        m: (float(points[m][0]), float(intervals[m][0, 0]), float(intervals[m][1, 0]))
+        for m in scores
+    }
 
 
 def cell_stats(values: Sequence[float], reps: int = CI_REPS) -> CellStats:

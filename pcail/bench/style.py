@@ -89,6 +89,5 @@ def styles(names: list[str] | tuple[str, ...]) -> dict[str, LineStyle]:
     """Each name's style: its own where listed, else the next of :data:`CYCLE`."""
     unlisted = [n for n in names if n not in METHOD_STYLES]
     return {
-        n: METHOD_STYLES.get(n) or CYCLE[unlisted.index(n) % len(CYCLE)]
-        for n in names
+        n: METHOD_STYLES.get(n) or CYCLE[unlisted.index(n) % len(CYCLE)] for n in names
     }

@@ -25,6 +25,7 @@ from typing import Any, Literal
 from pcail.config import (
     ALGORITHMS,
     GENERIC_PPO,
+    NEEDS_NEXT_OBS,
     PPO_DEFAULTS,
     READS_LABELS,
     AlgoParams,
@@ -245,7 +246,17 @@ def algorithm_of(method: str) -> str:
 
 def applies(method: str, task: TaskSpec) -> bool:
     """Whether a method can run on a task's data (AIRL needs next states)."""
-    return not (algorithm_of(method) == "airl" and task.dataset.pairs_only)
+    return cannot_run(method, task) is None
+
+
+def cannot_run(method: str, task: TaskSpec) -> str | None:
+    """Why a method cannot run on a task's data, in words; None where it can."""
+    if algorithm_of(method) in NEEDS_NEXT_OBS and task.dataset.pairs_only:
+        return (
+            "it learns from each step's next observation, which these "
+            "state-action pairs do not carry"
+        )
+    return None
 
 
 @functools.cache
@@ -313,7 +324,10 @@ _TINY = AlgoParams(
 
 SMOKE = Suite(
     name="smoke",
-    description="every method on Pendulum and Hopper pairs, two iterations: minutes",
+    description=(
+        "all eleven methods where the data allow them on Pendulum and Hopper "
+        "pairs, two iterations: minutes"
+    ),
     tasks=(
         TaskSpec(PENDULUM_PNGAIL, total_timesteps=4096, label_fractions=(0.2, 0.05)),
         TaskSpec(pairs_dataset("hopper", "Hopper-v5"), total_timesteps=4096),
@@ -339,7 +353,8 @@ CPU = Suite(
     description=(
         "Hopper pairs at 300k and the PN-GAIL Pendulum file at 200k timesteps "
         "(147 and 98 iterations at the tasks' PPO defaults; 20/5/1 % labeled on "
-        "Pendulum), every method, 3 seeds: about 4 hours on 2 cores"
+        "Pendulum), all eleven methods where the data allow them, 3 seeds: about "
+        "4 hours on 2 cores"
     ),
     tasks=(
         TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _CPU_HOPPER_STEPS),
@@ -379,7 +394,8 @@ PAPER_CORE = Suite(
     name="paper-core",
     description=(
         "the paper's seven tasks (Pendulum 614k, the rest 1M timesteps: 300 and "
-        "489 iterations), every method, 20 % labeled, 5 seeds: the headline result"
+        "489 iterations), all eleven methods where the data allow them, 20 % "
+        "labeled, 5 seeds: the headline result"
     ),
     tasks=_paper_tasks((0.2,)),
     seeds=(0, 1, 2, 3, 4),

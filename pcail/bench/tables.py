@@ -8,7 +8,11 @@ fraction. A claim is judged per dataset by comparing cell means:
 - *reproduced*: the claim holds on the means over seeds;
 - *not reproduced*: it fails on them;
 - *not yet measured*: a cell it needs has no finished run (a claim that
-  already fails on the cells measured is *not reproduced*).
+  already fails on the cells measured is *not reproduced*);
+- *not testable here*: none of the methods it compares learns the task
+  (:meth:`pcail.bench.references.Reference.learns`: an IQM at least a tenth
+  of the way from the random policy to the best demonstrator), so which of
+  them ends higher says nothing about the methods.
 
 Means over 3 seeds decide; the IQM intervals beside them say how firm the
 decision is. Nothing here reads files.
@@ -21,10 +25,15 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Literal
 
+import numpy as np
+
 from pcail.bench.records import RunRecord
+from pcail.bench.references import LEARNS_AT, Reference
 from pcail.bench.stats import FIRM_SEEDS, CellStats, cell_stats
 
-Verdict = Literal["reproduced", "not reproduced", "not yet measured"]
+Verdict = Literal[
+    "reproduced", "not reproduced", "not yet measured", "not testable here"
+]
 Table = dict[tuple[str, str], CellStats]
 """(dataset, method) -> statistics of the cell at the dataset's main fraction."""
 
@@ -160,8 +169,14 @@ def best_method_claim(
     candidate: str,
     rivals: Sequence[str],
     claim: str,
+    references: Mapping[str, Reference] | None = None,
 ) -> list[ClaimRow]:
-    """``candidate``'s mean is above every rival's, per dataset."""
+    """``candidate``'s mean is above every rival's, per dataset.
+
+    Where ``references`` holds the dataset and no measured method learns it,
+    the verdict is *not testable here* (*not yet measured* while a rival
+    that might learn it has no runs).
+    """
     rows = []
     for dataset in datasets:
         mine = table.get((dataset, candidate))
@@ -180,11 +195,29 @@ def best_method_claim(
             f"{_fmt(theirs[best].mean)}; {firmness(mine, theirs[best])}"
         )
         verdict: Verdict = "reproduced" if holds else "not reproduced"
+        reference = (references or {}).get(dataset)
+        if reference is not None and not any(
+            reference.learns(s.iqm) for s in (mine, *theirs.values())
+        ):
+            evidence = f"{no_learner(reference, mine, theirs[best])}; {evidence}"
+            verdict = "not testable here"
         if missing:
             evidence += f"; not yet measured: {', '.join(missing)}"
-            verdict = "not yet measured" if holds else verdict
+            verdict = "not yet measured" if verdict != "not reproduced" else verdict
         rows.append(ClaimRow(claim, dataset, verdict, evidence))
     return rows
+
+
+def no_learner(reference: Reference, *cells: CellStats) -> str:
+    """Why a comparison says nothing: the best IQM among ``cells`` against the
+    bar of :meth:`Reference.learns`."""
+    top = max(c.iqm for c in cells)
+    bar = reference.random + LEARNS_AT * (reference.best - reference.random)
+    return (
+        f"no method compared learns the task: the best IQM, {_fmt(top)}, is "
+        f"under {_fmt(bar)} (random policy {_fmt(reference.random)}, best "
+        f"demonstrator {_fmt(reference.best)})"
+    )
 
 
 def robustness_claim(
@@ -192,8 +225,10 @@ def robustness_claim(
     datasets: Sequence[str],
     methods: Sequence[str],
     candidate: str = "pcail",
+    references: Mapping[str, Reference] | None = None,
 ) -> list[ClaimRow]:
-    """At the smallest label fraction of a sweep, ``candidate`` is above the rest."""
+    """At the smallest label fraction of a sweep, ``candidate`` is above the rest
+    (judged as :func:`best_method_claim` judges)."""
     claim = "PCAIL holds up with few labels (Fig. 6/8)"
     if not datasets:
         return [ClaimRow(claim, "-", "not yet measured", "no label-fraction sweep")]
@@ -219,7 +254,12 @@ def robustness_claim(
         smallest = fractions[0]
         table = score_table(records, {dataset: smallest}, methods)
         (row,) = best_method_claim(
-            table, [dataset], candidate, [m for m in methods if m != candidate], claim
+            table,
+            [dataset],
+            candidate,
+            [m for m in methods if m != candidate],
+            claim,
+            references,
         )
         rows.append(
             dataclasses.replace(
@@ -345,11 +385,64 @@ def versus_bc_conf(
 
 
 def overall(rows: Sequence[ClaimRow]) -> Verdict:
-    """A claim over datasets: not reproduced if it fails on one measured dataset,
-    reproduced if it holds on all measured ones, not yet measured if none is."""
-    measured = [r for r in rows if r.verdict != "not yet measured"]
-    if not measured:
-        return "not yet measured"
-    if any(r.verdict == "not reproduced" for r in measured):
+    """A claim over datasets: not reproduced if it fails on one dataset where it
+    was tested, reproduced if it holds on all of them; where it was tested on
+    none, not yet measured while a dataset waits for runs, else not testable
+    here."""
+    tested = [r for r in rows if r.verdict in ("reproduced", "not reproduced")]
+    if any(r.verdict == "not reproduced" for r in tested):
         return "not reproduced"
-    return "reproduced"
+    if tested:
+        return "reproduced"
+    if any(r.verdict == "not yet measured" for r in rows) or not rows:
+        return "not yet measured"
+    return "not testable here"
+
+
+@dataclasses.dataclass(frozen=True)
+class Normalised:
+    """Normalised scores across tasks, one matrix per method (rliable's layout).
+
+    Attributes:
+        datasets: the tasks aggregated: those with a reference and a run.
+        scores: method -> array (seeds, datasets) of normalised scores over the
+            seeds the method finished on every one of ``datasets``.
+        missing: method -> the datasets where it has no runs (left out; empty
+            when it has runs everywhere but no seed finished on every task).
+    """
+
+    datasets: tuple[str, ...]
+    scores: dict[str, np.ndarray]
+    missing: dict[str, tuple[str, ...]]
+
+
+def normalised_scores(
+    records: Sequence[RunRecord],
+    main_fraction: Mapping[str, float],
+    methods: Sequence[str],
+    references: Mapping[str, Reference],
+) -> Normalised:
+    """Each run's score on its task's scale (:meth:`Reference.normalise`), for
+    the methods with runs on every task that has any; the seeds kept are those
+    finished on every task, so each column has as many runs."""
+    datasets = tuple(
+        d
+        for d in main_fraction
+        if d in references and any(r.dataset == d for r in records)
+    )
+    scores: dict[str, np.ndarray] = {}
+    missing: dict[str, tuple[str, ...]] = {}
+    for method in methods if datasets else ():
+        cells = {
+            d: {r.seed: r.score for r in select(records, d, method, main_fraction[d])}
+            for d in datasets
+        }
+        absent = tuple(d for d in datasets if not cells[d])
+        seeds = sorted(set.intersection(*(set(c) for c in cells.values())))
+        if absent or not seeds:
+            missing[method] = absent
+            continue
+        scores[method] = np.array(
+            [[references[d].normalise(cells[d][s]) for d in datasets] for s in seeds]
+        )
+    return Normalised(datasets, scores, missing)

@@ -17,6 +17,7 @@ from pcail.config import ALGORITHMS, DISC_GRAD_PENALTY, METHOD_VERSIONS
 SECTIONS = (
     "Set-up",
     "Claims",
+    "Across tasks",
     "Learning curves",
     "Baselines",
     "Ablation (Table I)",
@@ -235,7 +236,9 @@ def test_report_fills_every_section_from_the_runs(suite_dir, tmp_path):
     text = (out / "report.md").read_text()
     parts = sections(text)
     assert tuple(parts) == SECTIONS
-    assert "28 of 28 runs finished" in parts["Set-up"]
+    assert "28 of the 28 are measured" in parts["Set-up"]
+    assert "airl cannot run on hopper-2iwil: it learns from" in parts["Set-up"]
+    assert "figures/aggregate.png" in parts["Across tasks"]
     for claim in ("every baseline", "Table I", "few labels", "confidence-weighted BC"):
         assert claim in parts["Claims"]
     assert "at 5 % labeled" in parts["Claims"]  # the Pendulum sweep only

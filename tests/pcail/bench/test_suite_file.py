@@ -60,7 +60,9 @@ def test_suite_file_runs_and_reports(tmp_path, monkeypatch) -> None:
         main(["bench", "report", "--suite-file", str(path), "--root", str(store)]) == 0
     )
     report = (store / "report.md").read_text()
-    assert "suite `my-point-mass`" in report and "2 of 2 runs finished" in report
+    assert "suite `my-point-mass`" in report and "2 of the 2 are measured" in report
+    # a user's task has no reference returns: not pooled, claims judged as they are
+    assert "| pm-mine | - | - | - | no reference: not pooled |" in report
     assert "| pm-mine | point_mass:PointMass-v0 |" in report
     # resumable: a second run finds both cells done
     assert main([*argv, str(store)]) == 0

@@ -10,7 +10,8 @@ import pytest
 from pcail.bench import tables
 from pcail.bench.diagnostics import policy_cell
 from pcail.bench.records import RunRecord
-from pcail.bench.stats import cell_stats, iqm, iqm_ci
+from pcail.bench.references import Reference
+from pcail.bench.stats import aggregate_iqm, cell_stats, iqm, iqm_ci
 
 SCORES = {
     ("hop", "pcail"): [10.0, 20.0, 30.0, 100.0],
@@ -246,3 +247,63 @@ def test_the_health_bar_depends_on_how_a_method_weights_its_demonstrations():
         "0.980 (above its sub-optimal class)"
     )
     assert policy_cell("wgail", [0.99], []) == "0.990"  # no labels, no class
+
+
+def test_a_claim_is_not_testable_where_no_method_compared_learns():
+    ref = {"d": Reference(random=0.0, best=100.0, best_source="hand")}
+    low, high = cell_stats([4.0, 5.0, 6.0]), cell_stats([8.0, 9.0, 10.0])
+    # the bar is 10 (a tenth of the way): IQMs 5 and 9 are under it
+    (row,) = tables.best_method_claim(
+        {("d", "a"): high, ("d", "b"): low}, ["d"], "a", ["b"], "c", ref
+    )
+    assert row.verdict == "not testable here"
+    assert row.evidence.startswith(
+        "no method compared learns the task: the best IQM, 9.0, is under 10.0"
+    )
+    # without references the same cells give a verdict
+    (plain,) = tables.best_method_claim(
+        {("d", "a"): high, ("d", "b"): low}, ["d"], "a", ["b"], "c"
+    )
+    assert plain.verdict == "reproduced"
+    # a rival at the bar learns: the candidate's loss to it counts
+    at_bar = cell_stats([9.0, 10.0, 11.0])
+    (lost,) = tables.best_method_claim(
+        {("d", "a"): high, ("d", "b"): at_bar}, ["d"], "a", ["b"], "c", ref
+    )
+    assert lost.verdict == "not reproduced"
+    # nobody learns yet, but a rival has no runs: it might
+    (waiting,) = tables.best_method_claim(
+        {("d", "a"): high, ("d", "b"): low}, ["d"], "a", ["b", "e"], "c", ref
+    )
+    assert waiting.verdict == "not yet measured"
+    rows = [row, lost]
+    assert tables.overall(rows) == "not reproduced"
+    assert tables.overall([row]) == "not testable here"
+    assert tables.overall([row, waiting]) == "not yet measured"
+
+
+def test_normalised_scores_keep_the_seeds_finished_on_every_task():
+    refs = {
+        "hop": Reference(0.0, 100.0, "hand"),
+        "pen": Reference(-400.0, -100.0, "hand"),
+    }
+    records = [
+        record("hop", "gail", 0, 50.0),
+        record("hop", "gail", 1, 100.0),
+        record("hop", "gail", 2, 0.0),
+        record("pen", "gail", 0, -250.0),
+        record("pen", "gail", 1, -100.0),
+        record("hop", "pcail", 0, 10.0),
+    ]
+    norm = tables.normalised_scores(
+        records, {"hop": 0.2, "pen": 0.2, "ant": 0.2}, ["gail", "pcail"], refs
+    )
+    assert norm.datasets == ("hop", "pen")  # ant has no reference and no run
+    assert norm.scores["gail"].tolist() == [[0.5, 0.5], [1.0, 1.0]]  # seeds 0, 1
+    assert norm.missing == {"pcail": ("pen",)}
+    (point, low, high) = aggregate_iqm(norm.scores)["gail"]
+    assert point == pytest.approx(0.75)  # four values, one cut at each end
+    assert 0.5 <= low <= point <= high <= 1.0
+    assert aggregate_iqm({"x": np.full((3, 2), 0.4)})["x"] == pytest.approx(
+        (0.4, 0.4, 0.4)
+    )
