@@ -24,6 +24,12 @@ below the median of earlier trials at that iteration (after
 study lives in ``<out>/optuna.db`` (SQLite, or ``--storage``), so running
 the same command again continues it until ``trials`` trials have finished.
 ``<out>/report.md`` and ``best.json`` give the best trials.
+
+With a :class:`~pcail.remote.Client` (``pcail tune --remote URL``) each trial
+is a run on the service's workers instead (:mod:`pcail.remote.trials`): its
+evaluations are read back from the service's metrics for the pruner, a
+pruned trial's run is cancelled, and ``jobs`` trials run at once. The study
+stays local, so resuming works the same way.
 """
 
 from __future__ import annotations
@@ -33,11 +39,14 @@ import json
 import math
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pcail.config import ConfigError, TrainConfig
 from pcail.config_files import complete_ppo, merge, read_config_file
 from pcail.reporting import NullReporter
+
+if TYPE_CHECKING:
+    from pcail.remote.client import Client
 
 
 @dataclasses.dataclass(frozen=True)
@@ -189,14 +198,31 @@ def run_search(
     *,
     storage: str | None = None,
     study_name: str = "pcail",
+    client: Client | None = None,
+    jobs: int = 1,
+    poll_s: float = 2.0,
 ) -> Any:
     """Run (or continue) the study until ``search.trials`` trials finished.
 
+    Args:
+        search: The checked search file.
+        out_dir: Trial runs (local), the study's default storage and the report.
+        storage: An Optuna storage URL instead of ``<out>/optuna.db``.
+        study_name: The study's name in the storage.
+        client: Train each trial as a run on this service instead of here.
+        jobs: Trials at once (with ``client`` only: the service's workers run
+            them; locally trials run one after another).
+        poll_s: How often a remote trial reads its run's status and metrics.
+
     Returns:
         The ``optuna.Study``.
+
+    Raises:
+        ConfigError: On ``jobs`` above 1 without ``client``.
     """
     optuna = _require_optuna()
-    from pcail.train import run
+    if jobs < 1 or (jobs > 1 and client is None):
+        raise ConfigError("jobs", "1 locally; up to the service's workers remotely")
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -217,6 +243,13 @@ def run_search(
         for r in search.ranges:
             data = with_field(data, r.field, r.suggest(trial))
         config = TrainConfig.from_dict(complete_ppo(data))
+        if client is not None:
+            from pcail.remote.trials import run_remote_trial
+
+            name = f"{study_name} trial {trial.number}"
+            return run_remote_trial(client, trial, config, name=name, poll_s=poll_s)
+        from pcail.train import run
+
         folder = out / f"trial_{trial.number:04d}"
         trial.set_user_attr("run_dir", str(folder))
         reporter = _PruningReporter(trial)
@@ -228,14 +261,15 @@ def run_search(
     states = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
     done = len(study.get_trials(deepcopy=False, states=states))
     if done < search.trials:
-        study.optimize(objective, n_trials=search.trials - done)
+        study.optimize(objective, n_trials=search.trials - done, n_jobs=jobs)
     write_report(study, out)
     return study
 
 
 def write_report(study: Any, out: Path, top: int = 5) -> dict[str, Any]:
     """``report.md`` (the best ``top`` trials, pruned and failed counts) and
-    ``best.json`` (the best trial's number, score, values and run folder)."""
+    ``best.json`` (the best trial's number, score, values and its run: the
+    folder of a local trial, the service's run id of a remote one)."""
     import optuna
 
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
@@ -254,6 +288,7 @@ def write_report(study: Any, out: Path, top: int = 5) -> dict[str, Any]:
             "score": best.value,
             "params": best.params,
             "run_dir": best.user_attrs.get("run_dir"),
+            "run_id": best.user_attrs.get("run_id"),
         },
     }
     (out / "best.json").write_text(json.dumps(summary, indent=2))
@@ -263,14 +298,20 @@ def write_report(study: Any, out: Path, top: int = 5) -> dict[str, Any]:
         "",
         ", ".join(f"{n} {k}" for k, n in sorted(counts.items())),
         "",
-        "| trial | score | " + " | ".join(fields) + " |",
-        "|---" * (len(fields) + 2) + "|",
+        "| trial | score | run | " + " | ".join(fields) + " |",
+        "|---" * (len(fields) + 3) + "|",
     ]
     for t in ranked[:top]:
         values = " | ".join(_shown(t.params.get(k, "")) for k in fields)
-        lines.append(f"| {t.number} | {t.value:.2f} | {values} |")
+        lines.append(f"| {t.number} | {t.value:.2f} | {_run_of(t)} | {values} |")
     (out / "report.md").write_text("\n".join(lines) + "\n")
     return summary
+
+
+def _run_of(trial: Any) -> str:
+    if "run_id" in trial.user_attrs:
+        return f"service run {trial.user_attrs['run_id']}"
+    return Path(trial.user_attrs.get("run_dir", "")).name
 
 
 def _shown(value: Any) -> str:
