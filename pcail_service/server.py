@@ -99,7 +99,8 @@ def sign_in_help(settings: Settings, url: str, *, first_start: bool) -> str:
     )
     return (
         f"Sign in: open {url}/ and sign in as {settings.admin_email} {how}. "
-        'Add users with POST /api/v1/users (docs/api.md, "Users").'
+        f"Add users on the dashboard's Users page ({url}/users, admins only) "
+        'or with POST /api/v1/users (docs/api.md, "Users").'
     )
 
 

@@ -24,6 +24,7 @@ const ComparePage = later(() => import("./pages/compare/ComparePage"), "CompareP
 const LaunchPage = later(() => import("./pages/launch/LaunchPage"), "LaunchPage");
 const RunPage = later(() => import("./pages/run/RunPage"), "RunPage");
 const AccountPage = later(() => import("./pages/account/AccountPage"), "AccountPage");
+const UsersPage = later(() => import("./pages/users/UsersPage"), "UsersPage");
 
 export type PageEntry = {
   /** A react-router path (`/runs`, `/runs/:id`). */
@@ -48,4 +49,5 @@ export const routes: PageEntry[] = [
   { path: "/campaigns", label: "Campaigns", roles: everyone, element: <CampaignsPage /> },
   { path: "/drive", label: "Drive", roles: everyone, element: <DrivePage /> },
   { path: "/account", label: "Account", roles: everyone, element: <AccountPage /> },
+  { path: "/users", label: "Users", roles: ["admin"], element: <UsersPage /> },
 ];

@@ -69,3 +69,4 @@ def test_start_up_says_how_to_sign_in(tmp_path, sqlite_url, capsys) -> None:
     later = capsys.readouterr().out
     assert f"Sign in: open http://{settings.host}:{settings.port}/" in later
     assert "POST /api/v1/users" in later and "one-time-secret" not in later
+    assert f"Users page (http://{settings.host}:{settings.port}/users" in later
