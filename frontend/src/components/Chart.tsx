@@ -7,11 +7,15 @@
  * and its value under the cursor; *Log scale* switches the y axes to a log
  * scale (asinh where values are not all positive, so negative returns work).
  * The uPlot instance is the figure's `uplot` property (tests read its axes).
+ * Marker labels never overlap (`lib/markerLabels.ts`): close ones stack in
+ * rows, one with no room is left off; the figure's `data-marker-labels` lists
+ * the drawn ones' boxes (CSS pixels) and `data-markers` counts the lines.
  */
 import { useEffect, useRef, useState } from "react";
 import uPlot from "uplot";
 import { axisOptions } from "../lib/axes";
 import { formatNumber } from "../lib/format";
+import { placeLabels } from "../lib/markerLabels";
 
 export type Marker = { x: number; label: string; color?: string };
 
@@ -78,29 +82,45 @@ export function countPoints(data: uPlot.AlignedData): number {
   return n;
 }
 
-function markerPlugin(markers: { current: Marker[] }): uPlot.Plugin {
+function markerPlugin(markers: { current: Marker[] }, figure: { current: HTMLElement | null }): uPlot.Plugin {
   return {
     hooks: {
       draw: [
         (u: uPlot) => {
           const ctx = u.ctx;
-          const { top, height } = u.bbox;
+          const { top, height, left, width } = u.bbox;
+          const dpr = devicePixelRatio;
           ctx.save();
           ctx.setLineDash([4, 4]);
           ctx.lineWidth = 1;
-          ctx.font = `${10 * devicePixelRatio}px sans-serif`;
-          for (const m of markers.current) {
-            const x = Math.round(u.valToPos(m.x, "x", true));
-            if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) continue;
+          ctx.font = `${10 * dpr}px sans-serif`;
+          const shown = markers.current
+            .map((m) => ({ m, x: Math.round(u.valToPos(m.x, "x", true)) }))
+            .filter(({ x }) => x >= left && x <= left + width);
+          for (const { m, x } of shown) {
             ctx.strokeStyle = m.color ?? "#888";
-            ctx.fillStyle = m.color ?? "#888";
             ctx.beginPath();
             ctx.moveTo(x, top);
             ctx.lineTo(x, top + height);
             ctx.stroke();
-            ctx.fillText(m.label, x + 3, top + 10 * devicePixelRatio);
+          }
+          const boxes = placeLabels(
+            shown.map((s) => s.x),
+            shown.map((s) => ctx.measureText(s.m.label).width),
+            { right: left + width, pad: 3 * dpr, gap: 4 * dpr },
+          );
+          for (const box of boxes) {
+            const { m } = shown[box.index];
+            ctx.fillStyle = m.color ?? "#888";
+            ctx.fillText(m.label, box.left, top + 11 * dpr * (box.row + 1));
           }
           ctx.restore();
+          if (figure.current) {
+            figure.current.dataset.markers = String(shown.length);
+            figure.current.dataset.markerLabels = JSON.stringify(
+              boxes.map((b) => ({ label: shown[b.index].m.label, left: b.left / dpr, row: b.row, width: b.width / dpr })),
+            );
+          }
         },
       ],
     },
@@ -141,7 +161,7 @@ export function Chart({ title, data, series, xLabel, yLabel, height = 220, bands
       scales,
       bands,
       legend: { live: true },
-      plugins: [markerPlugin(markerRef)],
+      plugins: [markerPlugin(markerRef, figure)],
     };
     const u = new uPlot(opts, data, el);
     plot.current = u;

@@ -285,6 +285,10 @@
     async _openClient(blobUrl) {
       const url = new URL(this.clientUrl);
       url.searchParams.set("playbackPath", blobUrl);
+      // The client's panels follow the page's dark theme (viser's ?darkMode).
+      if (window.matchMedia && matchMedia("(prefers-color-scheme: dark)").matches) {
+        url.searchParams.set("darkMode", "1");
+      }
       const loaded = new Promise((resolve) => {
         this.iframe.addEventListener("load", resolve, { once: true });
       });

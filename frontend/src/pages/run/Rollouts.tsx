@@ -1,9 +1,13 @@
-/** Recorded evaluation episodes, the 3D replay of one, and the live view. */
+/** Recorded evaluation episodes (newest first, in pages), the 3D replay of one, and the live view. */
+import { useState } from "react";
 import type { Schemas } from "../../api/client";
 import { ReplayFrame } from "../../components/ReplayFrame";
 import { formatNumber } from "../../lib/format";
 
 type Rollout = Schemas["RolloutPublic"];
+
+/** Episodes a page of the table shows. */
+export const ROLLOUTS_PER_PAGE = 20;
 
 export function Rollouts({ runId, rollouts, shown, onShow, live }: {
   runId: number;
@@ -14,6 +18,10 @@ export function Rollouts({ runId, rollouts, shown, onShow, live }: {
   live: boolean;
 }) {
   const newest = rollouts[rollouts.length - 1];
+  const [page, setPage] = useState(0);
+  const pages = Math.max(1, Math.ceil(rollouts.length / ROLLOUTS_PER_PAGE));
+  const at = Math.min(page, pages - 1);
+  const rows = [...rollouts].reverse().slice(at * ROLLOUTS_PER_PAGE, (at + 1) * ROLLOUTS_PER_PAGE);
   return (
     <div>
       <div className="toolbar">
@@ -49,7 +57,7 @@ export function Rollouts({ runId, rollouts, shown, onShow, live }: {
           </tr>
         </thead>
         <tbody>
-          {[...rollouts].reverse().map((r) => (
+          {rows.map((r) => (
             <tr key={r.id} data-rollout-id={r.id}>
               <td className="num">{String((r.info as { iteration?: number }).iteration ?? r.step)}</td>
               <td className="num">{r.episode}</td>
@@ -64,6 +72,19 @@ export function Rollouts({ runId, rollouts, shown, onShow, live }: {
           ))}
         </tbody>
       </table>
+      {pages > 1 && (
+        <nav className="pager" aria-label="Rollout pages">
+          <button type="button" disabled={at === 0} onClick={() => setPage(at - 1)}>
+            Newer episodes
+          </button>
+          <span>
+            Page {at + 1} of {pages} · {rollouts.length} episodes
+          </span>
+          <button type="button" disabled={at + 1 >= pages} onClick={() => setPage(at + 1)}>
+            Older episodes
+          </button>
+        </nav>
+      )}
     </div>
   );
 }

@@ -7,6 +7,8 @@ import { alignCurves, byKey, smooth, xValues, type Series, type XAxis } from "..
 
 const X_LABEL: Record<XAxis, string> = { timesteps: "timesteps", wall: "wall time (s)", iteration: "iteration" };
 const PHASE_COLOR = { rising: "#2b8a3e", falling: "#c92a2a", steady: "#868e96" };
+const PHASE_CAPTION =
+  "Dashed lines: phase shifts, coloured by the phase entered (green rising, grey steady, red falling); labels too close to fit are left off.";
 
 type Props = { series: Series[]; axis: XAxis; smoothing: number; eps: number };
 
@@ -155,6 +157,7 @@ export function RunCharts({ series, axis, smoothing, eps }: Props) {
             }))}
             extraAxes={spec.extraAxes}
             markers={isAlpha ? markers : undefined}
+            caption={isAlpha && markers.length > 0 ? PHASE_CAPTION : undefined}
           />
         );
       })}
