@@ -23,6 +23,10 @@ class PointMass(gym.Env):
     limit).
     """
 
+    can_terminate = True
+    """Episodes can end before the time limit (shown on the launch form and
+    the run page; pcail.tasks.describe_task reads it)."""
+
     def __init__(self, dt: float = 0.1) -> None:
         self.dt = dt
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (2,), np.float32)

@@ -24,7 +24,14 @@ import dataclasses
 import re
 from typing import Any
 
-from pcail.config import ENV_IDS, GENERIC_PPO, PPO_DEFAULTS, ConfigError, PPOParams
+from pcail.config import (
+    ENV_IDS,
+    GENERIC_PPO,
+    NEVER_TERMINATES,
+    PPO_DEFAULTS,
+    ConfigError,
+    PPOParams,
+)
 
 USER_ENV_ID = re.compile(r"^(?P<module>[A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*):(?P<id>\S+)$")
 """``module:EnvId``: a dotted module path, a colon, a gymnasium id."""
@@ -80,6 +87,36 @@ def ppo_defaults(env_id: str) -> tuple[PPOParams, str]:
     return GENERIC_PPO, "generic"
 
 
+TERMINATION: dict[str, bool] = {
+    **dict.fromkeys(NEVER_TERMINATES, False),
+    "InvertedPendulum-v5": True,  # the pole falls
+    "InvertedDoublePendulum-v5": True,
+    "MountainCarContinuous-v0": True,  # the car reaches the flag
+    "Reacher-v5": False,
+    "Pusher-v5": False,
+    "HumanoidStandup-v5": False,
+}
+"""Whether a known task's episodes can end before the time limit, for tasks
+that do not say so themselves. A task says so with a ``can_terminate`` bool
+attribute (the USV task), or gymnasium's ``_terminate_when_unhealthy``
+(Hopper, Walker2d, Ant, Humanoid: true unless made with
+``terminate_when_unhealthy=False``)."""
+
+
+def _can_terminate(env_id: str, env: Any) -> bool | None:
+    for name in ("can_terminate", "_terminate_when_unhealthy"):
+        flag = getattr(env, name, None)
+        if isinstance(flag, bool):
+            return flag
+    return TERMINATION.get(env_id)
+
+
+def _episode_limit(spec: Any, env: Any) -> int | None:
+    limit = spec.max_episode_steps if spec is not None else None
+    own = getattr(env, "max_episode_steps", None)  # a task that truncates itself
+    return limit if limit is not None else own if isinstance(own, int) else None
+
+
 @dataclasses.dataclass(frozen=True)
 class TaskInfo:
     """What a run, the launch form and the run page need to know of a task."""
@@ -90,7 +127,11 @@ class TaskInfo:
     act_low: list[float]
     act_high: list[float]
     max_episode_steps: int | None
-    """The time limit in steps (None: the task has none)."""
+    """The time limit in steps (None: the task has none): the registered one,
+    or the task's own ``max_episode_steps`` attribute."""
+    can_terminate: bool | None
+    """Whether episodes can end before the time limit (a fall, a goal
+    reached); None when the task does not say (:data:`TERMINATION`)."""
     ppo_defaults: str
     """``tuned`` (PPO_DEFAULTS) or ``generic`` (GENERIC_PPO)."""
 
@@ -130,15 +171,14 @@ def describe_task(env_id: str) -> TaskInfo:
                 )
         act = env.action_space
         assert isinstance(act, gym.spaces.Box)
-        spec = env.spec
-        limit = spec.max_episode_steps if spec is not None else None
         return TaskInfo(
             env_id=env_id,
             obs_shape=tuple(int(d) for d in spaces["observation"].shape or ()),
             act_shape=tuple(int(d) for d in act.shape or ()),
             act_low=[float(x) for x in act.low.ravel()],
             act_high=[float(x) for x in act.high.ravel()],
-            max_episode_steps=limit,
+            max_episode_steps=_episode_limit(env.spec, env.unwrapped),
+            can_terminate=_can_terminate(env_id, env.unwrapped),
             ppo_defaults=ppo_defaults(env_id)[1],
         )
     finally:

@@ -10,7 +10,10 @@
 - ``*.npz`` / ``*.h5`` with top-level ``obs`` (or ``observations``) arrays:
   the user schema (:mod:`pcail.data.schema`);
 - a folder: a local Minari dataset, or ``imitation``'s saved trajectories
-  (:mod:`pcail.data.imitation_io`).
+  (:mod:`pcail.data.imitation_io`);
+- ``bundled/<name>``, when no such path exists: a dataset shipped with the
+  package (:mod:`pcail.data.bundle`), the name the run service gives it, so
+  a config downloaded from the service trains here as is.
 
 A confidence file ``X_conf.npy`` beside ``X.npy`` is read with it.
 """
@@ -56,8 +59,11 @@ def load_dataset(path: str | Path, env_id: str | None = None) -> Dataset:
             contents do not match its format or the task.
     """
     from pcail.data import schema
+    from pcail.data.bundle import bundled_dataset_path
 
     path = Path(path)
+    if not path.exists() and len(path.parts) == 2 and path.parts[0] == "bundled":
+        path = bundled_dataset_path(path.name)
     if path.is_dir():
         return _load_folder(path, env_id)
     if not path.is_file():

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from datetime import datetime
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import BaseModel, Field
 
@@ -42,11 +42,22 @@ class AlgorithmPublic(BaseModel):
 
 
 class EnvPublic(BaseModel):
-    """A task with its widths (when known) and its PPO defaults."""
+    """A task: its widths, episode end and PPO defaults (None where unknown)."""
 
     env_id: str
     obs_dim: int | None
     act_dim: int | None
+    max_episode_steps: int | None = Field(
+        description="The time limit in steps; None when the task has none."
+    )
+    can_terminate: bool | None = Field(
+        description="Whether episodes can end before the time limit (a fall, a "
+        "goal reached); None when the task does not say."
+    )
+    ppo_source: Literal["tuned", "generic"] = Field(
+        description="tuned: the project's PPO settings for this task; generic: "
+        "GENERIC_PPO, for tasks without tuned ones."
+    )
     ppo_defaults: dict[str, Any]
 
 

@@ -48,6 +48,7 @@ def test_user_module_registers_its_task(monkeypatch):
     assert task.obs_shape == (2,) and task.act_shape == (1,)
     assert (task.act_low, task.act_high) == ([-1.0], [1.0])
     assert task.max_episode_steps == 100
+    assert task.can_terminate is True  # the class says so
     assert task.ppo_defaults == "generic"
     env = make_env("point_mass:PointMass-v0", record=True)
     obs, info = env.reset(seed=0)
@@ -66,3 +67,18 @@ def test_the_seven_keep_their_tuned_defaults():
     for env_id in ENV_IDS:
         config = TrainConfig(algo="gail", env_id=env_id, dataset="x.npz")
         assert config.ppo == PPO_DEFAULTS[env_id]
+
+
+def test_episode_limit_and_termination_of_known_tasks():
+    facts = {
+        env_id: (task.max_episode_steps, task.can_terminate)
+        for env_id in ("Pendulum-v1", "Hopper-v5", "pcail/USVRecon-v0", "Reacher-v5")
+        for task in [describe_task(env_id)]
+    }
+    assert facts == {
+        "Pendulum-v1": (200, False),
+        "Hopper-v5": (1000, True),  # gymnasium's terminate_when_unhealthy
+        "pcail/USVRecon-v0": (400, True),  # the task truncates by itself
+        "Reacher-v5": (50, False),
+    }
+    assert describe_task("HalfCheetah-v5").can_terminate is False

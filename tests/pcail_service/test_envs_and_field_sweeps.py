@@ -70,6 +70,13 @@ def test_envs_lists_the_allowed_tasks_with_their_widths(api) -> None:
     assert envs["InvertedPendulum-v5"]["act_dim"] == 1
     assert envs["MountainCarContinuous-v0"]["ppo_defaults"]["n_steps"] == 512
     assert envs["Hopper-v5"]["obs_dim"] == 11 and "CartPole-v1" not in envs
+    facts = ("max_episode_steps", "can_terminate", "ppo_source")
+    assert [envs["Hopper-v5"][k] for k in facts] == [1000, True, "tuned"]
+    assert [envs["Pendulum-v1"][k] for k in facts] == [200, False, "tuned"]
+    assert [envs["Reacher-v5"][k] for k in facts] == [50, False, "generic"]
+    assert envs["pcail/USVRecon-v0"]["max_episode_steps"] == 400
+    one = api.call("GET", "/envs/pcail/USVRecon-v0").json()
+    assert (one["obs_dim"], one["act_dim"], one["can_terminate"]) == (32, 2, True)
     api.settings.allowed_envs = ["Hopper-v5"]
     assert [e["env_id"] for e in api.call("GET", "/envs").json()] == ["Hopper-v5"]
     assert api.call("GET", "/envs/InvertedPendulum-v5").status_code == 404

@@ -1085,7 +1085,10 @@ export interface paths {
          *
          *     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
          *     its normalisation and config); ``checkpoint``: the latest checkpoint as a
-         *     zip (what ``resume`` reads); ``config``: the run's config as JSON;
+         *     zip (what ``resume`` reads); ``config``: the run's config as JSON, and
+         *     ``config.yaml`` / ``config.toml`` as a file ``pcail train --config`` reads
+         *     (the dataset named as in the JSON: a bundled one by its name, any other by
+         *     its content hash);
          *     ``metrics.csv``: every metric point, a row per step and a column per key;
          *     ``versions``: the run's ``versions.json`` (the project's version and git
          *     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
@@ -1217,7 +1220,7 @@ export interface paths {
         /**
          * List Envs
          * @description Every allowed task (patterns such as ``my_robots:*`` are not listed),
-         *     with its widths and PPO defaults.
+         *     with its widths, time limit, termination and PPO defaults.
          */
         get: operations["list_envs_api_v1_envs_get"];
         put?: never;
@@ -2103,7 +2106,7 @@ export interface components {
         };
         /**
          * EnvPublic
-         * @description A task with its widths (when known) and its PPO defaults.
+         * @description A task: its widths, episode end and PPO defaults (None where unknown).
          */
         EnvPublic: {
             /** Env Id */
@@ -2112,6 +2115,22 @@ export interface components {
             obs_dim: number | null;
             /** Act Dim */
             act_dim: number | null;
+            /**
+             * Max Episode Steps
+             * @description The time limit in steps; None when the task has none.
+             */
+            max_episode_steps: number | null;
+            /**
+             * Can Terminate
+             * @description Whether episodes can end before the time limit (a fall, a goal reached); None when the task does not say.
+             */
+            can_terminate: boolean | null;
+            /**
+             * Ppo Source
+             * @description tuned: the project's PPO settings for this task; generic: GENERIC_PPO, for tasks without tuned ones.
+             * @enum {string}
+             */
+            ppo_source: "tuned" | "generic";
             /** Ppo Defaults */
             ppo_defaults: {
                 [key: string]: unknown;
@@ -5198,7 +5217,7 @@ export interface operations {
             path: {
                 run_id: number;
                 /** @description Which file. */
-                name: "policy" | "checkpoint" | "config" | "metrics.csv" | "versions";
+                name: "policy" | "checkpoint" | "config" | "config.yaml" | "config.toml" | "metrics.csv" | "versions";
             };
             cookie?: never;
         };

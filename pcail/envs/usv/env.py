@@ -171,6 +171,15 @@ class USVReconEnv(gym.Env[np.ndarray, np.ndarray]):
             1, self.task, max_obstacles=self.layout_params.n_obstacles[1]
         )
 
+    can_terminate = True
+    """Episodes end on success or collision as well as by the time limit
+    (what :func:`pcail.tasks.describe_task` reports)."""
+
+    @property
+    def max_episode_steps(self) -> int:
+        """The time limit, ``max_steps`` (the task truncates by itself)."""
+        return self.task.max_steps
+
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:

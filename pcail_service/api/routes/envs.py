@@ -19,29 +19,33 @@ router = APIRouter(prefix="/envs", tags=["envs"])
 
 @functools.lru_cache(maxsize=256)
 def _public(env_id: str) -> EnvPublic:
-    """The task's widths (known ones from the table, others by building the
-    task once: an allowed id is trusted) and its PPO defaults."""
-    dims = env_dims(env_id)
-    if dims is None:
-        from pcail.tasks import describe_task
+    """The task as building it once shows (an allowed id is trusted): widths,
+    time limit, termination; the widths table when it cannot be built."""
+    from pcail.tasks import describe_task
 
-        try:
-            task = describe_task(env_id)
-            dims = (int(task.obs_shape[0]), int(task.act_shape[0]))
-        except (ConfigError, IndexError):
-            dims = None
+    dims, limit, terminates = env_dims(env_id), None, None
+    try:
+        task = describe_task(env_id)
+        dims = (int(task.obs_shape[0]), int(task.act_shape[0]))
+        limit, terminates = task.max_episode_steps, task.can_terminate
+    except (ConfigError, IndexError):
+        pass
+    params, source = ppo_defaults(env_id)
     return EnvPublic(
         env_id=env_id,
         obs_dim=dims[0] if dims else None,
         act_dim=dims[1] if dims else None,
-        ppo_defaults=dataclasses.asdict(ppo_defaults(env_id)[0]),
+        max_episode_steps=limit,
+        can_terminate=terminates,
+        ppo_source="tuned" if source == "tuned" else "generic",
+        ppo_defaults=dataclasses.asdict(params),
     )
 
 
 @router.get("", response_model=list[EnvPublic])
 def list_envs(request: Request, _: Labeler) -> list[EnvPublic]:
     """Every allowed task (patterns such as ``my_robots:*`` are not listed),
-    with its widths and PPO defaults."""
+    with its widths, time limit, termination and PPO defaults."""
     return [_public(e) for e in listed_envs(request.app.state.settings.allowed_envs)]
 
 

@@ -54,7 +54,16 @@ CHECKPOINT_FILES = (
 )
 """Files of ``checkpoints/latest`` looked for (whichever the method wrote)."""
 
-FileName = Literal["policy", "checkpoint", "config", "metrics.csv", "versions"]
+FileName = Literal[
+    "policy",
+    "checkpoint",
+    "config",
+    "config.yaml",
+    "config.toml",
+    "metrics.csv",
+    "versions",
+]
+CONFIG_MEDIA = {"yaml": "application/yaml", "toml": "application/toml"}
 
 
 def _run(session: SessionDep, run_id: int) -> Run:
@@ -128,6 +137,28 @@ def portable_config(session: Session, run: Run) -> dict[str, Any]:
     return config
 
 
+def config_file(session: Session, run: Run, fmt: str) -> str:
+    """The portable config as a YAML or TOML file for ``pcail train --config``,
+    headed by comments saying which run it is and what its dataset names."""
+    from pcail.config_files import dump_config
+
+    config = portable_config(session, run)
+    dataset = str(config.get("dataset", ""))
+    if dataset.startswith("bundled/"):
+        where = f"{dataset} is the dataset shipped with pcail: it trains as is"
+    else:
+        where = (
+            f"{dataset} is dataset {run.dataset_id} of the service, named by "
+            "its content: give the path of your copy here (or --dataset PATH)"
+        )
+    header = [
+        f"# Run {run.id} ({run.algo} on {run.env_id}), every field resolved.",
+        f"# Train it again: pcail train --config run-{run.id}-config.{fmt}",
+        f"# dataset: {where}.",
+    ]
+    return "\n".join(header) + "\n" + dump_config(config, fmt)
+
+
 @router.get(
     "/{run_id}/files/{name}",
     responses={
@@ -145,7 +176,10 @@ def download(
 
     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
     its normalisation and config); ``checkpoint``: the latest checkpoint as a
-    zip (what ``resume`` reads); ``config``: the run's config as JSON;
+    zip (what ``resume`` reads); ``config``: the run's config as JSON, and
+    ``config.yaml`` / ``config.toml`` as a file ``pcail train --config`` reads
+    (the dataset named as in the JSON: a bundled one by its name, any other by
+    its content hash);
     ``metrics.csv``: every metric point, a row per step and a column per key;
     ``versions``: the run's ``versions.json`` (the project's version and git
     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
@@ -154,6 +188,10 @@ def download(
     if name == "config":
         body = json.dumps(portable_config(session, run), indent=2).encode()
         return _attachment(body, "application/json", f"run-{run.id}-config.json")
+    if name in ("config.yaml", "config.toml"):
+        fmt = name.removeprefix("config.")
+        body = config_file(session, run, fmt).encode()
+        return _attachment(body, CONFIG_MEDIA[fmt], f"run-{run.id}-{name}")
     if name == "metrics.csv":
         body = metrics_csv(session, run.id).encode()
         return _attachment(body, "text/csv", f"run-{run.id}-metrics.csv")

@@ -93,6 +93,15 @@ def test_bundled_file_is_what_its_generator_makes() -> None:
         bundled_dataset_path("nope")
 
 
+def test_bundled_name_loads_as_the_service_names_it(tmp_path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)  # no folder "bundled" here
+    by_name = load_dataset("bundled/pendulum_mixture", env_id="Pendulum-v1")
+    by_path = load_dataset(bundled_dataset_path("pendulum_mixture"))
+    assert by_name.content_hash() == by_path.content_hash()
+    with pytest.raises(DatasetError, match="no bundled dataset 'nope'"):
+        load_dataset("bundled/nope")
+
+
 def test_unknown_generator_and_option_are_errors() -> None:
     with pytest.raises(DatasetError, match="known: pendulum-mixture"):
         resolve_generator("usv-operators", {"pendulum-mixture": "x:y"})
