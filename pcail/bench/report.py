@@ -130,8 +130,13 @@ def _setup(suite: Suite, store: SuiteStore, records: Sequence[RunRecord]) -> lis
         "settings and make this report"
         + (
             f"; {stale} more hold a result from earlier settings, which is left "
-            "out (they rerun with the command below)."
+            "out (they rerun with the command below)"
             if stale
+            else ""
+        )
+        + (
+            f"; {unrun} have not run yet."
+            if (unrun := total - len(records) - stale)
             else "."
         ),
         "",
