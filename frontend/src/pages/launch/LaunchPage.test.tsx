@@ -22,7 +22,12 @@ const FIELDS = [
 function renderPage() {
   const client = new QueryClient({ defaultOptions: { queries: { staleTime: Infinity, retry: false } } });
   client.setQueryData(["algorithms"], [{ name: "pcail", fields: FIELDS }, { name: "gail", fields: FIELDS }]);
-  client.setQueryData(["envs"], [{ env_id: "Pendulum-v1", obs_dim: 3, act_dim: 1, ppo_defaults: { n_steps: 256 } }]);
+  client.setQueryData(["envs"], [
+    {
+      env_id: "Pendulum-v1", obs_dim: 3, act_dim: 1, max_episode_steps: 200, can_terminate: false,
+      ppo_source: "tuned", ppo_defaults: { n_steps: 256 },
+    },
+  ]);
   client.setQueryData(["datasets", "all"], {
     count: 1,
     data: [{ id: 4, name: "bundled/pendulum_mixture", env_id: "Pendulum-v1", n_trajectories: 5, path: "/p.npz" }],
@@ -46,6 +51,13 @@ describe("LaunchPage", () => {
     expect(screen.getByText("Environment steps. (default 1000000)")).toBeInTheDocument();
     expect(screen.getByLabelText("Dataset")).toHaveValue("4");
     expect(screen.queryByLabelText("algo")).toBeNull(); // picked, not generated
+  });
+
+  it("says what the chosen task is", () => {
+    renderPage();
+    expect(screen.getByLabelText("About Pendulum-v1")).toHaveTextContent(
+      "observation size 3, action size 1 · episodes of at most 200 steps · never terminates, only the limit ends an episode · tuned PPO defaults",
+    );
   });
 
   it("explains an invalid value as it is typed and blocks the launch", () => {

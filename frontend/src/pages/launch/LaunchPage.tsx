@@ -9,6 +9,7 @@ import { useQuery } from "@tanstack/react-query";
 import { useEffect, useMemo, useState, type FormEvent } from "react";
 import { useNavigate, useSearchParams } from "react-router-dom";
 import { ApiError, api, unwrap } from "../../api/client";
+import { TaskFacts } from "../../components/TaskFacts";
 import { formatDuration } from "../../lib/format";
 import { cellLabel, storedText, usePaperCells, type PaperCell } from "../../lib/paperCells";
 import { FieldInput } from "./FieldInput";
@@ -347,6 +348,7 @@ export function LaunchPage() {
                   <option key={e}>{e}</option>
                 ))}
               </select>
+              <TaskFacts envId={envId} />
             </div>
             <div className="field">
               <label htmlFor="pick-dataset">Dataset</label>

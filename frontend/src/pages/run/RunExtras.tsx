@@ -5,6 +5,7 @@ import { Link } from "react-router-dom";
 import { api, unwrap, type RunPublic } from "../../api/client";
 import { byKey, type Series } from "../../lib/series";
 import { progressText, runProgress, speedText } from "../../lib/progress";
+import { saveRunFile } from "./download";
 import { ACTIVE } from "./useRunData";
 import { versionRows } from "./versions";
 
@@ -71,26 +72,7 @@ export function RunDownloads({ run }: { run: RunPublic }) {
   const [problem, setProblem] = useState<string | null>(null);
   async function download(name: (typeof FILES)[number]["name"]) {
     setProblem(null);
-    const answer = await api.GET("/api/v1/runs/{run_id}/files/{name}", {
-      params: { path: { run_id: run.id, name } },
-      parseAs: "blob",
-    });
-    if (!answer.response.ok) {
-      // openapi-fetch has read the error body already (JSON when it parses).
-      const detail = (answer.error as { detail?: unknown } | undefined)?.detail;
-      setProblem(typeof detail === "string" ? detail : `The ${name} could not be downloaded (${answer.response.status}).`);
-      return;
-    }
-    const disposition = answer.response.headers.get("content-disposition") ?? "";
-    const filename = /filename="([^"]+)"/.exec(disposition)?.[1] ?? `run-${run.id}-${name}`;
-    const url = URL.createObjectURL(answer.data as Blob);
-    const link = document.createElement("a");
-    link.href = url;
-    link.download = filename;
-    document.body.append(link);
-    link.click();
-    link.remove();
-    setTimeout(() => URL.revokeObjectURL(url), 1000);
+    setProblem(await saveRunFile(run.id, name));
   }
   return (
     <div>

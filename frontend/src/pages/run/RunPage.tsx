@@ -8,9 +8,11 @@ import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { ApiError } from "../../api/client";
 import { NotFound } from "../../components/NotFound";
+import { TaskFacts } from "../../components/TaskFacts";
 import { formatNumber } from "../../lib/format";
 import type { XAxis } from "../../lib/series";
 import { actionsFor } from "../runs/RunsTable";
+import { ConfigDownload } from "./ConfigDownload";
 import { Rollouts } from "./Rollouts";
 import { LabelSetName, RunDownloads, RunNotes, RunProgress, RunVersions } from "./RunExtras";
 import { PaperResult } from "./PaperResult";
@@ -112,7 +114,7 @@ function RunView({ runId }: { runId: number }) {
       <dl className="summary panel">
         <div><dt>Status</dt><dd aria-label="Run status"><StatusBadge status={r.status} /></dd></div>
         <div><dt>Algorithm</dt><dd>{r.algo}</dd></div>
-        <div><dt>Environment</dt><dd>{r.env_id}</dd></div>
+        <div className="wide"><dt>Environment</dt><dd>{r.env_id} <TaskFacts envId={r.env_id} /></dd></div>
         <div><dt>Seed</dt><dd>{config.seed ?? "—"}</dd></div>
         <div><dt>Score</dt><dd>{formatNumber(r.score)}</dd></div>
         <div className="wide">
@@ -180,6 +182,7 @@ function RunView({ runId }: { runId: number }) {
 
       <section aria-labelledby="config-title">
         <h2 id="config-title">Config</h2>
+        <ConfigDownload run={r} />
         <pre className="log" aria-label="Run config">{JSON.stringify(r.config, null, 2)}</pre>
       </section>
 
