@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+from pcail_service.suite_datasets import BENCH_DIR
 from tests.pcail_service.conftest import make_settings, start_api
+
+USV_CACHED = BENCH_DIR / "paper-core" / "datasets" / "usv-operators-s0.npz"
+"""The USV operators' set, generated (and cached) by the first paper-core run."""
 
 
 def test_suite_datasets_are_registered_with_source_and_licence(
@@ -19,7 +23,7 @@ def test_suite_datasets_are_registered_with_source_and_licence(
             "suite/halfcheetah-2iwil",
             "suite/swimmer-2iwil",
             "suite/ant-uid",
-            "suite/usv-operators",
+            *(["suite/usv-operators"] if USV_CACHED.is_file() else []),
         ):
             assert name in by_name, sorted(by_name)
             provenance = by_name[name]["provenance"]
@@ -28,7 +32,11 @@ def test_suite_datasets_are_registered_with_source_and_licence(
         hopper = by_name["suite/hopper-2iwil"]
         assert hopper["env_id"] == "Hopper-v5" and hopper["source"] == "suite"
         assert "kristery" in hopper["provenance"]["origin"]
-        assert by_name["suite/usv-operators"]["provenance"]["licence"].startswith("MIT")
+        if USV_CACHED.is_file():  # generated sets are registered once a run made them
+            usv = by_name["suite/usv-operators"]
+            assert usv["provenance"]["licence"].startswith("MIT")
+        else:
+            assert "suite/usv-operators" not in by_name
         # a second start registers nothing twice
         from pcail_service.server import prepare
 
