@@ -21,10 +21,22 @@ from tests.e2e.stack import shot
 BRUSHED = re.compile(r"Brushed \[(\d+), (\d+)\)")
 
 
-def _pendulum(stack) -> dict:
-    with stack.http("labeler") as client:
-        rows = client.get("/datasets").json()["data"]
-    return next(d for d in rows if d["name"] == "bundled/pendulum_mixture")
+def _unlabeled_pendulum(stack) -> dict:
+    """A copy of the bundled Pendulum set of this test's own: other tests (a
+    frozen campaign) leave label sets on the bundled one."""
+    with stack.http("researcher") as client:
+        r = client.post(
+            "/datasets/upload",
+            files={
+                "file": (
+                    "pendulum.npz",
+                    bundled_dataset_path("pendulum_mixture").read_bytes(),
+                )
+            },
+            data={"name": "pendulum to label"},
+        )
+    assert r.status_code == 201, r.text
+    return r.json()
 
 
 def test_datasets_page_statistics_chart_and_upload(stack, browser_page) -> None:
@@ -57,7 +69,7 @@ def test_datasets_page_statistics_chart_and_upload(stack, browser_page) -> None:
 def test_label_two_segments_undo_one_and_read_them_back(stack, browser_page) -> None:
     page = browser_page
     page.set_default_timeout(60000)  # the 3D client may stall a loaded machine for 30 s
-    dataset = _pendulum(stack)
+    dataset = _unlabeled_pendulum(stack)
     stack.open_as(page, "labeler", f"/labeling?dataset={dataset['id']}")
     page.get_by_role("button", name="Create label set").click()
     page.get_by_text("Suggested next: trajectory 0").wait_for()
