@@ -10,7 +10,7 @@ import { api, unwrap, type Role, type Schemas, type UserPublic } from "../../api
 import { useAuth } from "../../auth";
 import { ConfirmButton } from "../../components/ConfirmButton";
 import { PASSWORD_MIN } from "../account/AccountPage";
-import { formatTime } from "../account/time";
+import "./users.css";
 
 const ROLES: Role[] = ["labeler", "researcher", "admin"];
 const ROLE_DOC: Record<Role, string> = {
@@ -138,11 +138,15 @@ function UserRow({ user, self, onChange, busy }: { user: UserPublic; self: boole
   const state = !user.is_active ? "deactivated" : user.must_change_password ? "must change password" : "active";
   return (
     <tr data-user-id={user.id}>
-      <td className="clip" title={user.email}>
+      <td className="clip" title={user.full_name ? `${user.email} (${user.full_name})` : user.email}>
         {user.email}
-        {self && <span className="muted"> (you)</span>}
+        {(user.full_name || self) && (
+          <div className="muted">
+            {user.full_name}
+            {self && " (you)"}
+          </div>
+        )}
       </td>
-      <td className="clip" title={user.full_name}>{user.full_name || "—"}</td>
       <td>
         <select
           aria-label={`Role of ${user.email}`}
@@ -157,7 +161,7 @@ function UserRow({ user, self, onChange, busy }: { user: UserPublic; self: boole
         </select>
       </td>
       <td>{state}</td>
-      <td>{formatTime(user.created_at)}</td>
+      <td>{new Date(user.created_at).toLocaleDateString()}</td>
       <td className="actions">
         <PasswordReset user={user} onSet={onChange} />
         {user.is_active ? (
@@ -189,11 +193,10 @@ export function UsersTable({ users, selfId, busyId, onChange }: {
 }) {
   return (
     <div className="table-scroll">
-      <table className="grid" aria-label="Users">
+      <table className="grid users" aria-label="Users">
         <thead>
           <tr>
-            <th>Email</th>
-            <th>Name</th>
+            <th>User</th>
             <th>Role</th>
             <th>State</th>
             <th>Added</th>
