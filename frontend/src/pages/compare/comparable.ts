@@ -28,7 +28,8 @@ export function scoreSettings(run: RunPublic, method: Algorithm | undefined): Se
   let labels = "no labels";
   if (method?.reads_labels ?? true) {
     const fraction = Number(config.label_fraction ?? defaultOf(method, "label_fraction"));
-    labels = run.label_set_id != null ? `label set ${run.label_set_id}` : `${Math.round(fraction * 1000) / 10} % simulated`;
+    if (run.label_set_id != null) labels = `label set ${run.label_set_id}`;
+    else labels = Number.isFinite(fraction) ? `${Math.round(fraction * 1000) / 10} % simulated` : "simulated (default fraction)";
   }
   return { dataset, budget: Number.isFinite(budget) ? `${budget.toLocaleString("en")} steps` : "(unset)", labels };
 }
