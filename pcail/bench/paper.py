@@ -20,7 +20,8 @@ PAPER_USV_OPERATORS = {
     "safety_rate": 0.82,
 }
 """The paper's human operators on the USV task (as quoted in
-``pcail/envs/usv/demos.py``, to which the simulated operators are calibrated)."""
+``pcail/data/generators/usv_operators.py``, to which the simulated operators
+are calibrated)."""
 
 IMITATION_REFERENCES = (
     "BC on all 2IWIL Hopper pairs: 134-388 (3 seeds)",

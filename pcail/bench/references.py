@@ -94,5 +94,6 @@ REFERENCES: dict[str, Reference] = {
 }
 """Dataset key -> its references (module docstring). Sources: the PN-GAIL
 file's and the bundled set's optimal trajectory (docs/datasets.md; the bundled
-file's ``traj_meta``), ``experts.json``'s ``return_mean``, and
-``pcail.envs.usv.demos.generate_operator_dataset()``'s returns by operator."""
+file's ``traj_meta``), ``experts.json``'s ``return_mean``, and the returns
+by operator of ``generate_operator_dataset()``
+(``pcail.data.generators.usv_operators``)."""

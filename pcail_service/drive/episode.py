@@ -5,9 +5,9 @@ that training and the simulated operators use), applies one
 ``(throttle, steering)`` input per control step through
 :func:`~pcail_service.drive.mixing.mix_thrusters`, and keeps what a dataset
 trajectory needs, in the layout of the simulated operators' set
-(:mod:`pcail.envs.usv.demos`): ``obs``, ``next_obs``, ``acts`` (the thruster
-commands), ``rews``, ``terminals`` (success or collision only) and ``qpos``
-(the pose ``(x, y, heading)`` at each ``obs``).
+(:mod:`pcail.data.generators.usv_operators`): ``obs``, ``next_obs``,
+``acts`` (the thruster commands), ``rews``, ``terminals`` (success or
+collision only) and ``qpos`` (the pose ``(x, y, heading)`` at each ``obs``).
 
 The state sent to the browser after every step (:meth:`DrivenEpisode.state`)
 holds the pose, the speed over ground (m/s), the distance (m) and relative

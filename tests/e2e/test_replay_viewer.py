@@ -23,8 +23,8 @@ import httpx
 import numpy as np
 import pytest
 
+from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
-from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.replay.poses import frame_poses
 from pcail.replay.scene_file import read_replay
 from pcail.replay.tasks import frame_period

@@ -23,7 +23,7 @@ GeneratorEntry = GeneratorFn | str
 _MUJOCO = "pcail.data.generators.mujoco:GENERATORS"
 GENERATORS: dict[str, GeneratorEntry] = {
     "pendulum-mixture": "pcail.data.generators.pendulum:pendulum_mixture",
-    "usv-operators": "pcail.envs.usv.demos:generate_operator_dataset",
+    "usv-operators": "pcail.data.generators.usv_operators:generate_operator_dataset",
     **{
         f"{task}-{kind}": f"{_MUJOCO}[{task}-{kind}]"
         for task in ("hopper", "walker2d", "halfcheetah", "swimmer", "ant")

@@ -5,11 +5,11 @@ Modules: :mod:`~pcail.envs.usv.dynamics` (vessel model), :mod:`~.layout`
 simulator of B boats), :mod:`~.env` (the gymnasium env), :mod:`~.vec_env` (the
 SB3 VecEnv; import it from there, it pulls in stable-baselines3),
 :mod:`~.metrics` (task metrics), :mod:`~.planner` and :mod:`~.operators`
-(simulated operators), :mod:`~.demos` (the default demonstrations).
+(simulated operators; the default demonstrations they drive are made by
+:mod:`pcail.data.generators.usv_operators`).
 """
 
 from pcail.envs.usv.batched import BatchedUSV, TaskParams
-from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.envs.usv.dynamics import VesselParams
 from pcail.envs.usv.env import USVReconEnv
 from pcail.envs.usv.layout import Layout, LayoutParams, sample_layout
@@ -22,7 +22,6 @@ __all__ = [
     "TaskParams",
     "USVReconEnv",
     "VesselParams",
-    "generate_operator_dataset",
     "sample_layout",
     "usv_metrics",
 ]

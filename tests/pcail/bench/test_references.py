@@ -38,7 +38,7 @@ def test_learning_starts_a_tenth_of_the_way_to_the_best_demonstrator():
 
 
 def test_the_usv_best_demonstrator_is_the_best_operators_mean():
-    from pcail.envs.usv.demos import generate_operator_dataset
+    from pcail.data.generators.usv_operators import generate_operator_dataset
 
     data = generate_operator_dataset()
     returns = np.add.reduceat(np.asarray(data.rews), data.episode_starts)

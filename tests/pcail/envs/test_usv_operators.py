@@ -9,8 +9,9 @@ import numpy as np
 import pytest
 
 from pcail.data.dataset import Dataset
+from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
-from pcail.envs.usv import USVReconEnv, generate_operator_dataset, usv_metrics
+from pcail.envs.usv import USVReconEnv, usv_metrics
 from pcail.envs.usv.layout import Layout
 from pcail.envs.usv.operators import OperatorProfile
 from pcail.envs.usv.planner import plan_route

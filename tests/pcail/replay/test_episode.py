@@ -9,8 +9,8 @@ import pytest
 
 from pcail.data.bundle import bundled_dataset_path
 from pcail.data.dataset import Dataset
+from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
-from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.recordings import load_recording, save_recording
 from pcail.replay.build import save_replay
 from pcail.replay.episode import Episode, from_recording, from_trajectory

@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
+from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
-from pcail.envs.usv.demos import generate_operator_dataset
 from pcail.replay.build import build_replay
 from pcail.replay.episode import Episode, from_trajectory
 from pcail.replay.poses import GHOST, MAIN, frame_poses
