@@ -24,8 +24,9 @@ from typing import Any
 
 import numpy as np
 
-from pcail.config import GENERIC_PPO, METHOD_VERSIONS, ConfigError, TrainConfig
+from pcail.config import GENERIC_PPO, ConfigError, TrainConfig
 from pcail.data.dataset import Dataset
+from pcail.methods import method_spec
 from pcail.provenance import describe, write_versions
 from pcail.reporting import LogReporter, MultiReporter, Reporter, RunDirReporter
 
@@ -58,7 +59,7 @@ class RunResult:
             "env_id": self.config.env_id,
             "seed": self.config.seed,
             "inputs_hash": self.inputs_hash,
-            "method_version": METHOD_VERSIONS.get(self.config.algo, 1),
+            "method_version": method_spec(self.config.algo).version,
             "versions": self.versions,
         }
 
@@ -67,14 +68,12 @@ def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
     """Per-step labels in [0, 1] (NaN unlabeled): the label file's, else the
     dataset's own (a user's ``labels`` field), else simulated."""
     from pcail.data.labels import LabelSet, simulate_labels
-    from pcail.trainer.setup import needs_labels
 
     if config.label_file:
         return LabelSet.load(config.label_file).to_step_labels(dataset)
     if dataset.labels is not None:
         return np.asarray(dataset.labels, dtype=np.float32)
-    uses_labels = needs_labels(config) or config.algo == "bc-conf"
-    if config.label_fraction == 0 or not uses_labels:
+    if config.label_fraction == 0 or not method_spec(config.algo).reads_labels:
         return np.full(len(dataset), np.nan, dtype=np.float32)
     if dataset.confidence is None:
         raise ConfigError(
@@ -146,7 +145,7 @@ def run(
     from pcail.tasks import describe_task
     from pcail.trainer import checkpoint as ckpt
     from pcail.trainer.adversarial import AdversarialTrainer
-    from pcail.trainer.bc_trainer import BCTrainer, ConfidenceBCTrainer
+    from pcail.trainer.interface import Trainer
     from pcail.trainer.setup import (
         demo_tensors,
         resolve_device,
@@ -192,10 +191,13 @@ def run(
     sink: Reporter = MultiReporter(
         [files, LogReporter(run_log.info), *([] if reporter is None else [reporter])]
     )
-    trainer: AdversarialTrainer | BCTrainer
-    if config.algo in ("bc", "bc-conf"):
-        bc_cls = BCTrainer if config.algo == "bc" else ConfidenceBCTrainer
-        trainer = bc_cls(config, demos, rng, out_dir, sink, device, log=run_log.info)
+    spec = method_spec(config.algo)
+    trainer: Trainer
+    if spec.trainer == "bc":
+        bc_trainer = spec.load()
+        trainer = bc_trainer(
+            config, demos, rng, out_dir, sink, device, log=run_log.info
+        )
     else:
         trainer = AdversarialTrainer(
             config,
@@ -217,22 +219,24 @@ def run(
     trainer.save_checkpoint()
     trainer.save_final()
     if isinstance(trainer, AdversarialTrainer):
-        absorbing = bool(getattr(trainer, "absorbing", False))
         try:
             save_reward(
-                trainer.method, out_dir, dataset.obs_dim, dataset.act_dim, absorbing
+                trainer.method,
+                out_dir,
+                dataset.obs_dim,
+                dataset.act_dim,
+                trainer.absorbing,
             )
         except Exception as exc:  # torch.export refusing a graph ends no run
             run_log.info(
                 "learned reward not exported (%s: %s)", type(exc).__name__, exc
             )
-    timesteps = int(getattr(getattr(trainer, "model", None), "num_timesteps", 0))
     result = RunResult(
         config=config,
         out_dir=out_dir,
         score=trainer.score,
         iterations=trainer.iteration,
-        timesteps=timesteps,
+        timesteps=trainer.num_timesteps,
         stopped=stopped,
         wall_s=trainer.wall_s,
         inputs_hash=inputs_hash(dataset.content_hash(), labels),

@@ -1,40 +1,23 @@
 """PCAIL, its ablations and the baselines, on one adversarial trainer.
 
-``METHODS`` maps each adversarial method's name to its class (the
-hyper-parameters each reads are :data:`pcail.config.PARAMS_USED`); ``bc`` and
-``bc-conf`` have no discriminator and are trained by
-:class:`pcail.algorithms.bc.BCLearner` and
+``METHODS`` maps each adversarial method's name to its class, as the
+registry (:mod:`pcail.methods`) names them; ``bc`` and ``bc-conf`` have no
+discriminator and are trained by :class:`pcail.algorithms.bc.BCLearner` and
 :class:`pcail.algorithms.bc_conf.ConfidenceWeightedBC`.
 """
 
 from __future__ import annotations
 
-from pcail.algorithms.airl import AIRL
 from pcail.algorithms.base import AdversarialMethod, MethodContext, MethodError
 from pcail.algorithms.bc import BCLearner
 from pcail.algorithms.bc_conf import ConfidenceWeightedBC
-from pcail.algorithms.gail import GAIL
-from pcail.algorithms.icgail import ICGAIL
-from pcail.algorithms.pcail import PCAIL, PCAILWithoutDualScore, PCAILWithoutScheduler
-from pcail.algorithms.pngail import PNGAIL
-from pcail.algorithms.twoiwil import TwoIWIL
-from pcail.algorithms.wgail import WGAIL
+from pcail.methods import METHOD_SPECS
 
 METHODS: dict[str, type[AdversarialMethod]] = {
-    cls.name: cls
-    for cls in (
-        PCAIL,
-        PCAILWithoutDualScore,
-        PCAILWithoutScheduler,
-        GAIL,
-        AIRL,
-        TwoIWIL,
-        ICGAIL,
-        WGAIL,
-        PNGAIL,
-    )
+    spec.name: spec.load()
+    for spec in METHOD_SPECS.values()
+    if spec.trainer == "adversarial"
 }
-
 
 __all__ = [
     "METHODS",

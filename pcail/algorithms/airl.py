@@ -25,7 +25,6 @@ class AIRL(AdversarialMethod):
     """``logit = log pi(a|s) - (g(s, a) + gamma h(s') - h(s))``."""
 
     name = "airl"
-    needs_next_obs = True
 
     def build_discriminator(self, obs_dim: int, act_dim: int) -> None:
         self.g = mlp(obs_dim + act_dim, 1)

@@ -22,6 +22,7 @@ from torch.nn import functional as F
 from pcail.algorithms.demos import DemoTensors, PolicyBatch
 from pcail.algorithms.networks import FixedNormalizer, mlp
 from pcail.config import AlgoParams
+from pcail.methods import method_spec
 
 D_CLIP = 1e-6
 
@@ -94,27 +95,27 @@ def output_entropy(logits: torch.Tensor) -> torch.Tensor:
 class AdversarialMethod(nn.Module):
     """Base of every adversarial method (see the module docstring).
 
-    Subclasses set ``name`` and ``needs_labels`` and implement
+    Subclasses set ``name`` (their entry in :mod:`pcail.methods`, which says
+    what data they need) and implement
     :meth:`disc_loss`; they may override :meth:`prepare` (work before
     iteration 0), :meth:`before_disc_update` (per-iteration score updates,
     returning metrics) and :meth:`disc_logits` (AIRL's structured D).
     """
 
     name: ClassVar[str] = ""
-    needs_labels: ClassVar[bool] = False
-    needs_next_obs: ClassVar[bool] = False
 
     def __init__(self, demos: DemoTensors, ctx: MethodContext) -> None:
         super().__init__()
         self.demos = demos
         self.ctx = ctx
         self.params = ctx.params
-        if self.needs_labels and len(demos.labeled) == 0:
+        spec = method_spec(self.name)
+        if spec.reads_labels and len(demos.labeled) == 0:
             raise MethodError(
                 f"{self.name} needs labeled demonstrations: give label_fraction > 0 "
                 "on a dataset with ground-truth confidence, or a label_file"
             )
-        if self.needs_next_obs and (
+        if spec.needs_next_obs and (
             demos.next_obs is None or not bool(torch.isfinite(demos.next_obs).any())
         ):
             raise MethodError(

@@ -22,7 +22,6 @@ class ICGAIL(AdversarialMethod):
     """Confidence on the labeled set enters the discriminator directly."""
 
     name = "icgail"
-    needs_labels = True
 
     def prepare(self) -> dict[str, float]:
         if len(self.demos.unlabeled) == 0:

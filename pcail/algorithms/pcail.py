@@ -140,7 +140,6 @@ class PCAIL(AdversarialMethod):
     """Dual-score assessor + phase-aware scheduler + dynamic-margin discriminator."""
 
     name = "pcail"
-    needs_labels = True
     with_promise: ClassVar[bool] = True
     with_scheduler: ClassVar[bool] = True
 

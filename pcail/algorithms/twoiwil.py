@@ -22,7 +22,6 @@ class TwoIWIL(AdversarialMethod):
     """Weighted GAIL with semi-supervised confidence weights."""
 
     name = "2iwil"
-    needs_labels = True
 
     conf: torch.Tensor
     weight: torch.Tensor

@@ -19,12 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from pcail.cli.config_flags import add_config_flags, config_from_args
-from pcail.config import ALGORITHMS, PARAMS_USED, AlgoParams, ConfigError, field_docs
-
-NON_ADVERSARIAL = {
-    "bc": "Behavioural cloning: maximum likelihood of all demonstrations.",
-    "bc-conf": "Behavioural cloning weighted by 2IWIL's semi-supervised confidence.",
-}
+from pcail.config import AlgoParams, ConfigError, field_docs
+from pcail.methods import METHOD_SPECS
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -72,15 +68,10 @@ def _eval(args: argparse.Namespace) -> int:
 
 
 def _algos(args: argparse.Namespace) -> int:
-    from pcail.algorithms import METHODS
-
     docs, defaults = field_docs(AlgoParams), AlgoParams()
-    for algo in ALGORITHMS:
-        summary = (
-            METHODS[algo].__doc__ if algo in METHODS else NON_ADVERSARIAL[algo]
-        ) or ""
-        print(f"{algo}: {summary.strip().splitlines()[0]}")
-        for name in PARAMS_USED[algo]:
+    for algo, spec in METHOD_SPECS.items():
+        print(f"{algo}: {spec.description}")
+        for name in spec.params:
             flag, default = "--" + name.replace("_", "-"), getattr(defaults, name)
             print(f"    {flag:26s} {default!s:10s} {docs[name]}")
     print("\nPPO and run flags: pcail train --help")

@@ -78,7 +78,8 @@ class _RolloutEnd(BaseCallback):
 
 
 class AdversarialTrainer:
-    """PPO generator + an :class:`AdversarialMethod` discriminator."""
+    """PPO generator + an :class:`AdversarialMethod` discriminator (a
+    :class:`~pcail.trainer.interface.Trainer`)."""
 
     def __init__(
         self,
@@ -314,6 +315,10 @@ class AdversarialTrainer:
     @property
     def score(self) -> float:
         return run_score(self.eval_returns)
+
+    @property
+    def num_timesteps(self) -> int:
+        return int(self.model.num_timesteps)
 
     # -- checkpoints ---------------------------------------------------------
     def save_checkpoint(self) -> None:

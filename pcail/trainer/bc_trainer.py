@@ -29,7 +29,8 @@ from pcail.trainer.setup import policy_kwargs, spaces_of
 
 
 class BCTrainer:
-    """Fits the shared Gaussian MLP policy to all demonstrations."""
+    """Fits the shared Gaussian MLP policy to all demonstrations (a
+    :class:`~pcail.trainer.interface.Trainer`)."""
 
     def __init__(
         self,
@@ -119,6 +120,10 @@ class BCTrainer:
     @property
     def score(self) -> float:
         return run_score(self.eval_returns)
+
+    @property
+    def num_timesteps(self) -> int:
+        return 0  # no environment interaction
 
     def save_checkpoint(self) -> None:
         state = {

@@ -16,7 +16,7 @@ from torch import nn
 
 from pcail.algorithms.demos import DemoTensors
 from pcail.algorithms.networks import HIDDEN
-from pcail.config import PPOParams, TrainConfig
+from pcail.config import PPOParams
 from pcail.data.dataset import Dataset
 from pcail.envs import USV_ENV_ID
 from pcail.envs.factory import make_env
@@ -145,9 +145,3 @@ def return_range(dataset: Dataset, env_id: str) -> tuple[float, float] | None:
     if record is None:
         return None
     return float(record["random_return"]), float(record["return_mean"])
-
-
-def needs_labels(config: TrainConfig) -> bool:
-    from pcail.algorithms import METHODS
-
-    return config.algo in METHODS and METHODS[config.algo].needs_labels

@@ -22,6 +22,7 @@ from pcail.config import (
     PPOParams,
     TrainConfig,
 )
+from pcail.methods import method_spec
 from pcail.reporting import NullReporter, read_metrics
 from pcail.train import run
 
@@ -97,7 +98,7 @@ def expected_keys(algo: str, structured: bool) -> set[str]:
         keys |= SCHEDULE
     if algo == "wgail":
         keys |= {"assess/weight_max", "assess/weight_ess"}
-    if METHODS[algo].needs_labels:
+    if algo in METHODS and method_spec(algo).reads_labels:
         keys |= {"disc/labeled_optimal_median", "disc/labeled_suboptimal_median"}
     return keys
 

@@ -8,17 +8,9 @@ from functools import lru_cache
 
 from fastapi import APIRouter, HTTPException, status
 
-from pcail.config import (
-    ALGORITHMS,
-    NEEDS_NEXT_OBS,
-    PARAMS_USED,
-    READS_LABELS,
-    AlgoParams,
-    PPOParams,
-    TrainConfig,
-    field_docs,
-    numeric_bounds,
-)
+from pcail.config import AlgoParams, PPOParams, TrainConfig
+from pcail.methods import METHOD_SPECS
+from pcail.params import bounds_of, field_docs
 from pcail_service.deps import Labeler
 from pcail_service.schemas.meta import AlgorithmPublic, ConfigField
 
@@ -36,15 +28,21 @@ def _type_name(hint: typing.Any) -> str:
     return text.replace("typing.", "")
 
 
-def _constraints(group: str, name: str, hint: typing.Any) -> dict[str, typing.Any]:
+def _constraints(
+    field: dataclasses.Field[typing.Any], hint: typing.Any
+) -> dict[str, typing.Any]:
     """Choices, nullability and the numeric range of one field."""
     args = typing.get_args(hint)
     out: dict[str, typing.Any] = {"nullable": type(None) in args}
     if typing.get_origin(hint) is typing.Literal:
         out["choices"] = [str(a) for a in args]
     elif hint in (int, float) or (out["nullable"] and set(args) & {int, float}):
-        low, high, exclusive = numeric_bounds(group, name)
-        out.update(minimum=low, maximum=high, exclusive_minimum=exclusive)
+        bounds = bounds_of(field)
+        out.update(
+            minimum=bounds.low,
+            maximum=bounds.high,
+            exclusive_minimum=bounds.low is not None and bounds.low_open,
+        )
     return out
 
 
@@ -73,7 +71,7 @@ def config_fields() -> list[ConfigField]:
                     default=list(default) if isinstance(default, tuple) else default,
                     doc=docs.get(field.name, ""),
                     required=required,
-                    **_constraints(group, field.name, hints[field.name]),
+                    **_constraints(field, hints[field.name]),
                 )
             )
     return out
@@ -81,21 +79,22 @@ def config_fields() -> list[ConfigField]:
 
 def method_fields(algo: str) -> list[ConfigField]:
     """The run and PPO fields, and of ``params`` only what ``algo`` reads."""
-    used = {f"params.{name}" for name in PARAMS_USED[algo]}
+    used = {f"params.{name}" for name in METHOD_SPECS[algo].params}
     return [f for f in config_fields() if f.group != "params" or f.name in used]
 
 
 @router.get("", response_model=list[AlgorithmPublic])
 def list_algorithms(_: Labeler) -> list[AlgorithmPublic]:
     """Every method with the config fields of its launch form."""
-    return [_public(a) for a in ALGORITHMS]
+    return [_public(a) for a in METHOD_SPECS]
 
 
 def _public(name: str) -> AlgorithmPublic:
+    spec = METHOD_SPECS[name]
     return AlgorithmPublic(
         name=name,
-        reads_labels=name in READS_LABELS,
-        needs_next_obs=name in NEEDS_NEXT_OBS,
+        reads_labels=spec.reads_labels,
+        needs_next_obs=spec.needs_next_obs,
         fields=method_fields(name),
     )
 
@@ -103,9 +102,9 @@ def _public(name: str) -> AlgorithmPublic:
 @router.get("/{name}", response_model=AlgorithmPublic)
 def get_algorithm(name: str, _: Labeler) -> AlgorithmPublic:
     """One method."""
-    if name not in ALGORITHMS:
+    if name not in METHOD_SPECS:
         raise HTTPException(
             status.HTTP_404_NOT_FOUND,
-            f"unknown algorithm {name!r}; choose from {', '.join(ALGORITHMS)}",
+            f"unknown algorithm {name!r}; choose from {', '.join(METHOD_SPECS)}",
         )
     return _public(name)
