@@ -187,6 +187,17 @@ class TrainConfig:
     def n_iterations(self) -> int:
         return max(1, math.ceil(self.total_timesteps / self.steps_per_iteration))
 
+    @property
+    def progress_total(self) -> int:
+        """What a finished run's progress counts to, in the run's unit of
+        work: environment steps (``n_iterations`` x ``steps_per_iteration``),
+        or for BC gradient steps (whole rounds of ``bc_eval_every`` covering
+        ``bc_steps``). Trainers report progress in it."""
+        if METHOD_SPECS[self.algo].trainer == "bc":
+            p = self.params
+            return math.ceil(p.bc_steps / p.bc_eval_every) * p.bc_eval_every
+        return self.n_iterations * self.steps_per_iteration
+
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
 

@@ -408,7 +408,11 @@ class Run(Base):
     resume: Mapped[bool] = mapped_column(Boolean, default=False)
     cancel_requested: Mapped[bool] = mapped_column(Boolean, default=False)
     progress_done: Mapped[int] = mapped_column(default=0)
+    """Work done so far, in the unit of ``progress_total``; the worker writes it."""
     progress_total: Mapped[int] = mapped_column(default=0)
+    """The work a finished run has done: environment steps, or for BC gradient
+    steps (``TrainConfig.progress_total``); written once, when the run is
+    created."""
     error: Mapped[str | None] = mapped_column(Text)
     traceback: Mapped[str | None] = mapped_column(Text)
     score: Mapped[float | None] = mapped_column(Float)

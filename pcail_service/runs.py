@@ -10,6 +10,7 @@ when the run was ``lost``; clone makes a new run from a changed config.
 from __future__ import annotations
 
 import copy
+import dataclasses
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -17,8 +18,9 @@ from typing import Any
 from sqlalchemy import delete, func, select
 from sqlalchemy.orm import Session
 
-from pcail.config import NEEDS_NEXT_OBS, READS_LABELS, ConfigError, TrainConfig
+from pcail.config import ConfigError, TrainConfig
 from pcail.data.env_ids import env_dims
+from pcail.methods import method_spec
 from pcail_service import datasets, models
 from pcail_service.env_policy import DEFAULT_ALLOWED_ENVS, check_env_allowed
 from pcail_service.models import TERMINAL, RunStatus, utcnow
@@ -42,11 +44,12 @@ def deep_merge(base: Mapping[str, Any], changes: Mapping[str, Any]) -> dict[str,
 
 def resolve_dataset(
     session: Session,
-    config: dict[str, Any],
+    name: Any,
+    env_id: str,
     dataset_id: int | None,
     roots: Sequence[Path] = (),
 ) -> models.Dataset:
-    """The registered dataset a run trains on; its path goes into the config.
+    """The registered dataset a run trains on: ``dataset_id``'s, else ``name``'s.
 
     The config names it by registered name, server path or content hash
     (``sha256:<hex>``, what a downloaded config holds). A config naming a file
@@ -65,7 +68,6 @@ def resolve_dataset(
                 f"dataset {dataset_id} does not exist (any more); choose another",
             )
     else:
-        name = config.get("dataset")
         if not isinstance(name, str) or not name:
             raise ConfigError(
                 "dataset", "a dataset path, name or dataset_id is required"
@@ -90,13 +92,12 @@ def resolve_dataset(
                 )
             )
         if row is None:
-            row = _register_path(session, name, config.get("env_id"), roots)
-    config["dataset"] = row.path
+            row = _register_path(session, name, env_id, roots)
     return row
 
 
 def _register_path(
-    session: Session, path: str, env_id: Any, roots: Sequence[Path]
+    session: Session, path: str, env_id: str, roots: Sequence[Path]
 ) -> models.Dataset:
     from pcail.data import DatasetError
 
@@ -106,7 +107,7 @@ def _register_path(
             session,
             name=path,
             path=Path(path),
-            env_id=env_id if isinstance(env_id, str) else None,
+            env_id=env_id,
             source="file",
         )
     except DatasetError as exc:
@@ -134,15 +135,15 @@ def check_can_run(
 ) -> None:
     """Refuse a run that is sure to fail: labels or next states it cannot have.
 
-    A label-reading method (:data:`pcail.config.READS_LABELS`) needs a label
-    set, or labels simulated at ``label_fraction > 0`` from the dataset's
-    ground-truth confidence; AIRL needs next states.
+    A label-reading method (its :mod:`pcail.methods` entry says which) needs a
+    label set, or labels simulated at ``label_fraction > 0`` from the
+    dataset's ground-truth confidence; AIRL needs next states.
 
     Raises:
         ConfigError: Saying what to choose instead, in the form's terms.
     """
-    stats = dataset.stats or {}
-    if config.algo in READS_LABELS and label_set is None:
+    stats, spec = dataset.stats or {}, method_spec(config.algo)
+    if spec.reads_labels and label_set is None:
         if not stats.get("has_confidence"):
             raise ConfigError(
                 "label_set_id",
@@ -157,7 +158,7 @@ def check_can_run(
                 f"{config.algo} reads labels: set a label fraction above 0, or "
                 "choose a label set",
             )
-    if config.algo in NEEDS_NEXT_OBS and not stats.get("has_next_obs", True):
+    if spec.needs_next_obs and not stats.get("has_next_obs", True):
         raise ConfigError(
             "dataset",
             f"{config.algo} needs next states, and {_shown(dataset)} holds only "
@@ -183,6 +184,9 @@ def _label_set(
     label_set.frozen = True
     return label_set
 
+
+_BY_ID = "(dataset_id)"
+"""What a config that names its dataset by ``dataset_id`` holds until resolved."""
 
 MAX_TAGS = 50
 """Most tags a run may have."""
@@ -224,6 +228,9 @@ def new_run(
 ) -> models.Run:
     """Validate a config and add its pending run (flushed, not committed).
 
+    The config is parsed once, before its dataset is looked up (so a wrong
+    field is named before anything is registered), and stored resolved: the
+    dataset's path and the task's defaults filled in, as the worker reads it.
     ``roots`` are the folders a not yet registered dataset path may lie in;
     ``allowed_envs`` the tasks the administrator allows
     (:mod:`pcail_service.env_policy`), checked before anything else.
@@ -240,9 +247,10 @@ def new_run(
             "label files are not accepted through the API; pass label_set_id "
             "(a label set of the dataset) instead",
         )
-    TrainConfig.from_dict({**data, "dataset": data.get("dataset") or "?"})
-    dataset = resolve_dataset(session, data, dataset_id, roots)
-    config = TrainConfig.from_dict(data)
+    named = data.get("dataset")
+    config = TrainConfig.from_dict({**data, "dataset": named or _BY_ID})
+    dataset = resolve_dataset(session, named, config.env_id, dataset_id, roots)
+    config = dataclasses.replace(config, dataset=dataset.path)
     check_fits(config, dataset)
     label_set = _label_set(session, label_set_id, dataset)
     check_can_run(config, dataset, label_set)
@@ -257,7 +265,7 @@ def new_run(
         sweep_id=sweep_id,
         parent_id=parent_id,
         created_by_id=user_id,
-        progress_total=config.total_timesteps,
+        progress_total=config.progress_total,
         tags=[models.RunTag(tag=t) for t in dict.fromkeys(config.tags)],
     )
     session.add(run)

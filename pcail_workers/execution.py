@@ -2,8 +2,9 @@
 
 The steps: claim the row (``pending`` -> ``running``, only for the attempt
 the message names, so a redelivered or stale message never runs a run
-twice), build the library's :class:`~pcail.config.TrainConfig` from the
-stored JSON, make the dataset and label set local files, call
+twice), read the library's :class:`~pcail.config.TrainConfig` as the API
+stored it (validated and resolved), point it at local copies of the dataset
+and label set, call
 ``pcail.train.run`` with a :class:`~pcail_workers.reporter.DatabaseReporter`, and
 store the outcome: ``succeeded``, ``cancelled`` (the loop stopped on
 request), ``failed`` (an expected error: bad config, missing or unfit
@@ -91,21 +92,28 @@ def finish(
 def prepare(
     session: Session, run: Run, settings: Settings, store: ArtifactStore, out_dir: Path
 ) -> TrainConfig:
-    """The run's config with its dataset and label set as local files."""
+    """The run's stored config, its dataset and label set made local files.
+
+    Only where the files lie changes: the dataset's copy in this worker's
+    cache (the stored path where the store is local), and the label set
+    exported beside the run's outputs (a label set is versioned in the
+    database; the library reads a file).
+    """
     config = TrainConfig.from_dict(run.config)
+    dataset, label_file = config.dataset, config.label_file
     if run.dataset_id is not None:
         row = session.get(Dataset, run.dataset_id)
         if row is not None:
             path = datasets.local_file(row, store, settings.work_root / "cache")
-            config = dataclasses.replace(config, dataset=str(path))
+            dataset = str(path)
     if run.label_set_id is not None:
         label_set = session.get(LabelSet, run.label_set_id)
         if label_set is None:
             raise ConfigError("label_set_id", f"label set {run.label_set_id} is gone")
         path = out_dir / "labels.json"
         path.write_text(json.dumps(labels.export(session, label_set), indent=1))
-        config = dataclasses.replace(config, label_file=str(path))
-    return config
+        label_file = str(path)
+    return dataclasses.replace(config, dataset=dataset, label_file=label_file)
 
 
 def output_dir(settings: Settings, store: ArtifactStore, run: Run) -> Path:

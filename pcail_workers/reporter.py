@@ -60,7 +60,7 @@ class DatabaseReporter(NullReporter):
         self.points_written = 0
         self._buffer: list[metrics.Point] = []
         self._newest = -1
-        self._progress = (run.progress_done, run.progress_total)
+        self._done = run.progress_done
         self._rollouts = 0
         self._stop = threading.Event()
         self._closed = threading.Event()
@@ -82,9 +82,11 @@ class DatabaseReporter(NullReporter):
 
         Progress goes in the same transaction as the iteration's metrics, so
         the runs table never lags behind the charts (the heartbeat repeats it).
+        Only ``done`` is stored: the run's ``progress_total`` was written when
+        it was created, from the same config (``TrainConfig.progress_total``).
         """
-        self._progress = (int(done), int(total))
-        self.flush(complete_only=False, progress=self._progress)
+        self._done = int(done)
+        self.flush(complete_only=False, progress=self._done)
 
     def on_rollout(self, recording: Mapping[str, Any]) -> None:
         """Store a recorded episode as an artifact and index it."""
@@ -134,13 +136,11 @@ class DatabaseReporter(NullReporter):
             self._thread.join(timeout=self.heartbeat_s + 5)
         self._heartbeat()
 
-    def flush(
-        self, *, complete_only: bool, progress: tuple[int, int] | None = None
-    ) -> None:
+    def flush(self, *, complete_only: bool, progress: int | None = None) -> None:
         """Write buffered points (all, or only steps before the newest).
 
-        With ``progress`` (done, total), the run's progress is written in the
-        same transaction.
+        With ``progress`` (the work done), the run's ``progress_done`` is
+        written in the same transaction.
         """
         if complete_only:
             ready = [p for p in self._buffer if p[0] < self._newest]
@@ -157,7 +157,7 @@ class DatabaseReporter(NullReporter):
                     session.execute(
                         update(Run)
                         .where(Run.id == self.run_id, Run.attempt == self.attempt)
-                        .values(progress_done=progress[0], progress_total=progress[1])
+                        .values(progress_done=progress)
                     )
         self._buffer = held
 
@@ -169,12 +169,11 @@ class DatabaseReporter(NullReporter):
                 log.exception("heartbeat of run %s failed", self.run_id)
 
     def _heartbeat(self) -> None:
-        done, total = self._progress
         with self.factory() as session, session.begin():
             session.execute(
                 update(Run)
                 .where(Run.id == self.run_id, Run.attempt == self.attempt)
-                .values(heartbeat_at=utcnow(), progress_done=done, progress_total=total)
+                .values(heartbeat_at=utcnow(), progress_done=self._done)
             )
             state = session.execute(
                 select(Run.status, Run.cancel_requested, Run.attempt).where(

@@ -239,9 +239,7 @@ class AdversarialTrainer:
             if self.iteration % cfg.eval_every == 0 or last:
                 metrics.update(self._evaluate(k))
             self.reporter.on_metrics(k, metrics)
-            self.reporter.on_progress(
-                int(self.model.num_timesteps), n_iter * cfg.steps_per_iteration
-            )
+            self.reporter.on_progress(int(self.model.num_timesteps), cfg.progress_total)
             if (
                 cfg.checkpoint_every
                 and self.iteration % cfg.checkpoint_every == 0

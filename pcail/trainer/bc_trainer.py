@@ -110,7 +110,7 @@ class BCTrainer:
                 )
             self.reporter.on_metrics(k, metrics)
             self.reporter.on_progress(
-                self.iteration * p.bc_eval_every, n_iter * p.bc_eval_every
+                self.iteration * p.bc_eval_every, self.config.progress_total
             )
             ce = self.config.checkpoint_every
             if ce and self.iteration % ce == 0 and self.iteration < n_iter:

@@ -121,6 +121,27 @@ def test_every_method_on_pendulum(peer_demos, tmp_path, algo):
     assert result.score == pytest.approx(sum(evals[-5:]) / len(evals[-5:]))
 
 
+class _Progress(NullReporter):
+    def __init__(self) -> None:
+        self.seen: list[tuple[int, int]] = []
+
+    def on_progress(self, done: int, total: int) -> None:
+        self.seen.append((done, total))
+
+
+@pytest.mark.parametrize(("algo", "total"), [("gail", 2048), ("bc", 40)])
+def test_progress_counts_to_the_configs_progress_total(
+    peer_demos, tmp_path, algo, total
+):
+    """Environment steps (2 iterations of 4 x 256), or BC's gradient steps."""
+    config = pendulum(peer_demos, algo, total_timesteps=1500)
+    progress = _Progress()
+    run(config, out_dir=tmp_path, reporter=progress)
+    assert config.progress_total == total
+    assert {t for _, t in progress.seen} == {total}
+    assert progress.seen[-1][0] == total
+
+
 @pytest.mark.parametrize("algo", [a for a in ALGORITHMS if a != "airl"])
 def test_every_method_on_hopper_pairs(peer_demos, tmp_path, algo):
     result = run(hopper(peer_demos, algo), out_dir=tmp_path)
