@@ -1,4 +1,6 @@
-"""Commands: serve (embedded), api, worker, migrate, setup, create-admin, openapi."""
+"""The command line of ``python -m pcail_service`` (``__main__.py``): serve
+(embedded), api, worker, migrate, setup, create-admin, openapi; the processes
+are started by :mod:`pcail_service.server`."""
 
 from __future__ import annotations
 

@@ -1,24 +1,32 @@
-"""FastAPI dependencies: settings, a database session, the caller and their role."""
+"""FastAPI dependencies: settings, a database session, the caller and their role,
+the app's artifact store, run queue and stream limits, and the run of a path.
+
+Routes take what the app holds through these (``ArtifactsDep``, ``QueueDep``,
+``SettingsDep``...), never from ``request.app.state``.
+"""
 
 from __future__ import annotations
 
 import hmac
 from collections.abc import Callable, Iterator, Mapping
-from datetime import UTC, datetime
 from http.cookies import CookieError, SimpleCookie
 from typing import Annotated
 from urllib.parse import urlsplit
 
 from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.security import OAuth2PasswordBearer
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from pcail_service import crud
+from pcail_service.artifacts import ArtifactStore
+from pcail_service.crud import lookup_user
 from pcail_service.db import session_factory
-from pcail_service.models import ApiToken, Role, User
+from pcail_service.models import Role, Rollout, Run, User
+from pcail_service.queue import RunQueue
+from pcail_service.run_feed import RunFeeds
 from pcail_service.security import token_hash
 from pcail_service.settings import Settings
-from pcail_service.streams import StreamCaller
+from pcail_service.streams import StreamCaller, StreamSlots
 
 oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
 
@@ -38,6 +46,38 @@ def get_db(settings: SettingsDep) -> Iterator[Session]:
 
 
 SessionDep = Annotated[Session, Depends(get_db)]
+
+
+def get_artifacts(request: Request) -> ArtifactStore:
+    """The app's artifact store (datasets, run outputs, recordings)."""
+    return request.app.state.artifacts
+
+
+ArtifactsDep = Annotated[ArtifactStore, Depends(get_artifacts)]
+
+
+def get_queue(request: Request) -> RunQueue:
+    """The app's run queue (it sends runs to the workers)."""
+    return request.app.state.queue
+
+
+QueueDep = Annotated[RunQueue, Depends(get_queue)]
+
+
+def get_stream_slots(request: Request) -> StreamSlots:
+    """The event-stream slots shared by every API process."""
+    return request.app.state.stream_slots
+
+
+StreamSlotsDep = Annotated[StreamSlots, Depends(get_stream_slots)]
+
+
+def get_run_feeds(request: Request) -> RunFeeds:
+    """This process's shared poll loops of streamed runs."""
+    return request.app.state.run_feeds
+
+
+RunFeedsDep = Annotated[RunFeeds, Depends(get_run_feeds)]
 
 
 SESSION_COOKIE = "pcail_session"
@@ -69,23 +109,6 @@ def token_of_headers(headers: Mapping[bytes, bytes]) -> str | None:
     if scheme.lower() == "bearer" and value.strip():
         return value.strip()
     return _cookies(headers.get(b"cookie", b"").decode("latin-1")).get(SESSION_COOKIE)
-
-
-def lookup_user(session: Session, token: str | None) -> User | None:
-    """The active user of an unexpired, unrevoked token, or None."""
-    if not token or len(token) > 200:
-        return None
-    row = session.scalar(
-        select(ApiToken).where(ApiToken.token_hash == token_hash(token))
-    )
-    if (
-        row is None
-        or row.revoked_at is not None
-        or row.expires_at <= datetime.now(UTC)
-        or not row.user.is_active
-    ):
-        return None
-    return row.user
 
 
 def _unauthorized() -> HTTPException:
@@ -255,3 +278,61 @@ def check_owner(user: User, owner_id: int | None, what: str) -> None:
 
 QueryId = Annotated[int | None, Query(ge=-MAX_ID, le=MAX_ID)]
 """An optional row id in a query string."""
+
+
+def run_or_404(session: Session, run_id: int) -> Run:
+    """Run ``run_id``.
+
+    Raises:
+        HTTPException: 404 when there is none.
+    """
+    run = session.get(Run, run_id)
+    if run is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")
+    return run
+
+
+def get_path_run(run_id: Id, session: SessionDep) -> Run:
+    """The run of the path (404 if there is none).
+
+    A route declares it after its caller, so a stranger gets 401, not 404;
+    a route that also validates a body or query parameters calls
+    :func:`run_or_404` instead, so that a bad request is a 422 whether or not
+    the run exists.
+    """
+    return run_or_404(session, run_id)
+
+
+RunDep = Annotated[Run, Depends(get_path_run)]
+
+
+def get_owned_run(user: Researcher, run: RunDep) -> Run:
+    """The run of the path, if the caller launched it or is an admin (403 else)."""
+    check_owner(user, run.created_by_id, f"run {run.id}")
+    return run
+
+
+OwnedRunDep = Annotated[Run, Depends(get_owned_run)]
+"""A run its caller may change: cancel, retry, delete."""
+
+
+def rollout_or_404(session: Session, run_id: int, rollout_id: int) -> Rollout:
+    """Rollout ``rollout_id`` of run ``run_id``.
+
+    Raises:
+        HTTPException: 404 when the run has no such rollout.
+    """
+    rollout = crud.run_rollout(session, run_id, rollout_id)
+    if rollout is None:
+        raise HTTPException(
+            status.HTTP_404_NOT_FOUND, f"run {run_id} has no rollout {rollout_id}"
+        )
+    return rollout
+
+
+def get_path_rollout(run_id: Id, rollout_id: Id, session: SessionDep) -> Rollout:
+    """The rollout of the path (404 unless it is one of the path's run's)."""
+    return rollout_or_404(session, run_id, rollout_id)
+
+
+RolloutDep = Annotated[Rollout, Depends(get_path_rollout)]

@@ -1,4 +1,11 @@
-"""The FastAPI application: /api/v1, the reaper, the built frontend at /."""
+"""The FastAPI application (:func:`create_app`): /api/v1, the reaper, the built
+frontend at /.
+
+The service's other entry files: ``__main__.py`` (``python -m pcail_service``)
+hands over to ``cli.py`` (the commands), whose ``serve``, ``api`` and
+``worker`` start processes through ``server.py``; ``api/router.py`` gathers the
+routers this app mounts.
+"""
 
 from __future__ import annotations
 
@@ -20,7 +27,7 @@ from sqlalchemy.exc import DataError
 from pcail.config import ConfigError
 from pcail.data import DatasetError
 from pcail_service import reaper
-from pcail_service.api.main import api_router
+from pcail_service.api.router import api_router
 from pcail_service.apidocs import mount_docs
 from pcail_service.artifacts import make_store
 from pcail_service.db import session_factory

@@ -12,6 +12,9 @@ stream.
 No point is lost between a stream's own first read (everything after its
 ``since``) and the ticks: the stream joins the feed before that read, and
 the first tick it gets starts at a cursor read no later than it.
+
+:func:`stream_run_events` is one stream's loop: its first read, then the feed's
+ticks, each trimmed by its :class:`StreamCursor` to what it has not sent.
 """
 
 from __future__ import annotations
@@ -19,17 +22,22 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import logging
+import time
 from collections.abc import AsyncIterator
 from dataclasses import dataclass, field
 
+from fastapi import Request
 from fastapi.concurrency import run_in_threadpool
+from fastapi.sse import ServerSentEvent
 from sqlalchemy import func, select
 
-from pcail_service import metrics
+from pcail_service import blind, metrics
+from pcail_service.crud import lookup_user
 from pcail_service.db import session_factory
-from pcail_service.deps import lookup_user
-from pcail_service.models import Metric, Run, RunMetricKey
-from pcail_service.schemas.runs import MetricSeries, RunPublic
+from pcail_service.models import TERMINAL, Metric, Run, RunMetricKey
+from pcail_service.schemas.runs import MetricSeries, RunMetrics, RunPublic
+from pcail_service.settings import Settings
+from pcail_service.streams import StreamCaller, StreamSlots
 
 log = logging.getLogger(__name__)
 
@@ -126,3 +134,104 @@ class RunFeeds:
         if found:
             feed.cursor = max(s.steps[-1] for s in found)
         return Tick(public, found, invalid)
+
+
+@dataclass(frozen=True)
+class HeldSlot:
+    """A stream's caller and the lease of the stream slot it holds."""
+
+    caller: StreamCaller
+    lease: int
+
+
+async def stream_run_events(
+    request: Request,
+    settings: Settings,
+    run_id: int,
+    since: int | None,
+    slot: HeldSlot,
+    slots: StreamSlots,
+    feeds: RunFeeds,
+) -> AsyncIterator[ServerSentEvent]:
+    """A run's server-sent events: ``status`` on each change, ``metrics`` with
+    new points, until the run ends, its token does or the client leaves.
+
+    The slot's lease is renewed every third of its lifetime.
+    """
+    poll = StreamCursor(settings, run_id, since, slot.caller)
+    renewed = time.monotonic()
+    async with feeds.subscribe(run_id, slot.caller.token) as ticks:
+        run, batch = await run_in_threadpool(poll.step)
+        while True:
+            if run is not None:
+                yield ServerSentEvent(event="status", data=run)
+            if batch is not None:
+                yield ServerSentEvent(event="metrics", data=batch)
+            if poll.finished or await request.is_disconnected():
+                return
+            if time.monotonic() - renewed > slots.leases.ttl_s / 3:
+                await run_in_threadpool(slots.renew, [slot.lease])
+                renewed = time.monotonic()
+            try:
+                tick = await asyncio.wait_for(ticks.get(), 1 + 4 * settings.sse_poll_s)
+            except TimeoutError:
+                run, batch = None, None
+                continue
+            run, batch = poll.take(tick)
+
+
+class StreamCursor:
+    """What an event stream has sent so far, and the next things to send."""
+
+    def __init__(
+        self, settings: Settings, run_id: int, since: int | None, caller: StreamCaller
+    ) -> None:
+        self.factory = session_factory(settings.sqlalchemy_url)
+        self.caller = caller
+        self.run_id = run_id
+        self.since = since
+        self.cursors: dict[str, int] = {}
+        self.status: str | None = None
+        self.finished = False
+
+    def step(self) -> tuple[RunPublic | None, RunMetrics | None]:
+        """The stream's first read: the run and every point after ``since``."""
+        with self.factory() as session:
+            run = session.get(Run, self.run_id)
+            if run is None or lookup_user(session, self.caller.token) is None:
+                self.finished = True
+                return None, None
+            keys = metrics.run_keys(session, self.run_id)
+            found = metrics.read_series(session, self.run_id, keys, self.since, 100_000)
+            return self._news(RunPublic.model_validate(run), found)
+
+    def take(self, tick: Tick) -> tuple[RunPublic | None, RunMetrics | None]:
+        """What a feed's tick adds for this stream (it ends if its token did)."""
+        if tick.run is None or self.caller.token in tick.invalid_tokens:
+            self.finished = True
+            return None, None
+        return self._news(tick.run, tick.series)
+
+    def _news(
+        self, run: RunPublic, found: list[MetricSeries]
+    ) -> tuple[RunPublic | None, RunMetrics | None]:
+        changed = run.status != self.status
+        self.status = run.status
+        self.finished = run.status in TERMINAL
+        series = []
+        for one in found:
+            cursor = self.cursors.get(one.key, self.since)
+            kept = [i for i, s in enumerate(one.steps) if cursor is None or s > cursor]
+            if kept:
+                steps = [one.steps[i] for i in kept]
+                values = [one.values[i] for i in kept]
+                self.cursors[one.key] = steps[-1]
+                series.append(MetricSeries(key=one.key, steps=steps, values=values))
+        last = max((s.steps[-1] for s in series), default=None)
+        batch = RunMetrics(run_id=self.run_id, series=series, last_step=last)
+        shown = None
+        if changed:
+            shown = run.model_copy()
+            if self.caller.blind:
+                shown.config = blind.without_paths(shown.config)
+        return shown, batch if series else None

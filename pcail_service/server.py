@@ -1,4 +1,5 @@
-"""Process management: the embedded all-in-one server, the API alone, a worker.
+"""Starting the service's processes: the embedded all-in-one server, the API
+alone (uvicorn serving :func:`pcail_service.main.create_app`), a worker.
 
 ``python -m pcail_service serve`` (what ``make run`` starts) applies the
 migrations, creates the first admin, registers the bundled datasets, starts

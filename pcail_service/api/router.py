@@ -1,4 +1,8 @@
-"""The /api/v1 router: every resource's router, in one place."""
+"""The /api/v1 router: every resource's router, in one place.
+
+Their order is the order of the paths in the OpenAPI schema
+(``frontend/openapi.json``); :mod:`pcail_service.main` mounts it.
+"""
 
 from fastapi import APIRouter
 
@@ -15,7 +19,10 @@ from pcail_service.api.routes import (
     paper,
     presets,
     replays,
+    run_events,
     run_files,
+    run_metrics,
+    run_outputs,
     runs,
     sweeps,
     users,
@@ -31,6 +38,9 @@ for module in (
     labels,
     campaigns,
     runs,
+    run_metrics,
+    run_outputs,
+    run_events,
     run_files,
     sweeps,
     algorithms,

@@ -10,15 +10,25 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Form, HTTPException, Query, Request, UploadFile, status
+from fastapi import APIRouter, Form, HTTPException, Query, UploadFile, status
 from fastapi.responses import Response
 from sqlalchemy import select
 
+from pcail.data import Dataset as PcailDataset
 from pcail.data.label_formats import Format, read_campaign, write_campaign
 from pcail.data.labels import LabelError, LabelSet, Segment
 from pcail_service import campaigns as service
 from pcail_service.api.routes.datasets import read_dataset_file
-from pcail_service.deps import Id, Labeler, QueryId, Researcher, SessionDep, SettingsDep
+from pcail_service.artifacts import ArtifactStore
+from pcail_service.deps import (
+    ArtifactsDep,
+    Id,
+    Labeler,
+    QueryId,
+    Researcher,
+    SessionDep,
+    SettingsDep,
+)
 from pcail_service.label_files import MEDIA, read_upload
 from pcail_service.models import (
     Campaign,
@@ -42,6 +52,7 @@ from pcail_service.schemas.campaigns import (
     Resolution,
 )
 from pcail_service.schemas.labels import LabelSetPublic
+from pcail_service.settings import Settings
 
 router = APIRouter(prefix="/campaigns", tags=["campaigns"])
 
@@ -140,9 +151,11 @@ def _item(
     )
 
 
-def _dataset_data(session: SessionDep, row: Campaign, request: Request, settings):
+def _dataset_data(
+    session: SessionDep, row: Campaign, store: ArtifactStore, settings: Settings
+) -> tuple[Dataset, PcailDataset]:
     dataset = session.get_one(Dataset, row.dataset_id)
-    return dataset, read_dataset_file(dataset, request, settings)
+    return dataset, read_dataset_file(dataset, store, settings)
 
 
 @router.get("/labelers", response_model=list[LabelerOption])
@@ -159,7 +172,7 @@ def list_labelers(session: SessionDep, _: Researcher) -> list[User]:
 @router.post("", response_model=CampaignPublic, status_code=status.HTTP_201_CREATED)
 def create_campaign(
     body: CampaignCreate,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Researcher,
@@ -182,7 +195,7 @@ def create_campaign(
             f"labelers: no active user {', '.join(map(str, missing))}",
         )
     names = list(dict.fromkeys(people[i].email for i in body.labelers))
-    data = read_dataset_file(dataset, request, settings)
+    data = read_dataset_file(dataset, store, settings)
     try:
         planned = service.plan(
             data,
@@ -246,7 +259,7 @@ def get_campaign(campaign_id: Id, session: SessionDep, user: Labeler) -> Campaig
 @router.get("/{campaign_id}/next", response_model=ItemPublic | None)
 def next_item(
     campaign_id: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
@@ -258,7 +271,7 @@ def next_item(
     answers = service.answers_of(session, row.id)
     ranks = {}
     if row.use_suggestion:
-        dataset, data = _dataset_data(session, row, request, settings)
+        dataset, data = _dataset_data(session, row, store, settings)
         ranks = service.queue_order(data, items, answers, dataset.content_hash)
     item = service.next_for(user.email, items, answers, ranks)
     return (

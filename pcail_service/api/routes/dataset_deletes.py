@@ -8,13 +8,12 @@ never change). Refusals say why and what to do.
 
 from __future__ import annotations
 
-from fastapi import APIRouter, HTTPException, Request, Response, status
+from fastapi import APIRouter, HTTPException, Response, status
 from sqlalchemy import delete, func, select, update
 
 from pcail.data import load_dataset
 from pcail_service import datasets as registry
-from pcail_service.artifacts import ArtifactStore
-from pcail_service.deps import Labeler, SessionDep, SettingsDep
+from pcail_service.deps import ArtifactsDep, Labeler, SessionDep, SettingsDep
 from pcail_service.drive import recording
 from pcail_service.models import (
     Dataset,
@@ -63,7 +62,7 @@ def _unused(session: SessionDep, row: Dataset, what: str) -> None:
 
 @router.delete("/{dataset_id}", status_code=status.HTTP_204_NO_CONTENT)
 def delete_dataset(
-    dataset_id: int, request: Request, session: SessionDep, user: Labeler
+    dataset_id: int, store: ArtifactsDep, session: SessionDep, user: Labeler
 ) -> Response:
     """Delete a dataset, its label sets and its file (owner or admin, unused)."""
     row = _owned(session, dataset_id, user)
@@ -74,7 +73,6 @@ def delete_dataset(
     if key and not session.scalar(
         select(func.count()).select_from(Dataset).where(Dataset.artifact_key == key)
     ):
-        store: ArtifactStore = request.app.state.artifacts
         store.delete_prefix(key)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -85,7 +83,7 @@ def delete_dataset(
 def delete_last_recorded_trajectory(
     dataset_id: int,
     index: int,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
@@ -126,7 +124,6 @@ def delete_last_recorded_trajectory(
             f"Trajectory {index} has {labeled} labeled segments; delete them on "
             "the Labeling page first.",
         )
-    store: ArtifactStore = request.app.state.artifacts
     current = load_dataset(
         registry.local_file(row, store, settings.work_root / "cache")
     )

@@ -10,16 +10,16 @@ from typing import Annotated
 from zipfile import BadZipFile
 
 import numpy as np
-from fastapi import APIRouter, Form, HTTPException, Query, Request, UploadFile, status
-from sqlalchemy import func, select
+from fastapi import APIRouter, Form, HTTPException, Query, UploadFile, status
 
 from pcail.data import Dataset as PcailDataset
 from pcail.data import DatasetError
 from pcail.data.stats import summarize
-from pcail_service import blind
+from pcail_service import blind, crud
 from pcail_service import datasets as service
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.deps import (
+    ArtifactsDep,
     Id,
     Labeler,
     Limit,
@@ -28,7 +28,7 @@ from pcail_service.deps import (
     SessionDep,
     SettingsDep,
 )
-from pcail_service.models import Dataset, Trajectory, User
+from pcail_service.models import Dataset, User
 from pcail_service.schemas.common import Page
 from pcail_service.schemas.datasets import (
     DatasetCreate,
@@ -42,13 +42,11 @@ from pcail_service.settings import Settings
 
 
 def read_dataset_file(
-    row: Dataset, request: Request, settings: Settings
+    row: Dataset, store: ArtifactStore, settings: Settings
 ) -> PcailDataset:
     """The dataset's file, loaded (cached); 409 when it cannot be read."""
     try:
-        path = service.local_file(
-            row, request.app.state.artifacts, settings.work_root / "cache"
-        )
+        path = service.local_file(row, store, settings.work_root / "cache")
         return service.load_cached(path, row.env_id)
     except (OSError, DatasetError) as exc:
         log.warning("dataset %s: file unreadable: %s", row.id, exc)
@@ -76,7 +74,7 @@ def _cap(settings: Settings) -> int:
 
 
 def _name_free(session: SessionDep, name: str) -> None:
-    if session.scalar(select(Dataset.id).where(Dataset.name == name)):
+    if crud.dataset_named(session, name) is not None:
         raise HTTPException(status.HTTP_409_CONFLICT, name_taken(name))
 
 
@@ -144,7 +142,7 @@ def register_dataset(
     "/upload", response_model=DatasetPublic, status_code=status.HTTP_201_CREATED
 )
 async def upload_dataset(
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Researcher,
@@ -161,7 +159,6 @@ async def upload_dataset(
         )
     _name_free(session, name)
     filename = _SAFE.sub("_", Path(file.filename or "upload.npz").name)
-    store: ArtifactStore = request.app.state.artifacts
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / filename
         with path.open("wb") as out:
@@ -209,16 +206,8 @@ def list_datasets(
     limit: Limit = 100,
 ) -> Page[DatasetPublic]:
     """Registered datasets, newest first, optionally of one task."""
-    where = [Dataset.env_id == env_id] if env_id else []
-    rows = session.scalars(
-        select(Dataset)
-        .where(*where)
-        .order_by(Dataset.id.desc())
-        .offset(offset)
-        .limit(limit)
-    )
-    count = session.scalar(select(func.count()).select_from(Dataset).where(*where))
-    return Page(data=[_public(r, user) for r in rows], count=count or 0)
+    rows, count = crud.datasets(session, env_id, offset, limit)
+    return Page(data=[_public(r, user) for r in rows], count=count)
 
 
 def _public(row: Dataset, user: User) -> DatasetPublic:
@@ -248,14 +237,14 @@ def get_dataset(dataset_id: Id, session: SessionDep, user: Labeler) -> DatasetPu
 )
 def dataset_summary(
     dataset_id: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
 ) -> DatasetSummary:
     """Lengths and returns, overall and per source; labelers get neither the
     sources (they name the demonstrators), nor the returns, nor confidence."""
-    summary = summarize(read_dataset_file(_get(session, dataset_id), request, settings))
+    summary = summarize(read_dataset_file(_get(session, dataset_id), store, settings))
     hide = blind.is_blind(user)
     rets = np.asarray(summary.returns) if summary.returns else None
     returns = {}
@@ -302,13 +291,7 @@ def list_trajectories(
 ) -> Page[TrajectoryPublic]:
     """The trajectory index of a dataset, in order (labelers: no returns)."""
     row = _get(session, dataset_id)
-    rows = session.scalars(
-        select(Trajectory)
-        .where(Trajectory.dataset_id == row.id)
-        .order_by(Trajectory.index)
-        .offset(offset)
-        .limit(limit)
-    )
+    rows = crud.trajectories(session, row.id, offset, limit)
     data = [TrajectoryPublic.model_validate(r) for r in rows]
     if blind.is_blind(user):
         data = [
@@ -332,7 +315,7 @@ def list_trajectories(
 def trajectory_arrays(
     dataset_id: Id,
     index: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
@@ -343,16 +326,12 @@ def trajectory_arrays(
     Labelers get no ground-truth confidence and no rewards.
     """
     row = _get(session, dataset_id)
-    traj = session.scalar(
-        select(Trajectory).where(
-            Trajectory.dataset_id == row.id, Trajectory.index == index
-        )
-    )
+    traj = crud.trajectory(session, row.id, index)
     if traj is None:
         raise HTTPException(
             status.HTTP_404_NOT_FOUND, f"dataset {dataset_id} has no trajectory {index}"
         )
-    data = read_dataset_file(row, request, settings)
+    data = read_dataset_file(row, store, settings)
     stride = max(1, -(-traj.length // max_points))
     rows = np.arange(traj.start, traj.start + traj.length, stride)
 

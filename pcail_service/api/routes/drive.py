@@ -12,18 +12,19 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-from fastapi import APIRouter, HTTPException, Query, Request, WebSocket, status
+from fastapi import APIRouter, HTTPException, Query, WebSocket, status
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import JSONResponse
-from sqlalchemy import select
 
 from pcail.config import ConfigError
 from pcail.envs.usv.batched import TaskParams
+from pcail_service import crud
 from pcail_service.api.routes.datasets import name_taken
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.db import session_factory
 from pcail_service.deps import (
     SESSION_COOKIE,
+    ArtifactsDep,
     CurrentUser,
     Id,
     Labeler,
@@ -79,17 +80,17 @@ def list_tasks(_: Labeler) -> list[DriveTaskPublic]:
 )
 def create_recording_dataset(
     body: RecordingDatasetCreate,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     user: Researcher,
 ) -> Dataset:
     """A new, empty dataset to record driven episodes into."""
     _drivable(body.env_id)
-    if session.scalar(select(Dataset.id).where(Dataset.name == body.name)):
+    if crud.dataset_named(session, body.name) is not None:
         raise HTTPException(status.HTTP_409_CONFLICT, name_taken(body.name))
     row = recording.create_recording_dataset(
         session,
-        request.app.state.artifacts,
+        store,
         name=body.name,
         env_id=body.env_id,
         user=user,

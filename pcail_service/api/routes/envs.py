@@ -5,12 +5,12 @@ from __future__ import annotations
 import dataclasses
 import functools
 
-from fastapi import APIRouter, HTTPException, Request, status
+from fastapi import APIRouter, HTTPException, status
 
 from pcail.config import ConfigError
 from pcail.data.env_ids import env_dims
 from pcail.tasks import ppo_defaults
-from pcail_service.deps import Labeler
+from pcail_service.deps import Labeler, SettingsDep
 from pcail_service.env_policy import env_allowed, listed_envs
 from pcail_service.schemas.meta import EnvPublic
 
@@ -43,16 +43,16 @@ def _public(env_id: str) -> EnvPublic:
 
 
 @router.get("", response_model=list[EnvPublic])
-def list_envs(request: Request, _: Labeler) -> list[EnvPublic]:
+def list_envs(settings: SettingsDep, _: Labeler) -> list[EnvPublic]:
     """Every allowed task (patterns such as ``my_robots:*`` are not listed),
     with its widths, time limit, termination and PPO defaults."""
-    return [_public(e) for e in listed_envs(request.app.state.settings.allowed_envs)]
+    return [_public(e) for e in listed_envs(settings.allowed_envs)]
 
 
 @router.get("/{env_id:path}", response_model=EnvPublic)
-def get_env(env_id: str, request: Request, _: Labeler) -> EnvPublic:
+def get_env(env_id: str, settings: SettingsDep, _: Labeler) -> EnvPublic:
     """One allowed task (ids may contain ``/``, e.g. ``pcail/USVRecon-v0``)."""
-    allowed = request.app.state.settings.allowed_envs
+    allowed = settings.allowed_envs
     if not env_allowed(env_id, allowed) or "*" in env_id:
         raise HTTPException(
             status.HTTP_404_NOT_FOUND,

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from datetime import UTC, datetime, timedelta
 
-from fastapi import APIRouter, Request, Response, status
+from fastapi import APIRouter, Response, status
 from sqlalchemy import select, text
 
-from pcail_service.deps import SessionDep, SettingsDep
+from pcail_service.deps import QueueDep, SessionDep, SettingsDep
 from pcail_service.models import Worker
 from pcail_service.schemas.meta import Health, WorkerPublic
 
@@ -16,7 +16,7 @@ router = APIRouter(prefix="/health", tags=["health"])
 
 @router.get("", response_model=Health)
 def health(
-    request: Request, response: Response, session: SessionDep, settings: SettingsDep
+    queue: QueueDep, response: Response, session: SessionDep, settings: SettingsDep
 ) -> Health:
     """``ok`` when database and broker answer and a worker is alive; else 503.
 
@@ -29,7 +29,7 @@ def health(
         rows = list(session.scalars(select(Worker).order_by(Worker.hostname)))
     except Exception as exc:  # any database failure is reported, not raised
         database, rows = f"error: {exc}", []
-    broker = request.app.state.queue.check()
+    broker = queue.check()
     fresh = datetime.now(UTC) - timedelta(seconds=settings.heartbeat_timeout_s)
     workers = [
         WorkerPublic(

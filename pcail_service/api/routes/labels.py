@@ -14,24 +14,30 @@ from fastapi import (
     Form,
     HTTPException,
     Query,
-    Request,
     UploadFile,
     status,
 )
 from fastapi.responses import Response
 from pydantic import ValidationError
-from sqlalchemy import select
 
 from pcail.data.label_formats import Format, read_label_set, write_label_set
 from pcail.data.labels import LabelError
 from pcail.data.labels import LabelSet as LabelFile
+from pcail_service import crud, suggest
 from pcail_service import labels as service
-from pcail_service import suggest
 from pcail_service.api.routes.campaigns import check_spans
 from pcail_service.api.routes.datasets import read_dataset_file
-from pcail_service.deps import Id, Labeler, QueryId, Researcher, SessionDep, SettingsDep
+from pcail_service.deps import (
+    ArtifactsDep,
+    Id,
+    Labeler,
+    QueryId,
+    Researcher,
+    SessionDep,
+    SettingsDep,
+)
 from pcail_service.label_files import MEDIA, read_upload
-from pcail_service.models import Dataset, LabelSegment, LabelSet, Role, Trajectory, User
+from pcail_service.models import Dataset, LabelSegment, LabelSet, Role, User
 from pcail_service.schemas.labels import (
     Coverage,
     LabelSetCreate,
@@ -64,22 +70,17 @@ def _check_span(
     seg: SegmentCreate,
     ignore: int | None = None,
 ) -> None:
-    length = session.scalar(
-        select(Trajectory.length).where(
-            Trajectory.dataset_id == label_set.dataset_id,
-            Trajectory.index == seg.trajectory,
-        )
-    )
-    if length is None:
+    traj = crud.trajectory(session, label_set.dataset_id, seg.trajectory)
+    if traj is None:
         raise HTTPException(
             status.HTTP_422_UNPROCESSABLE_CONTENT,
             f"trajectory: dataset {label_set.dataset_id} has no trajectory "
             f"{seg.trajectory}",
         )
-    if seg.t1 > length:
+    if seg.t1 > traj.length:
         raise HTTPException(
             status.HTTP_422_UNPROCESSABLE_CONTENT,
-            f"t1: trajectory {seg.trajectory} has {length} steps, got t1={seg.t1}",
+            f"t1: trajectory {seg.trajectory} has {traj.length} steps, got t1={seg.t1}",
         )
     other = service.overlapping(session, label_set.id, seg, ignore)
     if other is not None:
@@ -100,12 +101,7 @@ def create_set(body: LabelSetCreate, session: SessionDep, user: Labeler) -> Labe
             status.HTTP_422_UNPROCESSABLE_CONTENT,
             f"dataset_id: no dataset {body.dataset_id}",
         )
-    exists = session.scalar(
-        select(LabelSet.id).where(
-            LabelSet.dataset_id == body.dataset_id, LabelSet.name == body.name
-        )
-    )
-    if exists:
+    if crud.label_set_named(session, body.dataset_id, body.name) is not None:
         raise HTTPException(
             status.HTTP_409_CONFLICT,
             f"label set {body.name!r} exists; add a version to it instead",
@@ -151,10 +147,7 @@ async def import_set(
             f"({dataset.content_hash[:12]})",
         )
     check_spans(session, dataset_id, [(s.traj, s.t0, s.t1) for s in labels.segments])
-    create_set(LabelSetCreate(dataset_id=dataset_id, name=name), session, user)
-    row = session.scalars(
-        select(LabelSet).where(LabelSet.dataset_id == dataset_id, LabelSet.name == name)
-    ).one()
+    row = create_set(LabelSetCreate(dataset_id=dataset_id, name=name), session, user)
     row.provenance = {
         "imported": format,
         "file": where[:200],
@@ -202,9 +195,7 @@ def list_sets(
     session: SessionDep, _: Labeler, dataset_id: QueryId = None
 ) -> list[LabelSet]:
     """Label-set versions, optionally of one dataset."""
-    where = [LabelSet.dataset_id == dataset_id] if dataset_id is not None else []
-    stmt = select(LabelSet).where(*where).order_by(LabelSet.name, LabelSet.version)
-    return list(session.scalars(stmt))
+    return crud.label_sets(session, dataset_id)
 
 
 @router.get("/sets/{label_set_id}", response_model=LabelSetPublic)
@@ -233,12 +224,7 @@ def list_segments(
     _set(session, label_set_id)
     if not history:
         return service.current_segments(session, label_set_id)
-    stmt = (
-        select(LabelSegment)
-        .where(LabelSegment.label_set_id == label_set_id)
-        .order_by(LabelSegment.id)
-    )
-    return list(session.scalars(stmt))
+    return crud.segment_history(session, label_set_id)
 
 
 @router.post(
@@ -323,7 +309,7 @@ def get_coverage(label_set_id: Id, session: SessionDep, _: Labeler) -> Coverage:
 @router.get("/sets/{label_set_id}/suggestion", response_model=Suggestion)
 def get_suggestion(
     label_set_id: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     _: Labeler,
@@ -337,7 +323,7 @@ def get_suggestion(
     """
     label_set = _set(session, label_set_id)
     dataset = session.get_one(Dataset, label_set.dataset_id)
-    data = read_dataset_file(dataset, request, settings)
+    data = read_dataset_file(dataset, store, settings)
     segments = service.current_segments(session, label_set.id)
     key = (
         dataset.content_hash,

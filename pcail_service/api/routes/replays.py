@@ -12,22 +12,28 @@ the API. ``docs/replay.md`` describes the viewer.
 from __future__ import annotations
 
 import dataclasses
-import gzip
-import json
 from importlib.metadata import version
 from typing import TYPE_CHECKING, Annotated, Any
 from urllib.parse import urlsplit
 
 from fastapi import APIRouter, HTTPException, Query, Request, Response, status
 from fastapi.responses import FileResponse, PlainTextResponse
-from sqlalchemy import select
 
 from pcail.replay.assets import VIEWER_DIR, VIEWER_FILES, viser_client_index
-from pcail_service import blind, csp
+from pcail_service import blind, crud, csp
 from pcail_service.api.routes.datasets import read_dataset_file
+from pcail_service.api.routes.run_outputs import read_recording
 from pcail_service.artifacts import ArtifactStore
-from pcail_service.deps import Id, Labeler, SessionDep, SettingsDep
-from pcail_service.models import Dataset, Rollout, Run, User
+from pcail_service.deps import (
+    ArtifactsDep,
+    Id,
+    Labeler,
+    RunDep,
+    SessionDep,
+    SettingsDep,
+    rollout_or_404,
+)
+from pcail_service.models import Dataset, Rollout, User
 from pcail_service.schemas.runs import RolloutPublic
 
 if TYPE_CHECKING:
@@ -66,33 +72,19 @@ def _unprocessable(exc: Exception) -> HTTPException:
     return HTTPException(status.HTTP_422_UNPROCESSABLE_CONTENT, str(exc))
 
 
-def _rollout(session: SessionDep, run_id: Id, rollout_id: Id) -> Rollout:
-    rollout = session.get(Rollout, rollout_id)
-    if rollout is None or rollout.run_id != run_id:
-        raise HTTPException(
-            status.HTTP_404_NOT_FOUND, f"run {run_id} has no rollout {rollout_id}"
-        )
-    return rollout
-
-
 def _recording(store: ArtifactStore, rollout: Rollout) -> Episode:
     from pcail.replay.episode import from_recording
     from pcail.replay.tasks import ReplayError
 
+    recording = read_recording(store, rollout)
     try:
-        raw = store.get_bytes(rollout.artifact_key)
-    except FileNotFoundError as exc:
-        raise HTTPException(
-            status.HTTP_404_NOT_FOUND, "the recording's artifact is gone"
-        ) from exc
-    try:
-        return from_recording(json.loads(gzip.decompress(raw)))
+        return from_recording(recording)
     except (ReplayError, KeyError) as exc:
         raise _unprocessable(exc) from exc
 
 
 def _trajectory(
-    request: Request,
+    store: ArtifactStore,
     session: SessionDep,
     settings: SettingsDep,
     dataset_id: Id,
@@ -110,7 +102,7 @@ def _trajectory(
         raise HTTPException(
             status.HTTP_404_NOT_FOUND, f"dataset {dataset_id} has no trajectory {index}"
         )
-    data = read_dataset_file(row, request, settings)
+    data = read_dataset_file(row, store, settings)
     try:
         episode = from_trajectory(data, index)
     except ReplayError as exc:
@@ -154,7 +146,7 @@ def _timeline(episode: Episode, ghost: Episode | None) -> dict[str, Any]:
 
 
 def _with_ghost(
-    request: Request,
+    store: ArtifactStore,
     session: SessionDep,
     settings: SettingsDep,
     dataset_id: int | None,
@@ -163,25 +155,18 @@ def _with_ghost(
 ) -> tuple[Episode | None, str]:
     if dataset_id is None:
         return None, ""
-    ghost, row = _trajectory(request, session, settings, dataset_id, index, user)
+    ghost, row = _trajectory(store, session, settings, dataset_id, index, user)
     tag = "-blind" if blind.is_blind(user) else ""
     return ghost, f"-ghost-{row.content_hash[:16]}-{index}{tag}"
 
 
 @router.get("/runs/{run_id}/rollouts/latest", response_model=RolloutPublic)
-def latest_rollout(run_id: Id, session: SessionDep, _: Labeler) -> Rollout:
+def latest_rollout(_: Labeler, run: RunDep, session: SessionDep) -> Rollout:
     """The run's newest recorded evaluation episode (404 until there is one)."""
-    if session.get(Run, run_id) is None:
-        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no run {run_id}")
-    rollout = session.scalar(
-        select(Rollout)
-        .where(Rollout.run_id == run_id)
-        .order_by(Rollout.id.desc())
-        .limit(1)
-    )
+    rollout = crud.latest_rollout(session, run.id)
     if rollout is None:
         raise HTTPException(
-            status.HTTP_404_NOT_FOUND, f"run {run_id} has no rollout yet"
+            status.HTTP_404_NOT_FOUND, f"run {run.id} has no rollout yet"
         )
     return rollout
 
@@ -194,7 +179,7 @@ def latest_rollout(run_id: Id, session: SessionDep, _: Labeler) -> Rollout:
 def rollout_replay(
     run_id: Id,
     rollout_id: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
@@ -202,11 +187,10 @@ def rollout_replay(
     ghost_trajectory: GhostTrajectory = 0,
 ) -> Response:
     """The episode as a viser scene recording (``.viser``), optionally with a ghost."""
-    rollout = _rollout(session, run_id, rollout_id)
+    rollout = rollout_or_404(session, run_id, rollout_id)
     ghost, tag = _with_ghost(
-        request, session, settings, ghost_dataset, ghost_trajectory, user
+        store, session, settings, ghost_dataset, ghost_trajectory, user
     )
-    store: ArtifactStore = request.app.state.artifacts
     episode = _recording(store, rollout)
     return _replay(store, replay_key(rollout.artifact_key, tag), episode, ghost)
 
@@ -215,7 +199,7 @@ def rollout_replay(
 def rollout_timeline(
     run_id: Id,
     rollout_id: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
@@ -223,11 +207,11 @@ def rollout_timeline(
     ghost_trajectory: GhostTrajectory = 0,
 ) -> dict[str, Any]:
     """Per-frame values of the replay (return so far, rewards...) and its timing."""
-    rollout = _rollout(session, run_id, rollout_id)
+    rollout = rollout_or_404(session, run_id, rollout_id)
     ghost, _tag = _with_ghost(
-        request, session, settings, ghost_dataset, ghost_trajectory, user
+        store, session, settings, ghost_dataset, ghost_trajectory, user
     )
-    episode = _recording(request.app.state.artifacts, rollout)
+    episode = _recording(store, rollout)
     return _timeline(episode, ghost)
 
 
@@ -239,30 +223,30 @@ def rollout_timeline(
 def trajectory_replay(
     dataset_id: Id,
     index: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
 ) -> Response:
     """A demonstration trajectory as a viser scene recording (``.viser``)."""
-    episode, row = _trajectory(request, session, settings, dataset_id, index, user)
+    episode, row = _trajectory(store, session, settings, dataset_id, index, user)
     tag = "-blind" if blind.is_blind(user) else ""
     key = replay_key(f"replays/datasets/{row.content_hash}/{index}{tag}")
-    return _replay(request.app.state.artifacts, key, episode, None)
+    return _replay(store, key, episode, None)
 
 
 @router.get("/datasets/{dataset_id}/trajectories/{index}/timeline")
 def trajectory_timeline(
     dataset_id: Id,
     index: Id,
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     settings: SettingsDep,
     user: Labeler,
 ) -> dict[str, Any]:
     """Per-frame values of a demonstration's replay (labelers: no ground-truth
     confidence, rewards or return)."""
-    episode, _row = _trajectory(request, session, settings, dataset_id, index, user)
+    episode, _row = _trajectory(store, session, settings, dataset_id, index, user)
     return _timeline(episode, None)
 
 

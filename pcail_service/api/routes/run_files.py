@@ -14,22 +14,20 @@ import json
 import zipfile
 from typing import Annotated, Any, Literal
 
-from fastapi import APIRouter, HTTPException, Path, Request, status
+from fastapi import APIRouter, HTTPException, Path, status
 from fastapi.responses import Response
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
+from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
-from pcail_service.deps import Labeler, Researcher, SessionDep
-from pcail_service.models import (
-    TERMINAL,
-    Dataset,
-    Metric,
-    MetricKey,
-    Role,
-    Run,
-    RunStatus,
+from pcail_service.deps import (
+    ArtifactsDep,
+    Labeler,
+    Researcher,
+    SessionDep,
+    run_or_404,
 )
+from pcail_service.models import TERMINAL, Dataset, Role, Run, RunStatus
 from pcail_service.schemas.runs import RunNotes, RunPublic
 
 router = APIRouter(prefix="/runs", tags=["runs"])
@@ -66,13 +64,6 @@ FileName = Literal[
 CONFIG_MEDIA = {"yaml": "application/yaml", "toml": "application/toml"}
 
 
-def _run(session: SessionDep, run_id: int) -> Run:
-    run = session.get(Run, run_id)
-    if run is None:
-        raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")
-    return run
-
-
 def _attachment(body: bytes, media: str, filename: str) -> Response:
     return Response(
         body,
@@ -102,12 +93,7 @@ def _zip_of(
 
 def metrics_csv(session: SessionDep, run_id: int) -> str:
     """Every metric point of the run, one row per step, one column per key."""
-    rows = session.execute(
-        select(Metric.step, MetricKey.name, Metric.value)
-        .join(MetricKey, MetricKey.id == Metric.key_id)
-        .where(Metric.run_id == run_id)
-        .order_by(Metric.step)
-    )
+    rows = crud.run_metric_points(session, run_id)
     table: dict[int, dict[str, float]] = {}
     keys: set[str] = set()
     for step, key, value in rows:
@@ -168,7 +154,7 @@ def config_file(session: Session, run: Run, fmt: str) -> str:
 def download(
     run_id: int,
     name: Annotated[FileName, Path(description="Which file.")],
-    request: Request,
+    store: ArtifactsDep,
     session: SessionDep,
     _: Labeler,
 ) -> Response:
@@ -184,7 +170,7 @@ def download(
     ``versions``: the run's ``versions.json`` (the project's version and git
     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
     """
-    run = _run(session, run_id)
+    run = run_or_404(session, run_id)
     if name == "config":
         body = json.dumps(portable_config(session, run), indent=2).encode()
         return _attachment(body, "application/json", f"run-{run.id}-config.json")
@@ -195,7 +181,6 @@ def download(
     if name == "metrics.csv":
         body = metrics_csv(session, run.id).encode()
         return _attachment(body, "text/csv", f"run-{run.id}-metrics.csv")
-    store: ArtifactStore = request.app.state.artifacts
     prefix = run.out_prefix or f"runs/{run.id}"
     if name == "versions":
         try:
@@ -237,7 +222,7 @@ def set_notes(
     run_id: int, body: RunNotes, session: SessionDep, user: Researcher
 ) -> Run:
     """Replace the run's note (its owner or an admin)."""
-    run = _run(session, run_id)
+    run = run_or_404(session, run_id)
     if user.role != Role.admin and run.created_by_id != user.id:
         raise HTTPException(
             status.HTTP_403_FORBIDDEN,

@@ -5,7 +5,7 @@ from __future__ import annotations
 import itertools
 from typing import Any
 
-from fastapi import APIRouter, HTTPException, Request, status
+from fastapi import APIRouter, HTTPException, status
 from sqlalchemy import func, select
 
 from pcail.config import ConfigError
@@ -17,8 +17,10 @@ from pcail_service.deps import (
     Labeler,
     Limit,
     Offset,
+    QueueDep,
     Researcher,
     SessionDep,
+    SettingsDep,
 )
 from pcail_service.models import Run, Sweep
 from pcail_service.schemas.common import Page
@@ -63,7 +65,11 @@ def _with_fields(base: dict[str, Any], swept: dict[str, Any]) -> dict[str, Any]:
 
 @router.post("", response_model=SweepPublic, status_code=status.HTTP_202_ACCEPTED)
 def create_sweep(
-    body: SweepCreate, request: Request, session: SessionDep, user: Researcher
+    body: SweepCreate,
+    session: SessionDep,
+    settings: SettingsDep,
+    queue: QueueDep,
+    user: Researcher,
 ) -> SweepPublic:
     """Validate every run of the grid, commit them all, then queue them.
 
@@ -71,7 +77,6 @@ def create_sweep(
     values of ``fields``. One bad combination rejects the whole sweep;
     nothing is stored then.
     """
-    settings = request.app.state.settings
     grid = {"algos": body.algos, "envs": body.envs, "seeds": body.seeds}
     combos = list(itertools.product(*body.fields.values()))
     size = len(body.algos) * len(body.envs) * len(body.seeds) * len(combos)
@@ -114,7 +119,7 @@ def create_sweep(
         session.rollback()
         reason = str(exc).removeprefix(f"{exc.field}: ")
         raise ConfigError(exc.field, f"{reason} ({where})") from exc
-    run_service.submit(session, request.app.state.queue, runs)
+    run_service.submit(session, queue, runs)
     return _public(session, sweep)
 
 

@@ -1,0 +1,254 @@
+"""Data access: the queries the routers run, one function each.
+
+Routers call these instead of building ``select()`` statements; each takes
+the request's session and returns rows (or ``None``), never an HTTP answer,
+so the same query serves the routes, the event streams and the middleware.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from datetime import UTC, datetime
+from typing import Any, Literal
+
+from sqlalchemy import func, select
+from sqlalchemy.orm import Session
+
+from pcail_service.models import (
+    ApiToken,
+    Dataset,
+    LabelSegment,
+    LabelSet,
+    Metric,
+    MetricKey,
+    Rollout,
+    Run,
+    RunTag,
+    Trajectory,
+    User,
+)
+from pcail_service.schemas.runs import RunSummary
+from pcail_service.security import token_hash
+
+# -- users -------------------------------------------------------------------
+
+
+def lookup_user(session: Session, token: str | None) -> User | None:
+    """The active user of an unexpired, unrevoked token, or None."""
+    if not token or len(token) > 200:
+        return None
+    row = session.scalar(
+        select(ApiToken).where(ApiToken.token_hash == token_hash(token))
+    )
+    if (
+        row is None
+        or row.revoked_at is not None
+        or row.expires_at <= datetime.now(UTC)
+        or not row.user.is_active
+    ):
+        return None
+    return row.user
+
+
+# -- runs --------------------------------------------------------------------
+
+RUN_SORT_COLUMNS = {
+    "id": Run.id,
+    "name": Run.name,
+    "status": Run.status,
+    "algo": Run.algo,
+    "env_id": Run.env_id,
+    "score": Run.score,
+    "created_at": Run.created_at,
+    "started_at": Run.started_at,
+    "finished_at": Run.finished_at,
+    "progress": Run.progress_done,
+}
+"""Columns a run listing may be sorted by (ties broken by id)."""
+_SUMMARY_COLUMNS = [
+    getattr(Run, name)
+    for name in RunSummary.model_fields
+    if name not in ("seed", "tags")
+]
+
+
+@dataclass(frozen=True)
+class RunFilter:
+    """Which runs a listing keeps (every field left empty keeps all)."""
+
+    statuses: Sequence[str] = ()
+    algo: str | None = None
+    env_id: str | None = None
+    sweep_id: int | None = None
+    tags: Sequence[str] = ()
+    """Parts of tags: the run has a tag containing each (case-insensitive)."""
+    name_part: str | None = None
+    ids: Sequence[int] = ()
+
+    def where(self) -> list[Any]:
+        """The filter as SQL conditions."""
+        where: list[Any] = []
+        if self.statuses:
+            where.append(Run.status.in_(self.statuses))
+        if self.algo:
+            where.append(Run.algo == self.algo)
+        if self.env_id:
+            where.append(Run.env_id == self.env_id)
+        if self.sweep_id is not None:
+            where.append(Run.sweep_id == self.sweep_id)
+        for part in (t.strip() for t in self.tags):
+            if part:
+                matching = func.lower(RunTag.tag).contains(
+                    part.lower(), autoescape=True
+                )
+                where.append(Run.id.in_(select(RunTag.run_id).where(matching)))
+        if self.name_part:
+            where.append(Run.name.contains(self.name_part, autoescape=True))
+        if self.ids:
+            where.append(Run.id.in_(self.ids))
+        return where
+
+
+def run_summaries(
+    session: Session,
+    keep: RunFilter,
+    sort: str,
+    order: Literal["asc", "desc"],
+    offset: int,
+    limit: int,
+) -> tuple[list[dict[str, Any]], int]:
+    """One page of run summaries (as ``RunSummary`` fields, tags in name order)
+    and how many runs the filter keeps. Runs without a value of the sort
+    column come last in either order."""
+    where = keep.where()
+    column = RUN_SORT_COLUMNS[sort]
+    direction = column.asc() if order == "asc" else column.desc()
+    tie = Run.id.asc() if order == "asc" else Run.id.desc()
+    rows = session.execute(
+        select(*_SUMMARY_COLUMNS, Run.config["seed"].as_integer().label("seed"))
+        .where(*where)
+        .order_by(column.is_(None), direction, tie)
+        .offset(offset)
+        .limit(limit)
+    ).mappings()
+    data = [dict(r, tags=[]) for r in rows]
+    by_id = {r["id"]: r for r in data}
+    if by_id:
+        tags = select(RunTag.run_id, RunTag.tag).where(RunTag.run_id.in_(by_id))
+        for run_id, name in session.execute(tags.order_by(RunTag.tag)):
+            by_id[run_id]["tags"].append(name)
+    count = session.scalar(select(func.count()).select_from(Run).where(*where))
+    return data, count or 0
+
+
+def run_metric_points(session: Session, run_id: int) -> list[tuple[int, str, float]]:
+    """Every metric point of a run as ``(step, key, value)``, by step."""
+    rows = session.execute(
+        select(Metric.step, MetricKey.name, Metric.value)
+        .join(MetricKey, MetricKey.id == Metric.key_id)
+        .where(Metric.run_id == run_id)
+        .order_by(Metric.step)
+    )
+    return [(step, key, value) for step, key, value in rows]
+
+
+# -- rollouts ----------------------------------------------------------------
+
+
+def run_rollouts(session: Session, run_id: int) -> list[Rollout]:
+    """A run's recorded evaluation episodes, oldest first."""
+    stmt = select(Rollout).where(Rollout.run_id == run_id).order_by(Rollout.id)
+    return list(session.scalars(stmt))
+
+
+def latest_rollout(session: Session, run_id: int) -> Rollout | None:
+    """A run's newest recorded evaluation episode, or None."""
+    return session.scalar(
+        select(Rollout)
+        .where(Rollout.run_id == run_id)
+        .order_by(Rollout.id.desc())
+        .limit(1)
+    )
+
+
+def run_rollout(session: Session, run_id: int, rollout_id: int) -> Rollout | None:
+    """Rollout ``rollout_id`` if it is one of run ``run_id``'s, else None."""
+    rollout = session.get(Rollout, rollout_id)
+    return rollout if rollout is not None and rollout.run_id == run_id else None
+
+
+# -- datasets ----------------------------------------------------------------
+
+
+def dataset_named(session: Session, name: str) -> int | None:
+    """The id of the dataset called ``name``, or None."""
+    return session.scalar(select(Dataset.id).where(Dataset.name == name))
+
+
+def datasets(
+    session: Session, env_id: str | None, offset: int, limit: int
+) -> tuple[list[Dataset], int]:
+    """One page of datasets, newest first (of one task when ``env_id``), and
+    how many there are."""
+    where = [Dataset.env_id == env_id] if env_id else []
+    rows = session.scalars(
+        select(Dataset)
+        .where(*where)
+        .order_by(Dataset.id.desc())
+        .offset(offset)
+        .limit(limit)
+    )
+    count = session.scalar(select(func.count()).select_from(Dataset).where(*where))
+    return list(rows), count or 0
+
+
+def trajectories(
+    session: Session, dataset_id: int, offset: int, limit: int
+) -> list[Trajectory]:
+    """One page of a dataset's trajectory index, in order."""
+    return list(
+        session.scalars(
+            select(Trajectory)
+            .where(Trajectory.dataset_id == dataset_id)
+            .order_by(Trajectory.index)
+            .offset(offset)
+            .limit(limit)
+        )
+    )
+
+
+def trajectory(session: Session, dataset_id: int, index: int) -> Trajectory | None:
+    """Trajectory ``index`` of a dataset, or None."""
+    return session.scalar(
+        select(Trajectory).where(
+            Trajectory.dataset_id == dataset_id, Trajectory.index == index
+        )
+    )
+
+
+# -- labels ------------------------------------------------------------------
+
+
+def label_set_named(session: Session, dataset_id: int, name: str) -> LabelSet | None:
+    """The label set of a dataset called ``name``, or None."""
+    return session.scalars(
+        select(LabelSet).where(LabelSet.dataset_id == dataset_id, LabelSet.name == name)
+    ).first()
+
+
+def label_sets(session: Session, dataset_id: int | None) -> list[LabelSet]:
+    """Label-set versions by name and version (of one dataset when given)."""
+    where = [LabelSet.dataset_id == dataset_id] if dataset_id is not None else []
+    stmt = select(LabelSet).where(*where).order_by(LabelSet.name, LabelSet.version)
+    return list(session.scalars(stmt))
+
+
+def segment_history(session: Session, label_set_id: int) -> list[LabelSegment]:
+    """Every segment of a label set, superseded ones included, oldest first."""
+    stmt = (
+        select(LabelSegment)
+        .where(LabelSegment.label_set_id == label_set_id)
+        .order_by(LabelSegment.id)
+    )
+    return list(session.scalars(stmt))
