@@ -41,7 +41,7 @@ DIST = ROOT / "frontend" / "dist"
 UPLOT = ROOT / "frontend" / "node_modules" / "uplot" / "dist" / "uPlot.iife.min.js"
 RESULT = ROOT / "benchmarks" / "results" / "dashboard.md"
 sys.path.insert(0, str(ROOT))
-from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS  # noqa: E402
+from pcail_service.testing import CHROMIUM, CHROMIUM_ARGS  # noqa: E402
 
 PASSWORD = "bench-password"
 FIRST_ROW = """

@@ -23,20 +23,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--episodes", type=int, default=20)
     args = parser.parse_args()
-    from argon2 import PasswordHasher
-
-    from pcail_service import security
-    from tests.pcail_service.conftest import make_settings, start_api
-    from tests.pcail_service.test_drive import (
-        FAST,
-        SEED,
+    from pcail_service.testing import (
+        DRIVE_FAST,
+        DRIVE_SEED,
         aim_at_target,
+        cheap_password_hashes,
         connect,
         drive,
+        make_settings,
         open_session,
+        start_api,
     )
 
-    security._hasher = PasswordHasher(time_cost=1, memory_cost=8, parallelism=1)
+    cheap_password_hashes()
     tmp = Path(tempfile.mkdtemp())
     api = start_api(make_settings(tmp, f"sqlite:///{tmp / 'db.sqlite'}"))
     with api.client:
@@ -45,7 +44,9 @@ def main() -> None:
             "/drive/datasets",
             json={"name": "disk", "env_id": "pcail/USVRecon-v0"},
         ).json()
-        session = open_session(api, ds["id"], layout_seed=SEED, time_scale=FAST)
+        session = open_session(
+            api, ds["id"], layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST
+        )
         with connect(api, session) as ws:
             for n in range(1, args.episodes + 1):
                 drive(ws, aim_at_target)

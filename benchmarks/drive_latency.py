@@ -39,7 +39,7 @@ import httpx
 from service_common import ROOT, database, free_port, login, process, service_env, setup
 
 sys.path.insert(0, str(ROOT))
-from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS
+from pcail_service.testing import CHROMIUM, CHROMIUM_ARGS
 
 USV = "pcail/USVRecon-v0"
 SEED = 27

@@ -49,7 +49,7 @@ def test_service_sweep_submits_a_field_sweep(tmp_path) -> None:
 
     import uvicorn
 
-    from tests.pcail_service.conftest import make_settings, start_api
+    from pcail_service.testing import make_settings, start_api
 
     rng = np.random.default_rng(0)
     dataset = tmp_path / "demos.npz"

@@ -34,19 +34,10 @@ from typing import Any
 import httpx
 import pytest
 
+from pcail_service.testing import CHROMIUM, CHROMIUM_ARGS
+
 ROOT = Path(__file__).resolve().parents[2]
 ARTIFACTS = ROOT / "test-artifacts"
-CHROMIUM = Path("/usr/bin/chromium")
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--use-gl=swiftshader",
-    "--enable-unsafe-swiftshader",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--no-first-run",
-]
 ROLES = ("admin", "researcher", "labeler")
 PASSWORD = "e2e-password"
 """Every account's password; the emails are ``<role>@example.org``."""

@@ -28,7 +28,7 @@ from pcail.envs import USV_ENV_ID
 from pcail.replay.poses import frame_poses
 from pcail.replay.scene_file import read_replay
 from pcail.replay.tasks import frame_period
-from tests.e2e.stack import CHROMIUM, CHROMIUM_ARGS
+from pcail_service.testing import CHROMIUM, CHROMIUM_ARGS
 from tests.pcail.replay.recorded import record
 
 ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"

@@ -8,7 +8,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from tests.conftest import PEER_DEMOS
+from pcail_service.testing import Api, make_settings, start_api
 
 PG_ADMIN_URL = os.environ.get(
     "PCAIL_TEST_PG_URL", "postgresql://postgres@127.0.0.1:5432/test"
@@ -59,73 +59,6 @@ def db_url(request) -> str:
 def pendulum_file(peer_demos) -> str:
     """PN-GAIL's Pendulum mixture (five 200-step trajectories)."""
     return str(peer_demos / "pn-gail" / "Pendulum-v1_mixture.npy")
-
-
-def make_settings(tmp_path, url: str, **changes):
-    """Settings of a throwaway service under ``tmp_path``."""
-    from pcail_service.settings import Settings
-
-    values = {
-        "data_dir": tmp_path / "var",
-        "database_url": url,
-        "admin_password": "admin-password",
-        "reaper_interval_s": 0,
-        "bundled_datasets_dir": tmp_path / "no-bundled",
-        "suite_datasets": False,
-        "dataset_roots": [tmp_path, PEER_DEMOS],
-        **changes,
-    }
-    return Settings(**values)
-
-
-class Api:
-    """A TestClient of a migrated service with one user per role."""
-
-    def __init__(self, client, settings) -> None:
-        self.client = client
-        self.settings = settings
-        self.tokens = {}
-
-    def login(self, email: str, password: str) -> str:
-        r = self.client.post(
-            "/api/v1/auth/login", data={"username": email, "password": password}
-        )
-        assert r.status_code == 200, r.text
-        return r.json()["access_token"]
-
-    def as_(self, role: str) -> dict[str, str]:
-        return {"Authorization": f"Bearer {self.tokens[role]}"}
-
-    def call(self, method: str, path: str, role: str = "researcher", **kwargs):
-        headers = {**self.as_(role), **kwargs.pop("headers", {})}
-        return self.client.request(method, f"/api/v1{path}", headers=headers, **kwargs)
-
-
-def start_api(settings) -> Api:
-    from fastapi.testclient import TestClient
-
-    from pcail_service.main import create_app
-    from pcail_service.server import prepare
-
-    prepare(settings)
-    client = TestClient(create_app(settings))
-    api = Api(client, settings)
-    api.tokens["admin"] = api.login(settings.admin_email, "admin-password")
-    for role in ("researcher", "labeler"):
-        r = api.call(
-            "POST",
-            "/users",
-            "admin",
-            json={
-                "email": f"{role}@x.org",
-                "password": "password-1",
-                "role": role,
-                "must_change_password": False,
-            },
-        )
-        assert r.status_code == 201, r.text
-        api.tokens[role] = api.login(f"{role}@x.org", "password-1")
-    return api
 
 
 @pytest.fixture

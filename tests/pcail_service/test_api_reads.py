@@ -9,7 +9,7 @@ import pytest
 from pcail_service import metrics
 from pcail_service.db import session_factory
 from pcail_service.models import Run, RunTag
-from tests.pcail_service.conftest import make_settings, start_api
+from pcail_service.testing import make_settings, start_api
 
 
 @pytest.fixture

@@ -8,7 +8,7 @@ from fastapi.testclient import TestClient
 
 from pcail_service.main import create_app
 from pcail_service.server import prepare
-from tests.pcail_service.conftest import make_settings
+from pcail_service.testing import make_settings
 
 LINK = r"""(?:src|href|url)\s*[=:]\s*['"]([^'"]+)['"]"""
 

@@ -13,7 +13,7 @@ from pcail.cli.main import main
 from pcail.config import TrainConfig
 from pcail.config_files import read_config_file
 from pcail.data.bundle import BUNDLED_DIR
-from tests.pcail_service.conftest import Api, make_settings, start_api
+from pcail_service.testing import Api, make_settings, start_api
 
 TINY = {
     "algo": "gail",

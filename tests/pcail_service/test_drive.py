@@ -23,19 +23,17 @@ from pcail.envs.usv.layout import Layout
 from pcail.envs.usv.planner import plan_route
 from pcail.train import run as train
 from pcail_service.drive.mixing import mix_thrusters
+from pcail_service.testing import (
+    DRIVE_FAST,
+    DRIVE_SEED,
+    aim_at_target,
+    connect,
+    drive,
+    open_session,
+    steer_to,
+)
 
-SEED = 27
-FAST = 10.0
 CASES = Path(__file__).parents[2] / "frontend/src/pages/drive/mixing-cases.json"
-
-
-def steer_to(pose: list[float], point: np.ndarray) -> tuple[float, float]:
-    """Keyboard-like operator: full throttle when roughly facing ``point``."""
-    dx, dy = point - np.asarray(pose[:2])
-    error = np.arctan2(dy, dx) - pose[2]
-    bearing = -np.degrees(np.arctan2(np.sin(error), np.cos(error)))  # + starboard
-    steering = 1.0 if bearing > 8 else -1.0 if bearing < -8 else 0.0
-    return (1.0 if abs(bearing) < 50 else 0.0), steering
 
 
 class RouteFollower:
@@ -51,11 +49,6 @@ class RouteFollower:
         return steer_to(state["pose"], self.route[0])
 
 
-def aim_at_target(layout: dict):
-    target = np.asarray(layout["target"])
-    return lambda state: steer_to(state["pose"], target)
-
-
 @pytest.fixture
 def recording(api) -> dict:
     r = api.call(
@@ -66,45 +59,6 @@ def recording(api) -> dict:
     assert r.status_code == 201, r.text
     assert r.json()["n_trajectories"] == 0 and r.json()["source"] == "drive"
     return r.json()
-
-
-def open_session(api, dataset_id: int, role: str = "labeler", **extra) -> dict:
-    body = {"env_id": "pcail/USVRecon-v0", "dataset_id": dataset_id, **extra}
-    r = api.call("POST", "/drive/sessions", role, json=body)
-    assert r.status_code == 201, r.text
-    return r.json()
-
-
-def connect(api, session: dict, role: str = "labeler"):
-    return api.client.websocket_connect(
-        f"{session['websocket']}?access_token={api.tokens[role]}"
-    )
-
-
-def drive(ws, operator_for) -> tuple[dict, list[dict], dict]:
-    """One episode: start, answer every state with the operator's input."""
-    ws.send_json({"type": "start"})
-    episode = ws.receive_json()
-    assert episode["type"] == "episode"
-    operator = operator_for(episode["layout"])
-    states, seq = [episode["state"]], 0
-    while True:
-        message = ws.receive_json()
-        if message["type"] == "end":
-            return episode, states, message
-        assert message["type"] == "state", message
-        states.append(message)
-        throttle, steering = operator(message)
-        seq += 1
-        ws.send_json(
-            {
-                "type": "input",
-                "throttle": throttle,
-                "steering": steering,
-                "seq": seq,
-                "device": "keyboard",
-            }
-        )
 
 
 def trajectories(api, dataset_id: int) -> list[dict]:
@@ -135,12 +89,12 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
     api, recording, tmp_path
 ) -> None:
     ds_id = recording["id"]
-    session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
+    session = open_session(api, ds_id, layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST)
     with connect(api, session) as ws:
         first, states, crash = drive(ws, aim_at_target)
         second, states2, arrival = drive(ws, RouteFollower)
     assert first["layout"] == second["layout"]  # the fixed layout
-    assert first["control_period"] == 0.5 and first["time_scale"] == FAST
+    assert first["control_period"] == 0.5 and first["time_scale"] == DRIVE_FAST
     assert crash["outcome"] == "collision" and crash["trajectory"] == 0
     assert crash["metrics"]["collision"] and not crash["metrics"]["success"]
     assert crash["metrics"]["min_clearance"] < 0
@@ -162,7 +116,7 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
     meta = rows[1]["meta"]
     assert meta["operator"] == "labeler@x.org" and meta["session"] == session["id"]
     assert meta["episode"] == 1 and meta["devices"] == ["keyboard"]
-    assert meta["layout_seed"] == SEED and meta["end_reason"] == "done"
+    assert meta["layout_seed"] == DRIVE_SEED and meta["end_reason"] == "done"
     assert meta["path_efficiency"] == pytest.approx(metrics["path_efficiency"])
     assert "ret" not in rows[1]  # a labeler sees no return (docs/api.md)
 
@@ -208,7 +162,9 @@ def test_collision_then_target_are_stored_with_outcomes_and_metrics(
 
 
 def test_closed_connection_leaves_a_truncated_trajectory(api, recording) -> None:
-    session = open_session(api, recording["id"], layout_seed=SEED, time_scale=FAST)
+    session = open_session(
+        api, recording["id"], layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST
+    )
     with connect(api, session) as ws:
         ws.send_json({"type": "start"})
         assert ws.receive_json()["type"] == "episode"
@@ -234,7 +190,11 @@ def test_closed_connection_leaves_a_truncated_trajectory(api, recording) -> None
 
 def test_stop_and_practice_summary(api, recording) -> None:
     session = open_session(
-        api, recording["id"], "researcher", layout_seed=SEED, time_scale=FAST
+        api,
+        recording["id"],
+        "researcher",
+        layout_seed=DRIVE_SEED,
+        time_scale=DRIVE_FAST,
     )
     with connect(api, session, "researcher") as ws:
         drive(ws, aim_at_target)
@@ -267,7 +227,9 @@ def test_stop_and_practice_summary(api, recording) -> None:
 
 
 def test_malformed_messages_are_refused_and_lose_nothing(api, recording) -> None:
-    session = open_session(api, recording["id"], layout_seed=SEED, time_scale=FAST)
+    session = open_session(
+        api, recording["id"], layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST
+    )
     with connect(api, session) as ws:
         for bad, field in (
             ("not json", "message"),
@@ -377,14 +339,14 @@ def test_server_shutdown_stores_the_running_episode(tmp_path, sqlite_url) -> Non
     from websockets.sync.client import connect as ws_connect
 
     from pcail_service.main import create_app
-    from tests.pcail_service.conftest import make_settings, start_api
+    from pcail_service.testing import make_settings, start_api
 
     settings = make_settings(tmp_path, sqlite_url)
     api = start_api(settings)
     ds = api.call(
         "POST", "/drive/datasets", json={"name": "d", "env_id": "pcail/USVRecon-v0"}
     ).json()
-    session = open_session(api, ds["id"], layout_seed=SEED, time_scale=FAST)
+    session = open_session(api, ds["id"], layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST)
     server = uvicorn.Server(
         uvicorn.Config(
             create_app(settings), host="127.0.0.1", port=0, log_level="warning"
@@ -412,7 +374,9 @@ def test_an_episode_that_cannot_be_stored_is_reported_and_the_session_goes_on(
     api, recording
 ) -> None:
     Path(recording["path"]).unlink()  # the dataset's file is lost
-    session = open_session(api, recording["id"], layout_seed=SEED, time_scale=FAST)
+    session = open_session(
+        api, recording["id"], layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST
+    )
     with connect(api, session) as ws:
         ws.send_json({"type": "start"})
         assert ws.receive_json()["type"] == "episode"
@@ -439,7 +403,7 @@ def test_old_recording_versions_are_pruned_unless_a_run_uses_them(
         return sorted((api.settings.artifacts_root / "datasets").rglob("*.npz"))
 
     ds_id = recording["id"]
-    session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
+    session = open_session(api, ds_id, layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST)
     with connect(api, session) as ws:
         for _ in range(3):
             drive(ws, aim_at_target)
@@ -455,7 +419,7 @@ def test_old_recording_versions_are_pruned_unless_a_run_uses_them(
         },
     )
     assert run.status_code == 202, run.text
-    session = open_session(api, ds_id, layout_seed=SEED, time_scale=FAST)
+    session = open_session(api, ds_id, layout_seed=DRIVE_SEED, time_scale=DRIVE_FAST)
     with connect(api, session) as ws:
         drive(ws, aim_at_target)
         drive(ws, aim_at_target)

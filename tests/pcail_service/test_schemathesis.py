@@ -11,7 +11,7 @@ import schemathesis
 from hypothesis import HealthCheck, given, settings
 from schemathesis.checks import not_a_server_error
 
-from tests.pcail_service.conftest import make_settings, start_api
+from pcail_service.testing import make_settings, start_api
 
 
 @pytest.fixture(scope="module")

@@ -23,7 +23,7 @@ import pytest
 from pcail_service.db import session_factory
 from pcail_service.models import Run
 from pcail_service.server import prepare
-from tests.pcail_service.conftest import make_settings
+from pcail_service.testing import make_settings
 
 ADMIN = {"username": "admin@localhost", "password": "admin-password"}
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pcail_service.suite_datasets import BENCH_DIR
-from tests.pcail_service.conftest import make_settings, start_api
+from pcail_service.testing import make_settings, start_api
 
 USV_CACHED = BENCH_DIR / "paper-core" / "datasets" / "usv-operators-s0.npz"
 """The USV operators' set, generated (and cached) by the first paper-core run."""

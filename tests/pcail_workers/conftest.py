@@ -15,15 +15,13 @@ from pathlib import Path
 
 import pytest
 
+from pcail_service.testing import Api, make_settings, start_api
 from tests.pcail_service.conftest import (  # noqa: F401  (fixtures)
     REDIS_URL,
-    Api,
     _cheap_password_hashes,
-    make_settings,
     pendulum_file,
     pg_url,
     sqlite_url,
-    start_api,
 )
 
 FAST = {

@@ -7,8 +7,8 @@ from pcail_service.artifacts import make_store
 from pcail_service.db import session_factory
 from pcail_service.models import Run
 from pcail_service.server import prepare
+from pcail_service.testing import make_settings
 from pcail_workers.reporter import DatabaseReporter
-from tests.pcail_service.conftest import make_settings
 
 
 def test_progress_is_written_with_the_iterations_points(tmp_path, sqlite_url):

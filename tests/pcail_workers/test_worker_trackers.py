@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.pcail_service.conftest import make_settings, start_api
+from pcail_service.testing import make_settings, start_api
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

@@ -21,7 +21,7 @@ from collections.abc import Iterator
 import httpx
 import pytest
 
-from tests.pcail_service.conftest import make_settings, start_api
+from pcail_service.testing import make_settings, start_api
 
 BUNDLED = "pcail/data/bundled/pendulum_mixture.npz"
 POOL = 15

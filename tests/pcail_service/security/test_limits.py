@@ -201,7 +201,7 @@ def test_security_headers_on_every_response(api) -> None:
 
 
 def test_postgresql_refuses_nothing_with_a_500(tmp_path, pg_url) -> None:
-    from tests.pcail_service.conftest import make_settings, start_api
+    from pcail_service.testing import make_settings, start_api
 
     api = start_api(make_settings(tmp_path, pg_url))
     with api.client:
