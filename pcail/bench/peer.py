@@ -21,16 +21,15 @@ the last 5 evaluations). Sides:
 
 Each finished cell is one small JSON file ``<root>/<task>/<side>/s<seed>.json``
 (config, score, wall time and the per-iteration curve of the keys the report
-reads), committed so that any clone resumes; run folders and the peer venv
-stay under ``runs/`` (ignored).
+reads; :class:`pcail.bench.store.CellRecords`), committed so that any clone
+resumes; run folders and the peer venv stay under ``runs/`` (ignored). The
+cells run in the suites' worker pool (:func:`pcail.bench.runner.run_parallel`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
-import multiprocessing as mp
-import os
 import shutil
 import time
 from collections.abc import Callable, Sequence
@@ -40,7 +39,8 @@ from typing import Any
 import numpy as np
 
 from pcail.bench.datasets import dataset_path
-from pcail.bench.store import comparable
+from pcail.bench.runner import run_parallel
+from pcail.bench.store import CellRecords, comparable
 from pcail.bench.suites import PENDULUM_PNGAIL, DatasetSpec, pairs_dataset
 from pcail.config import PPO_DEFAULTS, AlgoParams, PPOParams, TrainConfig
 
@@ -149,7 +149,7 @@ class Cell:
         return f"{self.task.key}/{self.side}/s{self.seed}"
 
     def path(self, root: Path) -> Path:
-        return root / f"{self.cell_id}.json"
+        return CellRecords(root).path(self.cell_id)
 
 
 def cells(
@@ -340,15 +340,11 @@ def is_current(cell: Cell, record: dict[str, Any] | None) -> bool:
 
 def stored_record(cell: Cell, root: Path) -> dict[str, Any] | None:
     """A cell's stored record, or None."""
-    path = cell.path(root)
-    return json.loads(path.read_text()) if path.is_file() else None
+    return CellRecords(root).read(cell.cell_id)
 
 
 def run_cell(job: tuple[Cell, str, str]) -> tuple[str, dict[str, Any] | str]:
     """One cell in a worker process: its record, or the error text."""
-    import torch
-
-    torch.set_num_threads(1)
     cell, root, run_root = job
     run_dir = Path(run_root) / cell.cell_id
     try:
@@ -361,11 +357,7 @@ def run_cell(job: tuple[Cell, str, str]) -> tuple[str, dict[str, Any] | str]:
             record = run_ppo(cell, run_dir)
     except Exception as exc:  # a failed cell is reported and the rest go on
         return cell.cell_id, f"{type(exc).__name__}: {exc}"
-    path = cell.path(Path(root))
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps({"cell": cell.cell_id, **record}))
-    tmp.replace(path)
+    CellRecords(root).write(cell.cell_id, record)
     return cell.cell_id, record
 
 
@@ -395,13 +387,8 @@ def run_cells(
     from tqdm import tqdm
 
     args = [(c, str(root), str(run_root)) for c in missing]
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-    with (
-        mp.get_context("spawn").Pool(jobs) as pool,
-        tqdm(total=len(missing), desc="peer cells", unit="cell") as bar,
-    ):
-        for cell_id, out in pool.imap_unordered(run_cell, args):
-            bar.update()
+    with tqdm(total=len(missing), desc="peer cells", unit="cell") as bar:
+        for cell_id, out in run_parallel(run_cell, args, jobs, bar):
             if isinstance(out, str):
                 failures[cell_id] = out
                 log(f"{cell_id}: failed: {out}")
@@ -422,15 +409,16 @@ def load_cells(
     """The stored records of ``tasks`` by cell id that match today's settings,
     and the ids of those stored under earlier settings (left out)."""
     by_key = {t.key: t for t in tasks}
+    store = CellRecords(root)
     records: dict[str, dict[str, Any]] = {}
     stale: list[str] = []
-    for path in sorted(root.glob("*/*/s*.json")):
-        task_key, side, seed = path.relative_to(root).with_suffix("").parts
+    for cell_id in store.cell_ids("*/*/s*"):
+        task_key, side, seed = cell_id.split("/")
         task = by_key.get(task_key)
         if task is None or side not in task.sides:
             continue
         cell = Cell(task, side, int(seed.removeprefix("s")))
-        record = json.loads(path.read_text())
+        record = store.read(cell_id)
         if is_current(cell, record):
             records[cell.cell_id] = record
         else:

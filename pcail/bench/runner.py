@@ -10,6 +10,9 @@ in the suite index as it arrives, and draws a progress bar: runs done, ETA,
 latest scores. A run that raises is recorded as failed and the suite goes
 on; interrupting the suite leaves every run's checkpoint, so the next
 invocation resumes it.
+
+:func:`run_parallel` is that pool on its own, for any picklable job function:
+``pcail bench peer`` runs its cells through it too.
 """
 
 from __future__ import annotations
@@ -18,8 +21,9 @@ import dataclasses
 import multiprocessing as mp
 import os
 import traceback
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from pcail.bench.datasets import DatasetUnavailable, dataset_path
 from pcail.bench.store import SuiteStore, compact_run
@@ -91,6 +95,10 @@ def plan(suite: Suite, store: SuiteStore) -> Plan:
     return Plan(done, jobs, unavailable)
 
 
+T = TypeVar("T")
+R = TypeVar("R")
+
+
 def _init_worker() -> None:
     os.environ["OMP_NUM_THREADS"] = "1"
     import torch
@@ -119,6 +127,21 @@ def execute(job: Job) -> dict[str, Any]:
     return {"run_id": job.run_id, "status": "done", "result": result.to_dict()}
 
 
+def run_parallel(
+    fn: Callable[[T], R], items: Sequence[T], jobs: int, bar: Any
+) -> Iterator[R]:
+    """``fn`` of each item in a ``spawn`` pool of at most ``jobs`` worker
+    processes with one torch thread each; the outcomes as they arrive, the
+    progress bar ``bar`` advanced after each."""
+    if not items:
+        return
+    context = mp.get_context("spawn")
+    with context.Pool(min(jobs, len(items)), _init_worker) as pool:
+        for out in pool.imap_unordered(fn, items):
+            yield out
+            bar.update(1)
+
+
 def run_suite(
     suite: Suite, root: str | Path, *, jobs: int = 2, progress: bool = True
 ) -> Outcome:
@@ -139,12 +162,8 @@ def run_suite(
     )
     failed = 0
     try:
-        if todo.jobs:
-            context = mp.get_context("spawn")
-            with context.Pool(min(jobs, len(todo.jobs)), _init_worker) as pool:
-                for out in pool.imap_unordered(execute, todo.jobs):
-                    failed += _record(store, out, bar)
-                    bar.update(1)
+        for out in run_parallel(execute, todo.jobs, jobs, bar):
+            failed += _record(store, out, bar)
     finally:
         bar.close()
     return Outcome(

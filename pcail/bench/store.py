@@ -1,4 +1,6 @@
-"""The suite folder: run folders, the suite index, and what is left to run.
+"""The bench stores: a suite's folder (:class:`SuiteStore`: run folders, the
+suite index, what is left to run) and ``pcail bench peer``'s cell records
+(:class:`CellRecords`: one JSON file per cell), both written atomically.
 
 Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
 
@@ -165,6 +167,48 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
+def write_json(path: Path, data: Any, **dump: Any) -> None:
+    """Write ``data`` as JSON to ``path`` atomically (a reader sees the old
+    file or the new one, never half of it); ``dump`` goes to ``json.dumps``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(f".tmp{os.getpid()}")
+    tmp.write_text(json.dumps(data, **dump))
+    tmp.replace(path)
+
+
+def read_json(path: Path) -> Any | None:
+    """The JSON in ``path``, or None when it is missing or unreadable."""
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+class CellRecords:
+    """One JSON record per cell, ``<root>/<cell id>.json``, where a cell id is
+    a relative path (``pcail bench peer``: ``<task>/<side>/s<seed>``)."""
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+
+    def path(self, cell_id: str) -> Path:
+        """The file of one cell's record."""
+        return self.root / f"{cell_id}.json"
+
+    def read(self, cell_id: str) -> dict[str, Any] | None:
+        """A cell's record, or None."""
+        return read_json(self.path(cell_id))
+
+    def write(self, cell_id: str, record: dict[str, Any]) -> None:
+        """Store a cell's record (it gains ``"cell": cell_id`` first)."""
+        write_json(self.path(cell_id), {"cell": cell_id, **record})
+
+    def cell_ids(self, pattern: str) -> list[str]:
+        """The ids of the stored records matching ``pattern`` (a glob of ids)."""
+        found = sorted(self.root.glob(f"{pattern}.json"))
+        return [p.relative_to(self.root).with_suffix("").as_posix() for p in found]
+
+
 class SuiteStore:
     """Reads and writes one suite folder (see the module docstring)."""
 
@@ -199,18 +243,12 @@ class SuiteStore:
 
     def result(self, run_id: str) -> dict[str, Any] | None:
         """A cell's ``result.json``, or None."""
-        try:
-            return json.loads((self.run_dir(run_id) / "result.json").read_text())
-        except (OSError, ValueError):
-            return None
+        return read_json(self.run_dir(run_id) / "result.json")
 
     def index(self) -> dict[str, dict[str, Any]]:
         """Every cell's last recorded outcome, by run id."""
-        try:
-            data = json.loads(self.index_path.read_text())
-        except (OSError, ValueError):
-            return {}
-        return dict(data.get("runs", {}))
+        data = read_json(self.index_path)
+        return dict(data.get("runs", {})) if isinstance(data, dict) else {}
 
     def record(self, run_id: str, status: str, **fields: Any) -> None:
         """Set a cell's outcome in the index (atomic rewrite)."""
@@ -220,9 +258,9 @@ class SuiteStore:
             "updated": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
             **fields,
         }
-        self.root.mkdir(parents=True, exist_ok=True)
-        tmp = self.index_path.with_suffix(f".tmp{os.getpid()}")
-        tmp.write_text(
-            json.dumps({"suite": self.suite, "runs": runs}, indent=1, sort_keys=True)
+        write_json(
+            self.index_path,
+            {"suite": self.suite, "runs": runs},
+            indent=1,
+            sort_keys=True,
         )
-        tmp.replace(self.index_path)
