@@ -5,8 +5,14 @@ seeds, named like its run folders without the seed
 (``hopper-2iwil/pcail/lf200``). Its config is the suite's own
 (:meth:`pcail.bench.suites.Suite.config`) on the registered dataset, tagged
 ``paper-cell:<cell>`` so that a run's page finds the stored result beside it.
-Stored results are the suite's committed index
-(``benchmarks/results/bench/paper-core/index.json``): the finished seeds.
+Stored results are the suite's committed store
+(``benchmarks/results/bench/paper-core``): a seed counts as a current result
+only when :meth:`pcail.bench.store.SuiteStore.state` calls it done, as the
+report does (its stored config and method version are the suite's current
+ones); a seed the index holds a result of that is not done was made under
+earlier settings and is listed apart (``earlier_results``), out of the mean
+and spread. The spread is the sample standard deviation (``ddof=1``), the
+report's.
 """
 
 from __future__ import annotations
@@ -17,7 +23,8 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from pcail.bench.suites import PAPER_CORE
+from pcail.bench.store import SuiteStore
+from pcail.bench.suites import PAPER_CORE, RunSpec
 from pcail_service.suite_datasets import BENCH_DIR, registry_name
 
 INDEX = BENCH_DIR / "paper-core" / "index.json"
@@ -37,40 +44,50 @@ def stored_runs(path: Path = INDEX) -> dict[str, Any]:
     return _index(path, path.stat().st_mtime)
 
 
-def _results(stored: dict[str, Any], cell: str) -> list[dict[str, Any]]:
-    out = []
-    for seed in PAPER_CORE.seeds:
-        entry = stored.get(f"{cell}/s{seed}") or {}
+def _results(
+    stored: dict[str, Any], seeds: list[RunSpec], store: SuiteStore
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """A cell's stored seeds: (current ones, ones made under earlier settings)."""
+    current, earlier = [], []
+    for spec in seeds:
+        entry = stored.get(spec.run_id) or {}
         result = entry.get("result") or {}
-        if entry.get("status") == "done" and isinstance(result.get("score"), float):
-            out.append(
-                {
-                    "seed": seed,
-                    "score": result["score"],
-                    "timesteps": int(result.get("timesteps", 0)),
-                    "wall_s": float(result.get("wall_s", 0.0)),
-                }
-            )
-    return out
+        if entry.get("status") != "done" or not isinstance(result.get("score"), float):
+            continue
+        done = store.state(spec.run_id, PAPER_CORE.config(spec, "-")) == "done"
+        (current if done else earlier).append(
+            {
+                "seed": spec.seed,
+                "score": result["score"],
+                "timesteps": int(result.get("timesteps", 0)),
+                "wall_s": float(result.get("wall_s", 0.0)),
+            }
+        )
+    return current, earlier
 
 
-def paper_cells(dataset_ids: dict[str, int]) -> list[dict[str, Any]]:
+def paper_cells(
+    dataset_ids: dict[str, int], root: Path = INDEX.parent
+) -> list[dict[str, Any]]:
     """Every cell of ``paper-core`` with its config and stored results.
 
     Args:
         dataset_ids: Registered dataset names -> ids (a cell whose dataset is
             not registered has ``dataset_id`` None).
+        root: The suite's store (its ``index.json`` and run folders).
     """
-    stored = stored_runs()
+    store = SuiteStore(root, PAPER_CORE.name)
+    stored = stored_runs(store.index_path)
+    by_cell: dict[str, list[RunSpec]] = {}
+    for run in PAPER_CORE.runs():
+        by_cell.setdefault(run.run_id.rsplit("/", 1)[0], []).append(run)
     out = []
-    for spec in PAPER_CORE.runs():
-        if spec.seed != PAPER_CORE.seeds[0]:
-            continue
-        cell = spec.run_id.rsplit("/", 1)[0]
+    for cell, seeds in by_cell.items():
+        spec = min(seeds, key=lambda s: PAPER_CORE.seeds.index(s.seed))
         name = registry_name(spec.task.dataset)
         config = PAPER_CORE.config(spec, name).to_dict()
         config["tags"] = ["paper-core", f"{TAG_PREFIX}{cell}"]
-        results = _results(stored, cell)
+        results, earlier = _results(stored, seeds, store)
         scores = [r["score"] for r in results]
         out.append(
             {
@@ -86,8 +103,9 @@ def paper_cells(dataset_ids: dict[str, int]) -> list[dict[str, Any]]:
                 "iterations": spec.task.iterations,
                 "config": config,
                 "results": results,
+                "earlier_results": earlier,
                 "score_mean": statistics.fmean(scores) if scores else None,
-                "score_std": statistics.pstdev(scores) if len(scores) > 1 else None,
+                "score_std": statistics.stdev(scores) if len(scores) > 1 else None,
             }
         )
     return out

@@ -2412,6 +2412,8 @@ export interface components {
             };
             /** Results */
             results: components["schemas"]["StoredResult"][];
+            /** Earlier Results */
+            earlier_results: components["schemas"]["StoredResult"][];
             /** Score Mean */
             score_mean: number | null;
             /** Score Std */
@@ -2896,7 +2898,8 @@ export interface components {
         };
         /**
          * StoredResult
-         * @description One finished seed of a cell in the committed paper-core store.
+         * @description One finished seed of a cell in the committed paper-core store
+         *     (``earlier_results``: made under earlier settings, not in the mean).
          */
         StoredResult: {
             /** Seed */

@@ -17,6 +17,7 @@ const cell = {
     { seed: 0, score: -300, timesteps: 614400, wall_s: 1 },
     { seed: 1, score: -340, timesteps: 614400, wall_s: 1 },
   ],
+  earlier_results: [],
   score_mean: -320,
   score_std: 20,
 } as PaperCell;
@@ -27,8 +28,18 @@ describe("paper cells", () => {
     expect(cellOf(["paper-core"])).toBeNull();
   });
   it("says the stored result with its spread and seeds", () => {
-    expect(storedText(cell)).toBe("-320.0 ± 20.00 over 2 seeds");
+    expect(storedText(cell)).toBe("-320.0 ± 20.00 std over 2 seeds");
     expect(storedText({ ...cell, score_mean: null, results: [] })).toBe("no stored result yet");
+    expect(storedText({ ...cell, results: [cell.results[0]], score_mean: -300, score_std: null })).toBe("-300.0 over 1 seed");
+  });
+  it("names seeds made under earlier settings apart from the mean", () => {
+    const earlier = [{ seed: 2, score: -900, timesteps: 4096, wall_s: 1 }];
+    expect(storedText({ ...cell, earlier_results: earlier })).toBe(
+      "-320.0 ± 20.00 std over 2 seeds; 1 seed made under earlier settings left out",
+    );
+    expect(storedText({ ...cell, results: [], score_mean: null, score_std: null, earlier_results: earlier })).toBe(
+      "no current result (1 seed made under earlier settings)",
+    );
   });
   it("labels a cell with its budget and labels", () => {
     expect(cellLabel(cell)).toContain("614,400 steps · 20 % labeled");

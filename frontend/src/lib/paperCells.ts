@@ -25,12 +25,24 @@ export function cellOf(tags: string[]): string | null {
   return tag ? tag.slice(CELL_TAG.length) : null;
 }
 
-/** `-339.6 ± 12.0 over 5 seeds`, or why there is none. */
+function seeds(n: number): string {
+  return `${n} seed${n === 1 ? "" : "s"}`;
+}
+
+/**
+ * `-339.6 ± 12.0 std over 5 seeds` (the sample std, as the report), or why
+ * there is none; seeds stored under earlier settings are named apart, never
+ * in the mean.
+ */
 export function storedText(cell: PaperCell): string {
-  if (cell.score_mean === null || cell.score_mean === undefined) return "no stored result yet";
+  const earlier = cell.earlier_results.length;
+  const stale = earlier ? `${seeds(earlier)} made under earlier settings` : "";
+  if (cell.score_mean === null || cell.score_mean === undefined) {
+    return earlier ? `no current result (${stale})` : "no stored result yet";
+  }
   const n = cell.results.length;
-  const spread = cell.score_std !== null && cell.score_std !== undefined ? ` ± ${formatNumber(cell.score_std)}` : "";
-  return `${formatNumber(cell.score_mean)}${spread} over ${n} seed${n === 1 ? "" : "s"}`;
+  const spread = cell.score_std !== null && cell.score_std !== undefined ? ` ± ${formatNumber(cell.score_std)} std` : "";
+  return `${formatNumber(cell.score_mean)}${spread} over ${seeds(n)}${earlier ? `; ${stale} left out` : ""}`;
 }
 
 /** The option text of a cell in the Launch page's picker. */

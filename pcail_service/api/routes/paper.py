@@ -16,7 +16,8 @@ router = APIRouter(prefix="/paper", tags=["runs"])
 
 
 class StoredResult(BaseModel):
-    """One finished seed of a cell in the committed paper-core store."""
+    """One finished seed of a cell in the committed paper-core store
+    (``earlier_results``: made under earlier settings, not in the mean)."""
 
     seed: int
     score: float
@@ -39,6 +40,7 @@ class PaperCell(BaseModel):
     iterations: int
     config: dict[str, Any]
     results: list[StoredResult]
+    earlier_results: list[StoredResult]
     score_mean: float | None
     score_std: float | None
 

@@ -28,7 +28,15 @@ export function PaperResult({ run }: { run: RunPublic }) {
               <td>paper-core {cell.cell}</td>
               <td className="num">{cell.total_timesteps.toLocaleString("en-US")}</td>
               <td className="num">{storedText(cell)}</td>
-              <td>{cell.results.map((r) => `s${r.seed}: ${formatNumber(r.score)}`).join(", ") || "—"}</td>
+              <td>
+                {cell.results.map((r) => `s${r.seed}: ${formatNumber(r.score)}`).join(", ") || "—"}
+                {cell.earlier_results.length > 0 && (
+                  <div className="muted" data-testid="paper-earlier">
+                    made under earlier settings, not counted:{" "}
+                    {cell.earlier_results.map((r) => `s${r.seed}: ${formatNumber(r.score)}`).join(", ")}
+                  </div>
+                )}
+              </td>
             </tr>
             <tr>
               <td>this run ({run.status})</td>
