@@ -3,9 +3,11 @@
 A task's speed (timesteps per second of PCAIL, evaluations included) is the
 first of, in order:
 
-1. this service's finished runs of the task (``succeeded``, their timesteps
-   over their wall time; with two or more budgets, a line
-   ``wall = setup + steps / rate`` fitted through them);
+1. this service's finished PCAIL runs of the task of at least
+   :data:`MIN_MEASURED_STEPS` timesteps (``succeeded``, their timesteps over
+   their wall time; with two or more budgets, a line
+   ``wall = setup + steps / rate`` fitted through them): a shorter run is
+   mostly set-up time, and another method's speed is not PCAIL's;
 2. the committed ``paper-core`` store's finished PCAIL runs of the task
    (``benchmarks/results/bench/paper-core/index.json``: timesteps and wall
    seconds of each);
@@ -15,8 +17,10 @@ first of, in order:
 The presets of a task are ordered (quick < standard < paper): quick is about
 three minutes but never past PCAIL's schedule window (its schedule does not
 act, and the explanation says so), standard is twice the window, and paper is
-the ``paper-core`` budget of that task (Pendulum 300 iterations = 614,400
-timesteps; the MuJoCo tasks and the USV 1M, rounded up to whole iterations).
+the ``paper-core`` budget of that task, its ``total_timesteps`` as the suite
+configures it (Pendulum 614,400 = 300 iterations; the MuJoCo tasks and the
+USV 1,000,000, which training covers in whole iterations: Hopper's 489 of
+2,048 steps end at 1,001,472, and the explanation says so).
 """
 
 from __future__ import annotations
@@ -49,6 +53,12 @@ LIKE = {
     "Ant-v5": "Hopper-v5",
 }
 """Tasks without any measurement: whose speed stands in for theirs."""
+
+MEASURED_METHOD = "pcail"
+"""The method whose speed the presets' expected times are."""
+MIN_MEASURED_STEPS = 50_000
+"""Timesteps a finished run needs to measure speed by (set-up time dominates
+a shorter one: a 2,048-step run can spend half its wall time starting)."""
 
 QUICK_SECONDS = 180.0
 """The quick preset's target: about three minutes of training."""
@@ -93,14 +103,17 @@ def speed_of(env_id: str, finished: Sequence[tuple[int, float]] = ()) -> Speed:
     """The speed of ``env_id`` (module docstring's order).
 
     Args:
-        finished: (timesteps, wall seconds) of this service's finished runs of
-            the task.
+        finished: (timesteps, wall seconds) of this service's finished
+            :data:`MEASURED_METHOD` runs of the task; those under
+            :data:`MIN_MEASURED_STEPS` are not counted.
     """
-    done = [(s, w) for s, w in finished if s > 0 and w > 0]
+    done = [(s, w) for s, w in finished if s >= MIN_MEASURED_STEPS and w > 0]
     if done:
         rate, setup = _fit(done)
         runs = f"{len(done)} finished run{'s' if len(done) > 1 else ''}"
-        return Speed(rate, setup, f"measured on this service's {runs} of this task")
+        return Speed(
+            rate, setup, f"measured on this service's {runs} of PCAIL on this task"
+        )
     stored = [
         (int(r["timesteps"]), float(r["wall_s"]))
         for entry in stored_runs().values()
@@ -131,16 +144,18 @@ def presets_for(env_id: str, speed: Speed) -> list[Preset]:
     per_iter = steps_per_iteration(env_id)
     window = AlgoParams().window
 
-    def make(name: str, label: str, iterations: int, evals: int, why: str) -> Preset:
+    def make(
+        name: str, label: str, iterations: int, evals: int, why: str, total: int = 0
+    ) -> Preset:
         iterations = max(2, iterations)
-        total = iterations * per_iter
+        trained = iterations * per_iter
         return Preset(
             name=name,
             label=label,
-            total_timesteps=total,
+            total_timesteps=total or trained,
             eval_every=max(1, iterations // evals),
             iterations=iterations,
-            expected_s=round(speed.setup_s + total / speed.steps_per_s, 1),
+            expected_s=round(speed.setup_s + trained / speed.steps_per_s, 1),
             explanation=why,
         )
 
@@ -148,7 +163,13 @@ def presets_for(env_id: str, speed: Speed) -> list[Preset]:
         window, max(4, math.floor(QUICK_SECONDS * speed.steps_per_s / per_iter))
     )
     paper_steps = PAPER_STEPS.get(env_id, 1_000_000)
-    paper_iters = max(2 * window + 1, math.ceil(paper_steps / per_iter))
+    paper_iters = math.ceil(paper_steps / per_iter)
+    whole = (
+        ""
+        if paper_iters * per_iter == paper_steps
+        else f" (training runs whole iterations of {per_iter:,} steps, so it "
+        f"ends at {paper_iters * per_iter:,})"
+    )
     return [
         make(
             "quick",
@@ -171,6 +192,8 @@ def presets_for(env_id: str, speed: Speed) -> list[Preset]:
             "Paper budget",
             paper_iters,
             50,
-            f"paper-core's budget of this task: {paper_iters} iterations",
+            f"paper-core's budget of this task: {paper_steps:,} timesteps, "
+            f"{paper_iters} iterations{whole}",
+            paper_steps,
         ),
     ]

@@ -278,10 +278,62 @@ def test_a_new_run_with_a_deleted_runs_id_lists_its_metrics(api) -> None:
 def test_presets_follow_this_services_finished_runs_of_the_task() -> None:
     from pcail_service.presets import presets_for, speed_of
 
-    speed = speed_of("Pendulum-v1", [(8192, 9.0), (81920, 45.0)])
-    assert speed.source == "measured on this service's 2 finished runs of this task"
-    assert speed.steps_per_s == pytest.approx(73728 / 36.0)
+    speed = speed_of("Pendulum-v1", [(81920, 45.0), (163840, 85.0), (2048, 30.0)])
+    assert speed.source == (
+        "measured on this service's 2 finished runs of PCAIL on this task"
+    )
+    assert speed.steps_per_s == pytest.approx(81920 / 40.0)  # not the 2,048 run
     assert speed.setup_s == pytest.approx(5.0)
     quick = presets_for("Pendulum-v1", speed)[0]
     expected = 5.0 + quick.total_timesteps / speed.steps_per_s
     assert quick.expected_s == pytest.approx(expected, abs=0.1)
+
+
+def test_presets_measure_speed_on_sizeable_pcail_runs_only(api) -> None:
+    """A 2,048-step run (mostly set-up) and a GAIL run would skew the estimate."""
+    import datetime as dt
+
+    start = dt.datetime(2026, 12, 1, tzinfo=dt.UTC)
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        for algo, steps, wall in [
+            ("pcail", 2048, 30.0),
+            ("gail", 100_000, 10.0),
+            ("pcail", 100_000, 50.0),
+        ]:
+            session.add(
+                Run(
+                    algo=algo,
+                    env_id="Pendulum-v1",
+                    config={"algo": algo},
+                    status="succeeded",
+                    progress_done=steps,
+                    started_at=start,
+                    finished_at=start + dt.timedelta(seconds=wall),
+                )
+            )
+        session.commit()
+    tasks = {t["env_id"]: t for t in api.call("GET", "/presets", "labeler").json()}
+    pendulum = tasks["Pendulum-v1"]
+    assert pendulum["speed_source"] == (
+        "measured on this service's 1 finished run of PCAIL on this task"
+    )
+    assert pendulum["steps_per_s"] == pytest.approx(2000.0)
+
+
+def test_the_paper_preset_is_the_suites_configured_budget() -> None:
+    from pcail.bench.suites import PAPER_CORE
+    from pcail_service.paper_cells import paper_cells
+    from pcail_service.presets import presets_for, speed_of
+
+    cells = {c["env_id"]: c for c in paper_cells({})}
+    for task in PAPER_CORE.tasks:
+        env_id = task.dataset.env_id
+        paper = presets_for(env_id, speed_of(env_id))[2]
+        assert paper.total_timesteps == task.total_timesteps
+        assert paper.total_timesteps == cells[env_id]["config"]["total_timesteps"]
+        assert paper.iterations == task.iterations
+    hopper = presets_for("Hopper-v5", speed_of("Hopper-v5"))[2]
+    assert hopper.total_timesteps == 1_000_000
+    assert "whole iterations of 2,048 steps, so it ends at 1,001,472" in (
+        hopper.explanation
+    )

@@ -45,10 +45,13 @@ FINISHED_RUNS = 50
 
 
 def _finished(session: Session) -> dict[str, list[tuple[int, float]]]:
-    """(timesteps, wall seconds) of the newest succeeded runs of every task."""
+    """(timesteps, wall seconds) of the newest succeeded PCAIL runs of every task
+    of at least ``presets.MIN_MEASURED_STEPS`` timesteps."""
     rows = session.execute(
         select(Run.env_id, Run.progress_done, Run.started_at, Run.finished_at)
         .where(Run.status == RunStatus.succeeded.value)
+        .where(Run.algo == presets.MEASURED_METHOD)
+        .where(Run.progress_done >= presets.MIN_MEASURED_STEPS)
         .where(Run.started_at.is_not(None), Run.finished_at.is_not(None))
         .order_by(Run.id.desc())
         .limit(20 * FINISHED_RUNS)
