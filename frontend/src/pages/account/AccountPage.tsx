@@ -111,7 +111,9 @@ function PasswordForm() {
   );
 }
 
-function TokenForm({ onMade }: { onMade: (secret: string) => void }) {
+type Secret = { id: number; token: string };
+
+function TokenForm({ onMade }: { onMade: (secret: Secret) => void }) {
   const client = useQueryClient();
   const [name, setName] = useState("");
   const [days, setDays] = useState("90");
@@ -126,7 +128,7 @@ function TokenForm({ onMade }: { onMade: (secret: string) => void }) {
     onSuccess: (made) => {
       setName("");
       setPassword("");
-      onMade(made.token);
+      onMade({ id: made.id, token: made.token });
       void client.invalidateQueries({ queryKey: ["tokens"] });
     },
   });
@@ -176,9 +178,9 @@ function TokenForm({ onMade }: { onMade: (secret: string) => void }) {
   );
 }
 
-function Tokens() {
+export function Tokens() {
   const client = useQueryClient();
-  const [secret, setSecret] = useState<string | null>(null);
+  const [secret, setSecret] = useState<Secret | null>(null);
   const tokens = useQuery({
     queryKey: ["tokens"],
     queryFn: () => unwrap(api.GET("/api/v1/auth/tokens")),
@@ -186,7 +188,11 @@ function Tokens() {
   const revoke = useMutation({
     mutationFn: (id: number) =>
       unwrap(api.DELETE("/api/v1/auth/tokens/{token_id}", { params: { path: { token_id: id } } })),
-    onSuccess: () => void client.invalidateQueries({ queryKey: ["tokens"] }),
+    onSuccess: (_, id) => {
+      // a revoked token's secret is worth nothing: take it off the screen
+      setSecret((shown) => (shown?.id === id ? null : shown));
+      void client.invalidateQueries({ queryKey: ["tokens"] });
+    },
   });
   const scripts = (tokens.data ?? []).filter((t) => t.name !== "login" && t.name !== "browser");
   return (
@@ -201,7 +207,7 @@ function Tokens() {
       {secret && (
         <div role="status" className="secret">
           <p>Copy this token now; it is not shown again:</p>
-          <code aria-label="New token">{secret}</code>
+          <code aria-label="New token">{secret.token}</code>
         </div>
       )}
       {revoke.error && (

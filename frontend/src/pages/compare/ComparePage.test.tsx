@@ -27,6 +27,7 @@ function renderPage(url: string, runs: RunPublic[], missing: { id: number; why: 
   const ids = runs.map((r) => r.id).concat(missing.map((m) => m.id));
   client.setQueryData(["runs", "compare", ids], { data: runs, missing });
   client.setQueryData(["algorithms"], METHODS);
+  client.setQueryData(["datasets", "all"], { data: [{ id: 1, name: "suite/pendulum-pngail" }], count: 1 });
   for (const id of ids) {
     client.setQueryData(["metric-keys", id], []);
     client.setQueryData(["metrics", id, ["eval/return_mean", "time/timesteps"]], { series: [] });
@@ -55,8 +56,8 @@ describe("ComparePage", () => {
     ]);
     const table = screen.getByRole("table", { name: "Final scores" });
     const rows = within(table).getAllByRole("row").map((r) => r.textContent);
-    expect(rows).toContain("pcail (budget 8,192 steps)-900.0 ± 0.0 (1)");
-    expect(rows).toContain("pcail (budget 81,920 steps)-200.0 ± 0.0 (1)");
+    expect(rows).toContain("pcail (budget 8,192 steps)-900.0 (1)");
+    expect(rows).toContain("pcail (budget 81,920 steps)-200.0 (1)");
   });
 
   it("diffs only the fields each method reads", () => {
@@ -72,6 +73,13 @@ describe("ComparePage", () => {
     expect(fields).not.toContain("params.window"); // only pcail reads it
     expect(within(diff).getAllByText("not read by pcail")).toHaveLength(1); // pcail's disc_lr
     expect(screen.queryByRole("list", { name: "Runs kept apart" })).toBeNull();
+  });
+
+  it("names a run's dataset by its registered name, not its file", () => {
+    renderPage("/compare?ids=1", [run(1, "gail", {}, -900)]);
+    const table = screen.getByRole("table", { name: "Compared runs" });
+    expect(within(table).getByText("suite/pendulum-pngail")).toBeInTheDocument();
+    expect(within(table).queryByText(/p\.npz/)).toBeNull();
   });
 
   it("reports ids that name no run and parts that are not ids", () => {

@@ -72,7 +72,12 @@ export function ComparePage() {
   });
   const algorithms = useQuery({ queryKey: ["algorithms"], queryFn: () => unwrap(api.GET("/api/v1/algorithms")), staleTime: Infinity });
   const methods = algorithms.data ?? [];
-  const settingsOf = (r: RunPublic) => scoreSettings(r, methods.find((m) => m.name === r.algo));
+  const datasets = useQuery({
+    queryKey: ["datasets", "all"],
+    queryFn: () => unwrap(api.GET("/api/v1/datasets", { params: { query: { limit: 500 } } })),
+  });
+  const datasetNames = new Map((datasets.data?.data ?? []).map((d) => [d.id, d.name]));
+  const settingsOf = (r: RunPublic) => scoreSettings(r, methods.find((m) => m.name === r.algo), datasetNames);
   const metrics = useQueries({
     queries: ids.map((id) => ({
       queryKey: ["metrics", id, KEYS],

@@ -16,6 +16,6 @@ describe("ScoreTableView", () => {
     expect(within(rows[0]).getAllByRole("columnheader").map((c) => c.textContent)).toEqual(["Method", "Hopper-v5", "Pendulum-v1"]);
     expect(within(rows[1]).getAllByRole("cell").map((c) => c.textContent)).toEqual(["3100.0 ± 100.0 (2)", "—"]);
     expect(within(rows[1]).getByText("3100.0 ± 100.0").tagName).toBe("STRONG");
-    expect(within(rows[2]).getAllByRole("cell").map((c) => c.textContent)).toEqual(["1000.0 ± 0.0 (1)", "-200.0 ± 0.0 (1)"]);
+    expect(within(rows[2]).getAllByRole("cell").map((c) => c.textContent)).toEqual(["1000.0 (1)", "-200.0 (1)"]);
   });
 });

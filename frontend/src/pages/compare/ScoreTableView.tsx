@@ -1,4 +1,7 @@
-/** Final scores as the paper's Table I: methods as rows, tasks as columns, mean ± std. */
+/**
+ * Final scores as the paper's Table I: methods as rows, tasks as columns,
+ * mean ± std and the number of runs (one run: its score, no ±).
+ */
 import { formatNumber } from "../../lib/format";
 import type { ScoreTable } from "../../lib/stats";
 
@@ -25,7 +28,8 @@ export function ScoreTableView({ table }: { table: ScoreTable }) {
               {table.envs.map((e) => {
                 const cell = table.cells[a]?.[e];
                 if (!cell) return <td key={e} className="num muted">—</td>;
-                const text = `${formatNumber(cell.mean, 1)} ± ${formatNumber(cell.std, 1)}`;
+                const spread = cell.n > 1 ? ` ± ${formatNumber(cell.std, 1)}` : "";
+                const text = `${formatNumber(cell.mean, 1)}${spread}`;
                 return (
                   <td key={e} className="num" title={`${cell.n} run(s)`}>
                     {cell.mean === best(e) && table.algos.length > 1 ? <strong>{text}</strong> : text}

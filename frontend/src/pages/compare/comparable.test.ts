@@ -22,6 +22,11 @@ describe("scoreSettings", () => {
     expect(settingsOf(run(2, "pcail", {}, { label_set_id: 7 })).labels).toBe("label set 7");
     expect(settingsOf(run(3, "gail", { label_fraction: 0.5 }))).toEqual({ dataset: "p.npz (#1)", budget: "1,000,000 steps", labels: "no labels" });
   });
+  it("names the dataset by its registered name when it is known", () => {
+    const names = new Map([[1, "suite/pendulum-pngail"]]);
+    expect(scoreSettings(run(1, "gail"), METHODS[1], names).dataset).toBe("suite/pendulum-pngail");
+    expect(scoreSettings(run(2, "gail", {}, { dataset_id: 5 }), METHODS[1], names).dataset).toBe("p.npz (#5)");
+  });
 });
 
 describe("poolRuns", () => {

@@ -19,12 +19,21 @@ function defaultOf(method: Algorithm | undefined, name: string): unknown {
   return method?.fields.find((f) => f.name === name)?.default;
 }
 
-/** The settings of `run` that change its score (the task is its chart). */
-export function scoreSettings(run: RunPublic, method: Algorithm | undefined): Settings {
+/**
+ * The settings of `run` that change its score (the task is its chart); its
+ * dataset by its registered name (`datasetNames`, by id; names are unique),
+ * else by file and id.
+ */
+export function scoreSettings(
+  run: RunPublic,
+  method: Algorithm | undefined,
+  datasetNames: ReadonlyMap<number, string> = new Map(),
+): Settings {
   const config = run.config as Record<string, unknown>;
   const budget = Number(config.total_timesteps ?? defaultOf(method, "total_timesteps"));
   const file = String(config.dataset ?? "(none)").split("/").pop();
-  const dataset = run.dataset_id != null ? `${file} (#${run.dataset_id})` : String(file);
+  const named = run.dataset_id != null ? datasetNames.get(run.dataset_id) : undefined;
+  const dataset = named ?? (run.dataset_id != null ? `${file} (#${run.dataset_id})` : String(file));
   let labels = "no labels";
   if (method?.reads_labels ?? true) {
     const fraction = Number(config.label_fraction ?? defaultOf(method, "label_fraction"));

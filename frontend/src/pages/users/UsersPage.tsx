@@ -13,8 +13,8 @@ import { PASSWORD_MIN } from "../account/AccountPage";
 import "./users.css";
 
 const ROLES: Role[] = ["labeler", "researcher", "admin"];
-const ROLE_DOC: Record<Role, string> = {
-  labeler: "labels demonstrations, sees no scores",
+export const ROLE_DOC: Record<Role, string> = {
+  labeler: "labels demonstrations and sees runs and their scores, not the demonstrations' returns",
   researcher: "launches and compares runs",
   admin: "everything, and manages users",
 };

@@ -1,7 +1,7 @@
 import { fireEvent, render, screen, within } from "@testing-library/react";
 import { describe, expect, it } from "vitest";
 import type { UserPublic } from "../../api/client";
-import { UsersTable } from "./UsersPage";
+import { ROLE_DOC, UsersTable } from "./UsersPage";
 
 const user = (id: number, email: string, over: Partial<UserPublic> = {}): UserPublic => ({
   id, email, full_name: "", role: "researcher", is_active: true, must_change_password: false,
@@ -57,5 +57,12 @@ describe("UsersTable", () => {
     expect(sent).toEqual([]);
     fireEvent.click(screen.getByRole("button", { name: "Confirm new password for bob@lab.example" }));
     expect(sent).toEqual([[3, { password: "a long new passphrase" }]]);
+  });
+});
+
+describe("ROLE_DOC", () => {
+  it("says what a labeler sees: run scores yes, the demonstrations' returns no", () => {
+    expect(ROLE_DOC.labeler).not.toMatch(/no scores/);
+    expect(ROLE_DOC.labeler).toMatch(/scores, not the demonstrations' returns/);
   });
 });
