@@ -16,6 +16,7 @@ import { ConfigDownload } from "./ConfigDownload";
 import { Rollouts } from "./Rollouts";
 import { LabelSetName, RunDownloads, RunNotes, RunProgress, RunVersions } from "./RunExtras";
 import { PaperResult } from "./PaperResult";
+import { RunConfig } from "./RunConfig";
 import { RunCharts } from "./RunCharts";
 import { ACTIVE, useRun, useRunMetrics } from "./useRunData";
 import { Valuation } from "./Valuation";
@@ -183,7 +184,7 @@ function RunView({ runId }: { runId: number }) {
       <section aria-labelledby="config-title">
         <h2 id="config-title">Config</h2>
         <ConfigDownload run={r} />
-        <pre className="log" aria-label="Run config">{JSON.stringify(r.config, null, 2)}</pre>
+        <RunConfig run={r} />
       </section>
 
       <section aria-labelledby="versions-title">
