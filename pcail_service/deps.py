@@ -14,6 +14,7 @@ from typing import Annotated
 from urllib.parse import urlsplit
 
 from fastapi import Depends, HTTPException, Path, Query, Request, status
+from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
 from sqlalchemy.orm import Session
 
@@ -23,6 +24,7 @@ from pcail_service.crud import lookup_user
 from pcail_service.db import session_factory
 from pcail_service.models import Role, Rollout, Run, User
 from pcail_service.queue import RunQueue
+from pcail_service.ratelimit import LoginLimiter
 from pcail_service.run_feed import RunFeeds
 from pcail_service.security import token_hash
 from pcail_service.settings import Settings
@@ -31,9 +33,9 @@ from pcail_service.streams import StreamCaller, StreamSlots
 oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
 
 
-def get_settings_dep(request: Request) -> Settings:
-    """The settings the app was made with."""
-    return request.app.state.settings
+def get_settings_dep(connection: HTTPConnection) -> Settings:
+    """The settings the app was made with (for requests and websockets)."""
+    return connection.app.state.settings
 
 
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
@@ -48,9 +50,9 @@ def get_db(settings: SettingsDep) -> Iterator[Session]:
 SessionDep = Annotated[Session, Depends(get_db)]
 
 
-def get_artifacts(request: Request) -> ArtifactStore:
+def get_artifacts(connection: HTTPConnection) -> ArtifactStore:
     """The app's artifact store (datasets, run outputs, recordings)."""
-    return request.app.state.artifacts
+    return connection.app.state.artifacts
 
 
 ArtifactsDep = Annotated[ArtifactStore, Depends(get_artifacts)]
@@ -78,6 +80,14 @@ def get_run_feeds(request: Request) -> RunFeeds:
 
 
 RunFeedsDep = Annotated[RunFeeds, Depends(get_run_feeds)]
+
+
+def get_login_limiter(request: Request) -> LoginLimiter:
+    """The sign-in throttle shared by every API process."""
+    return request.app.state.login_limiter
+
+
+LoginLimiterDep = Annotated[LoginLimiter, Depends(get_login_limiter)]
 
 
 SESSION_COOKIE = "pcail_session"

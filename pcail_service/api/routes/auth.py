@@ -17,6 +17,7 @@ from pcail_service.deps import (
     SESSION_COOKIE,
     CurrentUser,
     Id,
+    LoginLimiterDep,
     SameOriginSignIn,
     SessionDep,
     SettingsDep,
@@ -65,10 +66,6 @@ def revoke_all(session: Session, user_id: int, keep: int | None = None) -> None:
     session.execute(update(ApiToken).where(*where).values(revoked_at=datetime.now(UTC)))
 
 
-def _limiter(request: Request) -> LoginLimiter:
-    return request.app.state.login_limiter
-
-
 def _too_many(wait: int) -> HTTPException:
     return HTTPException(
         status.HTTP_429_TOO_MANY_REQUESTS,
@@ -77,13 +74,14 @@ def _too_many(wait: int) -> HTTPException:
     )
 
 
-async def _authenticate(request: Request, session: Session, form: LoginForm) -> User:
+async def _authenticate(
+    request: Request, session: Session, form: LoginForm, limiter: LoginLimiter
+) -> User:
     """The user of a correct email and password, throttled (429) and timed alike.
 
     A wrong password, an unknown email and a deactivated account all answer
     the same 401 after the same argon2 work.
     """
-    limiter = _limiter(request)
     email = form.username.strip().lower()[:255]
     client = request.client.host if request.client else "?"
     wait = limiter.retry_after(email, client)
@@ -127,14 +125,18 @@ def _session_expiry(settings: Settings) -> datetime:
     },
 )
 async def login(
-    request: Request, session: SessionDep, settings: SettingsDep, form: LoginForm
+    request: Request,
+    session: SessionDep,
+    settings: SettingsDep,
+    form: LoginForm,
+    limiter: LoginLimiterDep,
 ) -> LoginToken:
     """Exchange email (``username``) and password for a bearer token.
 
     Emails are compared case-insensitively. Repeated failures of an account
     or an address are answered 429 with ``Retry-After``.
     """
-    user = await _authenticate(request, session, form)
+    user = await _authenticate(request, session, form, limiter)
     expires = _session_expiry(settings)
     _, secret = await run_in_threadpool(_issue, session, user, "login", expires)
     return LoginToken(
@@ -181,6 +183,7 @@ async def open_session(
     session: SessionDep,
     settings: SettingsDep,
     form: LoginForm,
+    limiter: LoginLimiterDep,
 ) -> SessionPublic:
     """Sign a browser in: the token goes to an HttpOnly, SameSite cookie.
 
@@ -188,7 +191,7 @@ async def open_session(
     signed by the cookie must send the ``pcail_csrf`` cookie's value as the
     ``X-CSRF-Token`` header.
     """
-    user = await _authenticate(request, session, form)
+    user = await _authenticate(request, session, form, limiter)
     expires = _session_expiry(settings)
     _, secret = await run_in_threadpool(_issue, session, user, "browser", expires)
     csrf = set_session_cookies(response, request, secret, expires)
@@ -287,7 +290,11 @@ def _maker_expiry(session: Session, request: Request) -> datetime | None:
 
 
 async def _may_outlive_maker(
-    request: Request, settings: Settings, user: User, password: str | None
+    request: Request,
+    settings: Settings,
+    limiter: LoginLimiter,
+    user: User,
+    password: str | None,
 ) -> bool:
     """Whether the new token may outlive its maker: the operator allows it, or
     the caller typed their password (throttled like a sign-in; 403 if wrong)."""
@@ -295,7 +302,6 @@ async def _may_outlive_maker(
         return True
     if password is None:
         return False
-    limiter = _limiter(request)
     client = request.client.host if request.client else "?"
     wait = limiter.retry_after(user.email, client)
     if wait:
@@ -322,6 +328,7 @@ async def create_token(
     request: Request,
     session: SessionDep,
     settings: SettingsDep,
+    limiter: LoginLimiterDep,
     user: CurrentUser,
 ) -> ApiTokenSecret:
     """Make a named API token; its secret is shown only in this answer.
@@ -340,7 +347,7 @@ async def create_token(
     maker_ends = await run_in_threadpool(_maker_expiry, session, request)
     longer = maker_ends is None or expires > maker_ends
     if longer and not await _may_outlive_maker(
-        request, settings, user, body.current_password
+        request, settings, limiter, user, body.current_password
     ):
         ends = f"{maker_ends:%Y-%m-%d %H:%M} UTC" if maker_ends else "unknown"
         raise HTTPException(

@@ -20,7 +20,6 @@ from pcail.config import ConfigError
 from pcail.envs.usv.batched import TaskParams
 from pcail_service import crud
 from pcail_service.api.routes.datasets import name_taken
-from pcail_service.artifacts import ArtifactStore
 from pcail_service.db import session_factory
 from pcail_service.deps import (
     SESSION_COOKIE,
@@ -30,6 +29,7 @@ from pcail_service.deps import (
     Labeler,
     Researcher,
     SessionDep,
+    SettingsDep,
     _user_of,
 )
 from pcail_service.drive import recording
@@ -46,7 +46,6 @@ from pcail_service.schemas.drive import (
     PracticeSummary,
     RecordingDatasetCreate,
 )
-from pcail_service.settings import Settings
 
 router = APIRouter(prefix="/drive", tags=["drive"])
 WS_PATH = "/api/v1/drive/sessions/{id}/ws"
@@ -186,14 +185,17 @@ def practice_summary(
 
 @router.websocket("/sessions/{session_id}/ws")
 async def drive_socket(
-    websocket: WebSocket, session_id: Id, access_token: str | None = None
+    websocket: WebSocket,
+    session_id: Id,
+    settings: SettingsDep,
+    store: ArtifactsDep,
+    access_token: str | None = None,
 ) -> None:
     """Drive the session's episodes (protocol: :mod:`pcail_service.drive.connection`).
 
     Browsers are signed in by the session cookie (from the page's own origin
     only); scripts may pass ``?access_token=`` (never written to the log).
     """
-    settings: Settings = websocket.app.state.settings
     factory = session_factory(settings.sqlalchemy_url)
     token = access_token
     if token is None:
@@ -218,7 +220,6 @@ async def drive_socket(
             JSONResponse({"detail": str(exc)}, status_code=exc.status)
         )
         return
-    store: ArtifactStore = websocket.app.state.artifacts
     cache = Path(settings.work_root) / "cache"
 
     def persist(ended: Ended) -> int | None:
