@@ -21,6 +21,7 @@ from typing import Any, Literal, get_args, get_type_hints
 from pcail.methods import METHOD_SPECS
 from pcail.params import (
     DEFAULT_UPPER,
+    UNBOUNDED_BELOW,
     AlgoParams,
     Bounds,
     ConfigError,
@@ -232,7 +233,7 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
         )
     kwargs: dict[str, Any] = {}
     for name, value in data.items():
-        bounds = bounds_of(fields[name])
+        bounds = bounds_of(fields[name]) or UNBOUNDED_BELOW
         kwargs[name] = _coerce(hints[name], value, f"{prefix}{name}", bounds)
     missing = [
         n

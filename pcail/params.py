@@ -88,7 +88,7 @@ class Bounds:
 
 
 UNBOUNDED_BELOW = Bounds(low=None)
-"""The bounds of a number field that declares none."""
+"""What a JSON number in a field that declares no bounds is checked against."""
 
 
 def bounded(default: T, bounds: Bounds) -> T:
@@ -112,18 +112,22 @@ def unit(default: T) -> T:
     return bounded(default, Bounds(0.0, 1.0, low_open=False, interval=True))
 
 
-def bounds_of(field: dataclasses.Field[Any]) -> Bounds:
-    """The bounds a field declares (:data:`UNBOUNDED_BELOW` if none)."""
-    bounds: Bounds = field.metadata.get("bounds", UNBOUNDED_BELOW)
+def bounds_of(field: dataclasses.Field[Any]) -> Bounds | None:
+    """The bounds a number field declares; None for any other field."""
+    bounds: Bounds | None = field.metadata.get("bounds")
     return bounds
 
 
 def check_fields(obj: Any, prefix: str = "") -> None:
     """Check every number field of a config dataclass against its bounds."""
     for field in dataclasses.fields(obj):
-        value = getattr(obj, field.name)
-        if value is not None:
-            bounds_of(field).check(value, f"{prefix}{field.name}")
+        bounds, value = bounds_of(field), getattr(obj, field.name)
+        if bounds is None:
+            continue
+        name = f"{prefix}{field.name}"
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ConfigError(name, f"must be a number, got {value!r}")
+        bounds.check(value, name)
 
 
 def field_docs(cls: type) -> dict[str, str]:

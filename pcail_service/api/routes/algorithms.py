@@ -10,7 +10,7 @@ from fastapi import APIRouter, HTTPException, status
 
 from pcail.config import AlgoParams, PPOParams, TrainConfig
 from pcail.methods import METHOD_SPECS
-from pcail.params import bounds_of, field_docs
+from pcail.params import UNBOUNDED_BELOW, bounds_of, field_docs
 from pcail_service.deps import Labeler
 from pcail_service.schemas.meta import AlgorithmPublic, ConfigField
 
@@ -37,7 +37,7 @@ def _constraints(
     if typing.get_origin(hint) is typing.Literal:
         out["choices"] = [str(a) for a in args]
     elif hint in (int, float) or (out["nullable"] and set(args) & {int, float}):
-        bounds = bounds_of(field)
+        bounds = bounds_of(field) or UNBOUNDED_BELOW
         out.update(
             minimum=bounds.low,
             maximum=bounds.high,
