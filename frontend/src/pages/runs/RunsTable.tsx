@@ -1,10 +1,16 @@
-/** The runs table: sortable headers, row selection and per-run actions. */
+/**
+ * The runs table: sortable headers, row selection and per-run actions. It
+ * fits its box (runs.css): long names and tags are cut (whole on hover), and
+ * the lower-priority columns (Duration, then Seed and Tags) go first as the
+ * window narrows, so Status, Score, Progress and Actions stay in view at 800 px.
+ */
 import { Link } from "react-router-dom";
 import type { RunSummary } from "../../api/client";
 import { ConfirmButton } from "../../components/ConfirmButton";
 import { StatusBadge } from "../../components/StatusBadge";
 import { formatDuration, formatNumber, runSeconds } from "../../lib/format";
 import { formatCount, runProgress } from "../../lib/progress";
+import "./runs.css";
 
 export type SortKey = "id" | "name" | "status" | "algo" | "env_id" | "score" | "started_at" | "progress";
 export type Sort = { key: SortKey; order: "asc" | "desc" };
@@ -24,17 +30,18 @@ export function actionsFor(run: Pick<RunSummary, "status">): RunAction[] {
   return out;
 }
 
-const COLUMNS: { key: SortKey | null; label: string; num?: boolean }[] = [
+/** `col` names a column that a narrow window hides (runs.css). */
+const COLUMNS: { key: SortKey | null; label: string; num?: boolean; col?: string }[] = [
   { key: "id", label: "ID", num: true },
   { key: "name", label: "Name" },
   { key: "status", label: "Status" },
   { key: "algo", label: "Algorithm" },
   { key: "env_id", label: "Environment" },
-  { key: null, label: "Seed", num: true },
-  { key: null, label: "Tags" },
+  { key: null, label: "Seed", num: true, col: "col-seed" },
+  { key: null, label: "Tags", col: "col-tags" },
   { key: "score", label: "Score", num: true },
   { key: "progress", label: "Progress" },
-  { key: "started_at", label: "Duration", num: true },
+  { key: "started_at", label: "Duration", num: true, col: "col-duration" },
 ];
 
 type Props = {
@@ -51,7 +58,7 @@ type Props = {
 
 export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, onAction, busy }: Props) {
   return (
-    <table className="grid" aria-label="Runs">
+    <table className="grid runs-table" aria-label="Runs">
       <thead>
         <tr>
           <th>
@@ -60,7 +67,7 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
           {COLUMNS.map((c) => (
             <th
               key={c.label}
-              className={c.num ? "num" : undefined}
+              className={[c.num ? "num" : "", c.col ?? ""].join(" ").trim() || undefined}
               aria-sort={c.key && sort.key === c.key ? (sort.order === "asc" ? "ascending" : "descending") : undefined}
             >
               {c.key ? (
@@ -111,9 +118,11 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
                 <StatusBadge status={run.status} />
               </td>
               <td>{run.algo}</td>
-              <td>{run.env_id}</td>
-              <td className="num">{seed ?? "—"}</td>
-              <td className="clip" title={run.tags.join(", ") || undefined}>
+              <td className="clip" title={run.env_id}>
+                {run.env_id}
+              </td>
+              <td className="num col-seed">{seed ?? "—"}</td>
+              <td className="clip col-tags" title={run.tags.join(", ") || undefined}>
                 {run.tags.map((t) => (
                   <span key={t} className="tag">
                     {t}
@@ -121,7 +130,7 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
                 ))}
               </td>
               <td className="num">{formatNumber(run.score)}</td>
-              <td>
+              <td className="col-progress">
                 <progress aria-label={`Progress of run ${run.id}`} max={p.total || 1} value={p.total ? p.done : 0} />{" "}
                 <span className="muted" title={`${formatCount(p.done)} of ${formatCount(p.total)} timesteps`}>
                   {Math.floor(100 * p.fraction)}%
@@ -129,7 +138,7 @@ export function RunsTable({ runs, selected, onToggle, sort, onSort, canManage, o
                   {run.status === "running" && p.etaS !== null ? ` · ${formatDuration(p.etaS)} left` : ""}
                 </span>
               </td>
-              <td className="num">{formatDuration(runSeconds(run))}</td>
+              <td className="num col-duration">{formatDuration(runSeconds(run))}</td>
               {canManage && (
                 <td className="actions">
                   {actionsFor(run).map((action) =>
