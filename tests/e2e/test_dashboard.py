@@ -205,7 +205,11 @@ def test_runs_table_filters_sorts_and_compares(stack, browser_page) -> None:
         "() => [...document.querySelectorAll('tr[data-run-id]')]"
         ".every(r => r.children[4].textContent === 'gail')"
     )
-    assert table.locator("tbody tr").count() == 2
+    shown = {
+        int(r.get_attribute("data-run-id"))
+        for r in table.locator("tbody tr[data-run-id]").all()
+    }  # other tests on the shared stack add gail runs of their own
+    assert set(made[:2]) <= shown and not set(made[2:]) & shown
     page.get_by_label("Algorithm", exact=True).select_option(label="any")
     page.get_by_role("button", name="Sort by score").click()  # highest first
     page.wait_for_url("**sort=score**")
