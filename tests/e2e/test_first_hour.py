@@ -10,6 +10,7 @@ at 800 px in the dark theme. Screenshots: ``test-artifacts/first-hour-*.png``.
 from __future__ import annotations
 
 import io
+import re
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from tests.conftest import peer_demos_skip_reason
 from tests.e2e.stack import shot
 
 CELL = "pendulum-pngail/pcail/lf200"
+STORED = re.compile(r"± [\d.,]+ std over 5 seeds|5 seeds made under earlier settings")
 
 
 def _bare_dataset(stack) -> int:
@@ -51,7 +53,8 @@ def test_the_papers_cell_launches_and_shows_its_stored_result(
     page.get_by_role("button", name="Use the paper's cell").click()
     chosen = page.get_by_test_id("paper-cell-chosen")
     expect(chosen).to_contain_text(CELL)
-    expect(chosen).to_contain_text("over 5 seeds")
+    # the seeds the report counts, or those made under earlier settings, apart
+    expect(chosen).to_contain_text(STORED)
     assert (
         page.get_by_label("Dataset")
         .locator("option:checked")
