@@ -81,7 +81,7 @@ export function UploadForm({ onUploaded }: Props) {
         </p>
         <details>
           <summary>Example (docs/datasets.md, "Your own demonstrations")</summary>
-          <pre aria-label="Example dataset file">{EXAMPLE}</pre>
+          <pre aria-label="Example upload">{EXAMPLE}</pre>
         </details>
       </div>
       <div className="toolbar">
