@@ -48,7 +48,8 @@ def _results(
     stored: dict[str, Any], seeds: list[RunSpec], store: SuiteStore
 ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
     """A cell's stored seeds: (current ones, ones made under earlier settings)."""
-    current, earlier = [], []
+    current: list[dict[str, Any]] = []
+    earlier: list[dict[str, Any]] = []
     for spec in seeds:
         entry = stored.get(spec.run_id) or {}
         result = entry.get("result") or {}
