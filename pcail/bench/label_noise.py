@@ -4,7 +4,7 @@ Every cell is a label-using method on one task, seed and *label condition*:
 
 - ``clean``: the simulated labels of every other suite (20 % of the
   transitions, :func:`pcail.data.labels.simulate_labels` with the run's
-  seed exactly as :func:`pcail.train.step_labels` draws them), so these
+  seed exactly as :func:`pcail.run_inputs.step_labels` draws them), so these
   cells are the ones ``paper-core`` and ``ablation`` already hold;
 - ``flip20`` / ``flip40``: the same label set with 20 / 40 % of its
   segments flipped (:func:`pcail.data.label_noise.flip_labels`);
@@ -140,7 +140,7 @@ def label_file(root: Path, cell: NoisyCell) -> Path:
 
 def noisy_labels(config: TrainConfig, condition: LabelCondition):
     """The label set a cell trains on: the run's simulated labels (the draw
-    of :func:`pcail.train.step_labels`), made wrong by ``condition``."""
+    of :func:`pcail.run_inputs.step_labels`), made wrong by ``condition``."""
     from pcail.data.label_noise import flip_labels, labeler_consensus
     from pcail.data.labels import simulate_labels
     from pcail.data.loading import load_dataset

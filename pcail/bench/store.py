@@ -41,7 +41,7 @@ from typing import Any, Literal
 
 from pcail.bench.suites import uses_labels
 from pcail.config import METHOD_VERSIONS, NEVER_TERMINATES, PARAMS_USED, TrainConfig
-from pcail.train import current_inputs_hash
+from pcail.run_inputs import current_inputs_hash
 
 State = Literal["done", "resume", "fresh"]
 

@@ -12,7 +12,8 @@ import pytest
 from pcail.config import PPO_DEFAULTS, AlgoParams, TrainConfig
 from pcail.data.loading import load_dataset
 from pcail.reporting import read_metrics
-from pcail.train import run, step_labels
+from pcail.run_inputs import step_labels
+from pcail.train import run
 from pcail.trainer.setup import return_range
 
 PARAMS = AlgoParams(

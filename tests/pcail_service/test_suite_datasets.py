@@ -49,8 +49,14 @@ def test_suite_datasets_are_registered_with_source_and_licence(
         assert pendulum["total_timesteps"] == 614_400
         assert pendulum["iterations"] == 300
         assert pendulum["dataset_id"] == by_name["suite/pendulum-pngail"]["id"]
-        assert [r["seed"] for r in pendulum["results"]] == [0, 1, 2, 3, 4]
-        assert pendulum["score_mean"] < 0
+        # a seed counts once the store calls it done under today's settings;
+        # the others are listed apart, made under earlier settings
+        current = [r["seed"] for r in pendulum["results"]]
+        earlier = [r["seed"] for r in pendulum["earlier_results"]]
+        assert sorted(current + earlier) == [0, 1, 2, 3, 4]
+        gail = cells["pendulum-pngail/gail/nolabels"]
+        assert [r["seed"] for r in gail["results"]] == [0, 1, 2, 3, 4]
+        assert gail["score_mean"] < 0 and gail["earlier_results"] == []
         assert cells["hopper-2iwil/gail/nolabels"]["label_fraction"] is None
         assert "hopper-2iwil/airl/nolabels" not in cells
         assert api.call("GET", "/paper/cells", "labeler").status_code == 403

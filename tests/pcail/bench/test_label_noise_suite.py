@@ -12,7 +12,7 @@ from pcail.bench import label_noise as ln
 from pcail.bench.suites import PAPER_CORE
 from pcail.data.bundle import bundled_dataset_path
 from pcail.data.loading import load_dataset
-from pcail.train import step_labels
+from pcail.run_inputs import step_labels
 
 
 def test_matrix_has_every_condition_and_shares_clean_cells_with_paper_core():

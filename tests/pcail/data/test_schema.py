@@ -11,7 +11,7 @@ import pytest
 from pcail.data.dataset import DatasetError
 from pcail.data.loading import load_dataset
 from pcail.data.schema import from_arrays, from_trajectories
-from pcail.train import step_labels
+from pcail.run_inputs import step_labels
 
 ENV = "MountainCarContinuous-v0"
 
