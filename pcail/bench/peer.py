@@ -419,7 +419,7 @@ def load_cells(
             continue
         cell = Cell(task, side, int(seed.removeprefix("s")))
         record = store.read(cell_id)
-        if is_current(cell, record):
+        if record is not None and is_current(cell, record):
             records[cell.cell_id] = record
         else:
             stale.append(cell.cell_id)
