@@ -29,7 +29,7 @@ from pcail.data import DatasetError
 from pcail.reporting import MultiReporter
 from pcail.trackers import Tracker, open_trackers
 from pcail.train import run as train
-from pcail_service import datasets, labels
+from pcail_service import datasets, label_store
 from pcail_service.artifacts import ArtifactStore, make_store
 from pcail_service.db import session_factory
 from pcail_service.models import Dataset, LabelSet, Run, RunStatus, Worker, utcnow
@@ -111,7 +111,7 @@ def prepare(
         if label_set is None:
             raise ConfigError("label_set_id", f"label set {run.label_set_id} is gone")
         path = out_dir / "labels.json"
-        path.write_text(json.dumps(labels.export(session, label_set), indent=1))
+        path.write_text(json.dumps(label_store.export(session, label_set), indent=1))
         label_file = str(path)
     return dataclasses.replace(config, dataset=dataset, label_file=label_file)
 

@@ -123,12 +123,12 @@ def test_labels_history_versions_coverage_and_runs(api, pendulum_file) -> None:
     )
     from pcail.data import load_dataset
     from pcail.data.labels import LabelSet as LibraryLabels
-    from pcail_service import labels
+    from pcail_service import label_store
     from pcail_service.db import session_factory
     from pcail_service.models import LabelSet
 
     with session_factory(api.settings.sqlalchemy_url)() as session:
-        exported = labels.export(session, session.get(LabelSet, ls["id"]))
+        exported = label_store.export(session, session.get(LabelSet, ls["id"]))
     steps = LibraryLabels.from_dict(exported).to_step_labels(
         load_dataset(pendulum_file)
     )

@@ -24,7 +24,7 @@ from pcail.data.label_formats import Format, read_label_set, write_label_set
 from pcail.data.labels import LabelError
 from pcail.data.labels import LabelSet as LabelFile
 from pcail_service import crud, suggest
-from pcail_service import labels as service
+from pcail_service import label_store as service
 from pcail_service.api.routes.campaigns import check_spans
 from pcail_service.api.routes.datasets import read_dataset_file
 from pcail_service.deps import (

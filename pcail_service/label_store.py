@@ -1,4 +1,4 @@
-"""Label sets: segment edits that keep history, versions, coverage, export."""
+"""Label-set storage: segment edits that keep history, versions, coverage, export."""
 
 from __future__ import annotations
 
