@@ -1,7 +1,7 @@
 """One factory for every task, used by the trainer, the evaluator and the viewer.
 
 ``make_env(env_id, seed=..., record=True)`` returns a gymnasium env; with
-``record`` the :class:`~pcail.envs.recording.StateRecorder` wrapper adds the
+``record`` the :class:`~pcail.envs.state_recorder.StateRecorder` wrapper adds the
 simulator state (MuJoCo ``qpos``/``qvel``, USV pose) of every step to ``info``
 so an episode can be replayed in 3D.
 """
@@ -13,7 +13,7 @@ from typing import Any
 import gymnasium as gym
 
 from pcail.envs import USV_ENV_ID
-from pcail.envs.recording import StateRecorder
+from pcail.envs.state_recorder import StateRecorder
 from pcail.tasks import check_env_id
 
 ENV_KWARGS: dict[str, dict[str, Any]] = {

@@ -51,7 +51,7 @@ def run_episode(
     """Roll out one episode on an env made with ``make_env(..., record=True)``.
 
     Args:
-        env: the task, wrapped by :class:`~pcail.envs.recording.StateRecorder`.
+        env: the task, wrapped by :class:`~pcail.envs.state_recorder.StateRecorder`.
         policy: deterministic policy, or None for uniformly random actions.
         seed: reset seed of the episode.
         rng: source of action noise and random actions.
