@@ -74,7 +74,7 @@ class RunDirReporter(JsonlReporter):
         self.rollout_dir = Path(out_dir) / "rollouts"
 
     def on_rollout(self, recording: Mapping[str, Any]) -> None:
-        from pcail.recordings import save_recording
+        from pcail.recording_files import save_recording
 
         episode = int(recording.get("episode", 0))
         name = f"iter_{recording['iteration']:06d}"

@@ -80,9 +80,9 @@ def _scalars(values: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def from_recording(recording: Mapping[str, Any]) -> Episode:
-    """An episode from a rollout recording (:mod:`pcail.recordings`).
+    """An episode from a rollout recording (:mod:`pcail.recording_files`).
 
-    Accepts the dict of :func:`pcail.recordings.load_recording` or its JSON
+    Accepts the dict of :func:`pcail.recording_files.load_recording` or its JSON
     form (lists instead of arrays), as the run service stores it.
     """
     reset_info = recording.get("reset_info") or {}

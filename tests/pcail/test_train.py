@@ -407,7 +407,7 @@ def test_pcail_on_the_usv_task_reports_task_metrics(tmp_path):
 
 
 def test_recorded_episodes_carry_learned_reward_and_pcail_scores(peer_demos, tmp_path):
-    from pcail.recordings import load_recording
+    from pcail.recording_files import load_recording
 
     run(pendulum(peer_demos, "pcail"), out_dir=tmp_path)
     recordings = sorted((tmp_path / "rollouts").glob("iter_*.npz"))

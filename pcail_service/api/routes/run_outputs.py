@@ -27,7 +27,7 @@ router = APIRouter(prefix="/runs", tags=["runs"])
 
 
 def read_recording(store: ArtifactStore, rollout: Rollout) -> dict[str, Any]:
-    """The rollout's recording, decoded (``pcail.recordings``' gzipped JSON).
+    """The rollout's recording (a :mod:`pcail.recording_files` dict), from gzipped JSON.
 
     Raises:
         HTTPException: 404 when its artifact is gone.

@@ -11,7 +11,7 @@ from pcail.data.bundle import bundled_dataset_path
 from pcail.data.dataset import Dataset
 from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
-from pcail.recordings import load_recording, save_recording
+from pcail.recording_files import load_recording, save_recording
 from pcail.replay.build import save_replay
 from pcail.replay.episode import Episode, from_recording, from_trajectory
 from pcail.replay.poses import frame_poses

@@ -1,4 +1,4 @@
-"""Rollout recordings on disk: one ``.npz`` per recorded episode.
+"""Rollout recording files: one ``.npz`` per recorded episode, saved and loaded.
 
 A recording is a dict with scalar fields (``env_id``, ``iteration``,
 ``timesteps``, ``return``, ``length``, ``seed``), per-step arrays (``acts``,
