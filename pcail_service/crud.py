@@ -24,9 +24,12 @@ from pcail_service.models import (
     MetricKey,
     Rollout,
     Run,
+    RunStatus,
     RunTag,
+    Sweep,
     Trajectory,
     User,
+    Worker,
 )
 from pcail_service.schemas.runs import RunSummary
 from pcail_service.security import token_hash
@@ -49,6 +52,25 @@ def lookup_user(session: Session, token: str | None) -> User | None:
     ):
         return None
     return row.user
+
+
+def users(session: Session, offset: int, limit: int) -> tuple[list[User], int]:
+    """One page of users in the order they were made, and how many there are."""
+    rows = session.scalars(select(User).order_by(User.id).offset(offset).limit(limit))
+    return list(rows), session.scalar(select(func.count()).select_from(User)) or 0
+
+
+def user_with_email(session: Session, email: str) -> User | None:
+    """The user whose lower-cased email is ``email``, or None."""
+    return session.scalar(select(User).where(func.lower(User.email) == email))
+
+
+# -- workers -----------------------------------------------------------------
+
+
+def workers(session: Session) -> list[Worker]:
+    """Every registered worker, by host name."""
+    return list(session.scalars(select(Worker).order_by(Worker.hostname)))
 
 
 # -- runs --------------------------------------------------------------------
@@ -153,6 +175,42 @@ def run_metric_points(session: Session, run_id: int) -> list[tuple[int, str, flo
     return [(step, key, value) for step, key, value in rows]
 
 
+def finished_run_timings(
+    session: Session, algo: str, min_steps: int, limit: int
+) -> list[tuple[str, int, datetime, datetime]]:
+    """``(env_id, timesteps, started_at, finished_at)`` of the newest ``limit``
+    succeeded runs of ``algo`` with at least ``min_steps`` timesteps."""
+    rows = session.execute(
+        select(Run.env_id, Run.progress_done, Run.started_at, Run.finished_at)
+        .where(Run.status == RunStatus.succeeded.value)
+        .where(Run.algo == algo)
+        .where(Run.progress_done >= min_steps)
+        .where(Run.started_at.is_not(None), Run.finished_at.is_not(None))
+        .order_by(Run.id.desc())
+        .limit(limit)
+    )
+    return [(env_id, steps, start, end) for env_id, steps, start, end in rows]
+
+
+# -- sweeps ------------------------------------------------------------------
+
+
+def sweeps(session: Session, offset: int, limit: int) -> tuple[list[Sweep], int]:
+    """One page of sweeps, newest first, and how many there are."""
+    rows = session.scalars(
+        select(Sweep).order_by(Sweep.id.desc()).offset(offset).limit(limit)
+    )
+    return list(rows), session.scalar(select(func.count()).select_from(Sweep)) or 0
+
+
+def sweep_run_statuses(session: Session, sweep_id: int) -> list[tuple[int, str]]:
+    """``(run id, status)`` of every run of a sweep, by id."""
+    rows = session.execute(
+        select(Run.id, Run.status).where(Run.sweep_id == sweep_id).order_by(Run.id)
+    )
+    return [(run_id, state) for run_id, state in rows]
+
+
 # -- rollouts ----------------------------------------------------------------
 
 
@@ -179,6 +237,12 @@ def run_rollout(session: Session, run_id: int, rollout_id: int) -> Rollout | Non
 
 
 # -- datasets ----------------------------------------------------------------
+
+
+def dataset_ids(session: Session) -> dict[str, int]:
+    """The id of every dataset, by name."""
+    rows = session.execute(select(Dataset.name, Dataset.id))
+    return {name: id_ for name, id_ in rows}
 
 
 def dataset_named(session: Session, name: str) -> int | None:

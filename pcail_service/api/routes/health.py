@@ -5,10 +5,10 @@ from __future__ import annotations
 from datetime import UTC, datetime, timedelta
 
 from fastapi import APIRouter, Response, status
-from sqlalchemy import select, text
+from sqlalchemy import text
 
+from pcail_service import crud
 from pcail_service.deps import QueueDep, SessionDep, SettingsDep
-from pcail_service.models import Worker
 from pcail_service.schemas.meta import Health, WorkerPublic
 
 router = APIRouter(prefix="/health", tags=["health"])
@@ -26,7 +26,7 @@ def health(
     try:
         session.execute(text("SELECT 1"))
         database = "ok"
-        rows = list(session.scalars(select(Worker).order_by(Worker.hostname)))
+        rows = crud.workers(session)
     except Exception as exc:  # any database failure is reported, not raised
         database, rows = f"error: {exc}", []
     broker = queue.check()
