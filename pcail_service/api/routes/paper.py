@@ -6,10 +6,9 @@ from typing import Any
 
 from fastapi import APIRouter
 from pydantic import BaseModel
-from sqlalchemy import select
 
+from pcail_service import crud
 from pcail_service.deps import Researcher, SessionDep
-from pcail_service.models import Dataset
 from pcail_service.paper_cells import paper_cells
 
 router = APIRouter(prefix="/paper", tags=["runs"])
@@ -49,5 +48,4 @@ class PaperCell(BaseModel):
 def list_cells(session: SessionDep, _: Researcher) -> list[dict[str, Any]]:
     """Every paper-core cell (seed 0's config; ``dataset_id`` null when its
     dataset is not registered here: run `pcail data fetch` and restart)."""
-    ids = {name: id_ for name, id_ in session.execute(select(Dataset.name, Dataset.id))}
-    return paper_cells(ids)
+    return paper_cells(crud.dataset_ids(session))
