@@ -3,8 +3,8 @@
 from __future__ import annotations
 
 from fastapi import APIRouter, HTTPException, status
-from sqlalchemy import func, select
 
+from pcail_service import crud
 from pcail_service.api.routes.auth import revoke_all
 from pcail_service.deps import Admin, Id, Limit, Offset, SessionDep
 from pcail_service.models import Role, User
@@ -20,8 +20,7 @@ def list_users(
     session: SessionDep, _: Admin, offset: Offset = 0, limit: Limit = 100
 ) -> Page[UserPublic]:
     """Every user, in the order they were made."""
-    rows = session.scalars(select(User).order_by(User.id).offset(offset).limit(limit))
-    count = session.scalar(select(func.count()).select_from(User)) or 0
+    rows, count = crud.users(session, offset, limit)
     return Page(data=[UserPublic.model_validate(u) for u in rows], count=count)
 
 
@@ -29,7 +28,7 @@ def list_users(
 def create_user(body: UserCreate, session: SessionDep, _: Admin) -> User:
     """Add a user with a role and an initial password, which they must replace
     at first sign-in unless ``must_change_password`` is false."""
-    if session.scalar(select(User).where(func.lower(User.email) == body.email)):
+    if crud.user_with_email(session, body.email):
         raise HTTPException(status.HTTP_409_CONFLICT, f"{body.email} already exists")
     user = User(
         email=body.email,
