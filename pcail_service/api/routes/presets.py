@@ -6,13 +6,11 @@ import dataclasses
 
 from fastapi import APIRouter
 from pydantic import BaseModel
-from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from pcail.config import ENV_IDS, AlgoParams
-from pcail_service import presets
+from pcail_service import crud, presets
 from pcail_service.deps import Labeler, SessionDep
-from pcail_service.models import Run, RunStatus
 
 router = APIRouter(prefix="/presets", tags=["envs"])
 
@@ -47,14 +45,11 @@ FINISHED_RUNS = 50
 def _finished(session: Session) -> dict[str, list[tuple[int, float]]]:
     """(timesteps, wall seconds) of the newest succeeded PCAIL runs of every task
     of at least ``presets.MIN_MEASURED_STEPS`` timesteps."""
-    rows = session.execute(
-        select(Run.env_id, Run.progress_done, Run.started_at, Run.finished_at)
-        .where(Run.status == RunStatus.succeeded.value)
-        .where(Run.algo == presets.MEASURED_METHOD)
-        .where(Run.progress_done >= presets.MIN_MEASURED_STEPS)
-        .where(Run.started_at.is_not(None), Run.finished_at.is_not(None))
-        .order_by(Run.id.desc())
-        .limit(20 * FINISHED_RUNS)
+    rows = crud.finished_run_timings(
+        session,
+        presets.MEASURED_METHOD,
+        presets.MIN_MEASURED_STEPS,
+        limit=20 * FINISHED_RUNS,
     )
     out: dict[str, list[tuple[int, float]]] = {}
     for env_id, steps, started, finished in rows:
