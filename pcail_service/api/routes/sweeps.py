@@ -6,11 +6,10 @@ import itertools
 from typing import Any
 
 from fastapi import APIRouter, HTTPException, status
-from sqlalchemy import func, select
 
 from pcail.config import ConfigError
 from pcail.config_files import complete_ppo
-from pcail_service import blind
+from pcail_service import blind, crud
 from pcail_service import runs as run_service
 from pcail_service.deps import (
     Id,
@@ -22,7 +21,7 @@ from pcail_service.deps import (
     SessionDep,
     SettingsDep,
 )
-from pcail_service.models import Run, Sweep
+from pcail_service.models import Sweep
 from pcail_service.schemas.common import Page
 from pcail_service.schemas.sweeps import SweepCreate, SweepPublic
 
@@ -32,9 +31,7 @@ router = APIRouter(prefix="/sweeps", tags=["sweeps"])
 def _public(session: SessionDep, sweep: Sweep, hide_paths: bool = False) -> SweepPublic:
     """The sweep with its runs' statuses; ``hide_paths`` (labelers) drops server
     paths from its base config and grid."""
-    rows = session.execute(
-        select(Run.id, Run.status).where(Run.sweep_id == sweep.id).order_by(Run.id)
-    ).all()
+    rows = crud.sweep_run_statuses(session, sweep.id)
     counts: dict[str, int] = {}
     for _, state in rows:
         counts[state] = counts.get(state, 0) + 1
@@ -128,10 +125,7 @@ def list_sweeps(
     session: SessionDep, user: Labeler, offset: Offset = 0, limit: Limit = 50
 ) -> Page[SweepPublic]:
     """Sweeps, newest first."""
-    rows = session.scalars(
-        select(Sweep).order_by(Sweep.id.desc()).offset(offset).limit(limit)
-    )
-    count = session.scalar(select(func.count()).select_from(Sweep)) or 0
+    rows, count = crud.sweeps(session, offset, limit)
     hide = blind.is_blind(user)
     return Page(data=[_public(session, s, hide) for s in rows], count=count)
 
