@@ -12,12 +12,13 @@ from dataclasses import dataclass
 from datetime import UTC, datetime
 from typing import Any, Literal
 
-from sqlalchemy import func, select
+from sqlalchemy import delete, func, select, update
 from sqlalchemy.orm import Session
 
 from pcail_service.models import (
     ApiToken,
     Dataset,
+    DriveEpisode,
     LabelSegment,
     LabelSet,
     Metric,
@@ -291,6 +292,55 @@ def trajectory(session: Session, dataset_id: int, index: int) -> Trajectory | No
     )
 
 
+def runs_using_dataset(session: Session, dataset_id: int, limit: int) -> list[int]:
+    """The ids of the first ``limit`` runs that train or trained on a dataset."""
+    stmt = select(Run.id).where(Run.dataset_id == dataset_id)
+    return list(session.scalars(stmt.order_by(Run.id).limit(limit)))
+
+
+def datasets_with_file(session: Session, artifact_key: str) -> int:
+    """How many datasets keep their file under ``artifact_key``."""
+    stmt = select(func.count()).select_from(Dataset)
+    return session.scalar(stmt.where(Dataset.artifact_key == artifact_key)) or 0
+
+
+def episode_driver(session: Session, dataset_id: int, index: int) -> int | None:
+    """The id of the user who drove trajectory ``index`` of a dataset, or None."""
+    return session.scalar(
+        select(DriveEpisode.user_id).where(
+            DriveEpisode.dataset_id == dataset_id, DriveEpisode.trajectory == index
+        )
+    )
+
+
+def replace_dataset_version(
+    session: Session, row: Dataset, values: dict[str, Any]
+) -> bool:
+    """Set ``values`` on a dataset unless its content changed since ``row`` was
+    read; whether it was set (not committed)."""
+    done = session.execute(
+        update(Dataset)
+        .where(Dataset.id == row.id, Dataset.content_hash == row.content_hash)
+        .values(**values)
+    )
+    return done.rowcount == 1  # type: ignore[attr-defined]
+
+
+def delete_recorded_trajectory(session: Session, dataset_id: int, index: int) -> None:
+    """Drop trajectory ``index`` of a dataset from its index and its driven
+    episodes (not committed)."""
+    session.execute(
+        delete(Trajectory).where(
+            Trajectory.dataset_id == dataset_id, Trajectory.index == index
+        )
+    )
+    session.execute(
+        delete(DriveEpisode).where(
+            DriveEpisode.dataset_id == dataset_id, DriveEpisode.trajectory == index
+        )
+    )
+
+
 # -- labels ------------------------------------------------------------------
 
 
@@ -306,6 +356,23 @@ def label_sets(session: Session, dataset_id: int | None) -> list[LabelSet]:
     where = [LabelSet.dataset_id == dataset_id] if dataset_id is not None else []
     stmt = select(LabelSet).where(*where).order_by(LabelSet.name, LabelSet.version)
     return list(session.scalars(stmt))
+
+
+def labeled_segments(session: Session, dataset_id: int, trajectory: int) -> int:
+    """How many segments of trajectory ``trajectory`` the dataset's label sets
+    hold."""
+    return (
+        session.scalar(
+            select(func.count())
+            .select_from(LabelSegment)
+            .join(LabelSet, LabelSet.id == LabelSegment.label_set_id)
+            .where(
+                LabelSet.dataset_id == dataset_id,
+                LabelSegment.trajectory == trajectory,
+            )
+        )
+        or 0
+    )
 
 
 def segment_history(session: Session, label_set_id: int) -> list[LabelSegment]:

@@ -9,22 +9,13 @@ never change). Refusals say why and what to do.
 from __future__ import annotations
 
 from fastapi import APIRouter, HTTPException, Response, status
-from sqlalchemy import delete, func, select, update
 
 from pcail.data import load_dataset
+from pcail_service import crud
 from pcail_service import datasets as registry
 from pcail_service.deps import ArtifactsDep, Labeler, SessionDep, SettingsDep
-from pcail_service.drive import recording
-from pcail_service.models import (
-    Dataset,
-    DriveEpisode,
-    LabelSegment,
-    LabelSet,
-    Role,
-    Run,
-    Trajectory,
-    User,
-)
+from pcail_service.drive import recording_datasets
+from pcail_service.models import Dataset, Role, User
 
 router = APIRouter(prefix="/datasets", tags=["datasets"])
 
@@ -46,11 +37,7 @@ def _owned(
 
 
 def _unused(session: SessionDep, row: Dataset, what: str) -> None:
-    runs = list(
-        session.scalars(
-            select(Run.id).where(Run.dataset_id == row.id).order_by(Run.id).limit(6)
-        )
-    )
+    runs = crud.runs_using_dataset(session, row.id, limit=6)
     if runs:
         shown = ", ".join(str(r) for r in runs[:5]) + (", ..." if len(runs) > 5 else "")
         raise HTTPException(
@@ -70,9 +57,7 @@ def delete_dataset(
     key = row.artifact_key
     session.delete(row)
     session.commit()
-    if key and not session.scalar(
-        select(func.count()).select_from(Dataset).where(Dataset.artifact_key == key)
-    ):
+    if key and not crud.datasets_with_file(session, key):
         store.delete_prefix(key)
     return Response(status_code=status.HTTP_204_NO_CONTENT)
 
@@ -92,13 +77,9 @@ def delete_last_recorded_trajectory(
 
     Its driver, the dataset's owner or an admin may.
     """
-    driver = session.scalar(
-        select(DriveEpisode.user_id).where(
-            DriveEpisode.dataset_id == dataset_id, DriveEpisode.trajectory == index
-        )
-    )
+    driver = crud.episode_driver(session, dataset_id, index)
     row = _owned(session, dataset_id, user, driver=driver)
-    if not recording.is_recording(row):
+    if not recording_datasets.is_recording(row):
         raise HTTPException(
             status.HTTP_409_CONFLICT,
             f"Dataset {row.name!r} is not a recording: its trajectories are "
@@ -112,12 +93,7 @@ def delete_last_recorded_trajectory(
             "the others keep their numbers, which labels refer to.",
         )
     _unused(session, row, f"trajectory {index}")
-    labeled = session.scalar(
-        select(func.count())
-        .select_from(LabelSegment)
-        .join(LabelSet, LabelSet.id == LabelSegment.label_set_id)
-        .where(LabelSet.dataset_id == row.id, LabelSegment.trajectory == index)
-    )
+    labeled = crud.labeled_segments(session, row.id, index)
     if labeled:
         raise HTTPException(
             status.HTTP_409_CONFLICT,
@@ -130,7 +106,7 @@ def delete_last_recorded_trajectory(
     start = int(current.episode_starts[-1])
     kept = {
         name: getattr(current, name)[:start]
-        for name in recording.ARRAYS
+        for name in recording_datasets.ARRAYS
         if getattr(current, name) is not None
     }
     shorter = current.replace(
@@ -138,28 +114,14 @@ def delete_last_recorded_trajectory(
         traj_meta=tuple(current.traj_meta[:-1]),
         **kept,
     )
-    values = recording._store_version(store, row.name, shorter)
-    done = session.execute(
-        update(Dataset)
-        .where(Dataset.id == row.id, Dataset.content_hash == row.content_hash)
-        .values(**values)
-    )
-    if done.rowcount != 1:  # type: ignore[attr-defined]
+    values = recording_datasets._store_version(store, row.name, shorter)
+    if not crud.replace_dataset_version(session, row, values):
         session.rollback()
         raise HTTPException(
             status.HTTP_409_CONFLICT,
             f"Dataset {row.name!r} changed meanwhile (a new episode?); reload and "
             "try again.",
         )
-    session.execute(
-        delete(Trajectory).where(
-            Trajectory.dataset_id == row.id, Trajectory.index == index
-        )
-    )
-    session.execute(
-        delete(DriveEpisode).where(
-            DriveEpisode.dataset_id == row.id, DriveEpisode.trajectory == index
-        )
-    )
+    crud.delete_recorded_trajectory(session, row.id, index)
     session.commit()
     return Response(status_code=status.HTTP_204_NO_CONTENT)
