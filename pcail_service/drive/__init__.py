@@ -8,7 +8,8 @@ the operator's key press and the boat's answer.
 
 Modules: :mod:`~pcail_service.drive.mixing` (throttle and steering to the twin
 thrusters), :mod:`~pcail_service.drive.episode` (one episode: steps, the state sent
-to the browser, the recorded arrays), :mod:`~pcail_service.drive.recording` (a
-finished episode appended to its dataset as a new file version),
+to the browser, the recorded arrays),
+:mod:`~pcail_service.drive.recording_datasets` (a finished episode appended to
+its dataset as a new file version),
 :mod:`~pcail_service.drive.connection` (the fixed-rate loop of one websocket).
 """

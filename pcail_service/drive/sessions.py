@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session
 from pcail.envs.usv.metrics import usv_metrics
 from pcail_service import models
 from pcail_service.artifacts import ArtifactStore
-from pcail_service.drive import recording
+from pcail_service.drive import recording_datasets
 from pcail_service.drive.connection import Ended, SessionSpec
 from pcail_service.models import DriveOutcome, utcnow
 
@@ -122,7 +122,7 @@ def store_episode(
         session.add(row)
         session.commit()
         return None
-    return recording.append_episode(
+    return recording_datasets.append_episode(
         session,
         store,
         cache_dir,

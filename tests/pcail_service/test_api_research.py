@@ -221,7 +221,7 @@ def test_a_dataset_is_deleted_by_its_owner_when_no_run_uses_it(
 def test_the_last_recorded_episode_can_be_deleted(api) -> None:
     import numpy as np
 
-    from pcail_service.drive import recording
+    from pcail_service.drive import recording_datasets
     from pcail_service.models import Dataset, Trajectory
 
     made = api.call(
@@ -234,7 +234,7 @@ def test_the_last_recorded_episode_can_be_deleted(api) -> None:
     store = api.client.app.state.artifacts
     with session_factory(api.settings.sqlalchemy_url)() as session:
         row = session.get(Dataset, dataset_id)
-        data = recording.empty_dataset(row.env_id, "researcher@x.org")
+        data = recording_datasets.empty_dataset(row.env_id, "researcher@x.org")
         obs_dim, act_dim = data.obs_dim, data.act_dim
         n = 5
         grown = data.replace(
@@ -247,7 +247,7 @@ def test_the_last_recorded_episode_can_be_deleted(api) -> None:
             episode_starts=np.array([0, n]),
             traj_meta=({"k": 0}, {"k": 1}),
         )
-        for k, v in recording._store_version(store, row.name, grown).items():
+        for k, v in recording_datasets._store_version(store, row.name, grown).items():
             setattr(row, k, v)
         for i in (0, 1):
             session.add(

@@ -32,7 +32,7 @@ from pcail_service.deps import (
     SettingsDep,
     _user_of,
 )
-from pcail_service.drive import recording
+from pcail_service.drive import recording_datasets
 from pcail_service.drive import sessions as service
 from pcail_service.drive.connection import DriveConnection, Ended, SessionSpec
 from pcail_service.drive.episode import DRIVABLE_TASKS, DrivenEpisode
@@ -87,7 +87,7 @@ def create_recording_dataset(
     _drivable(body.env_id)
     if crud.dataset_named(session, body.name) is not None:
         raise HTTPException(status.HTTP_409_CONFLICT, name_taken(body.name))
-    row = recording.create_recording_dataset(
+    row = recording_datasets.create_recording_dataset(
         session,
         store,
         name=body.name,
@@ -109,7 +109,7 @@ def create_session(
     dataset = session.get(Dataset, body.dataset_id)
     if dataset is None:
         raise ConfigError("dataset_id", f"no dataset with id {body.dataset_id}")
-    if not recording.is_recording(dataset):
+    if not recording_datasets.is_recording(dataset):
         raise HTTPException(
             status.HTTP_403_FORBIDDEN,
             f"dataset_id: {dataset.name} ({dataset.source}) is not a recording "
