@@ -8,10 +8,9 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, HTTPException, Request, Response, status
 from fastapi.concurrency import run_in_threadpool
 from fastapi.security import OAuth2PasswordRequestForm
-from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
 
-from pcail_service import passwords
+from pcail_service import crud, crud_tokens, passwords
 from pcail_service.deps import (
     CSRF_COOKIE,
     SESSION_COOKIE,
@@ -58,14 +57,6 @@ def _issue(session: Session, user: User, name: str, expires: datetime) -> tuple:
     return row, secret
 
 
-def revoke_all(session: Session, user_id: int, keep: int | None = None) -> None:
-    """Revoke every live token of a user but ``keep`` (not committed)."""
-    where = [ApiToken.user_id == user_id, ApiToken.revoked_at.is_(None)]
-    if keep is not None:
-        where.append(ApiToken.id != keep)
-    session.execute(update(ApiToken).where(*where).values(revoked_at=datetime.now(UTC)))
-
-
 def _too_many(wait: int) -> HTTPException:
     return HTTPException(
         status.HTTP_429_TOO_MANY_REQUESTS,
@@ -92,11 +83,7 @@ async def _authenticate(
     try:
         user = None
         if "\x00" not in email:  # PostgreSQL refuses NUL; no email has one
-            user = await run_in_threadpool(
-                lambda: session.scalar(
-                    select(User).where(func.lower(User.email) == email)
-                )
-            )
+            user = await run_in_threadpool(crud.user_with_email, session, email)
         ok = await passwords.verify(
             form.password[: passwords.MAX_LENGTH], user.password_hash if user else None
         )
@@ -205,13 +192,7 @@ def close_session(request: Request, session: SessionDep) -> Response:
     """Sign the browser out: its session token is revoked, its cookies cleared."""
     token = request.cookies.get(SESSION_COOKIE)
     if token:
-        session.execute(
-            update(ApiToken)
-            .where(
-                ApiToken.token_hash == token_hash(token), ApiToken.revoked_at.is_(None)
-            )
-            .values(revoked_at=datetime.now(UTC))
-        )
+        crud_tokens.revoke_secret(session, token)
         session.commit()
     response = Response(status_code=status.HTTP_204_NO_CONTENT)
     response.delete_cookie(SESSION_COOKIE, path="/")
@@ -262,10 +243,8 @@ async def change_password(
         bearer = request.headers.get("authorization", "").partition(" ")[2].strip()
         keep = None
         if bearer:
-            keep = session.scalar(
-                select(ApiToken.id).where(ApiToken.token_hash == token_hash(bearer))
-            )
-        revoke_all(session, user.id, keep)
+            keep = crud_tokens.token_id(session, bearer)
+        crud_tokens.revoke_all(session, user.id, keep)
         session.commit()
         if not bearer and request.cookies.get(SESSION_COOKIE):
             expires = _session_expiry(settings)
@@ -281,9 +260,7 @@ def _maker_expiry(session: Session, request: Request) -> datetime | None:
     token = token_of_headers(dict(request.scope.get("headers", [])))
     if token is None:
         return None
-    expires = session.scalar(
-        select(ApiToken.expires_at).where(ApiToken.token_hash == token_hash(token))
-    )
+    expires = crud_tokens.token_expiry(session, token)
     if expires is not None and expires.tzinfo is None:
         expires = expires.replace(tzinfo=UTC)  # SQLite keeps no zone
     return expires
@@ -357,17 +334,8 @@ async def create_token(
         )
 
     def issue() -> tuple:
-        live = session.scalar(
-            select(func.count())
-            .select_from(ApiToken)
-            .where(
-                ApiToken.user_id == user.id,
-                ApiToken.revoked_at.is_(None),
-                ApiToken.expires_at > datetime.now(UTC),
-                ApiToken.name.not_in(tuple(SESSION_TOKEN_NAMES)),
-            )
-        )
-        if (live or 0) >= settings.api_tokens_max:
+        live = crud_tokens.live_tokens(session, user.id, SESSION_TOKEN_NAMES)
+        if live >= settings.api_tokens_max:
             raise HTTPException(
                 status.HTTP_409_CONFLICT,
                 f"you have {live} live API tokens, the most allowed; revoke one first",
@@ -383,10 +351,7 @@ async def create_token(
 @router.get("/tokens", response_model=list[ApiTokenPublic])
 def list_tokens(session: SessionDep, user: CurrentUser) -> list[ApiToken]:
     """The caller's tokens (sessions included), newest first."""
-    stmt = (
-        select(ApiToken).where(ApiToken.user_id == user.id).order_by(ApiToken.id.desc())
-    )
-    return list(session.scalars(stmt))
+    return crud_tokens.user_tokens(session, user.id)
 
 
 @router.delete("/tokens/{token_id}", status_code=status.HTTP_204_NO_CONTENT)

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 from fastapi import APIRouter, HTTPException, status
 
-from pcail_service import crud
-from pcail_service.api.routes.auth import revoke_all
+from pcail_service import crud, crud_tokens
 from pcail_service.deps import Admin, Id, Limit, Offset, SessionDep
 from pcail_service.models import Role, User
 from pcail_service.schemas.auth import UserCreate, UserPublic, UserUpdate
@@ -72,6 +71,6 @@ def update_user(
     if body.must_change_password is not None:
         user.must_change_password = body.must_change_password
     if body.password is not None or body.is_active is False:
-        revoke_all(session, user.id)
+        crud_tokens.revoke_all(session, user.id)
     session.commit()
     return user
