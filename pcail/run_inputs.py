@@ -21,7 +21,7 @@ from pcail.methods import method_spec
 def step_labels(config: TrainConfig, dataset: Dataset) -> np.ndarray:
     """Per-step labels in [0, 1] (NaN unlabeled): the label file's, else the
     dataset's own (a user's ``labels`` field), else simulated."""
-    from pcail.data.labels import LabelSet, simulate_labels
+    from pcail.data.label_sets import LabelSet, simulate_labels
 
     if config.label_file:
         return LabelSet.load(config.label_file).to_step_labels(dataset)

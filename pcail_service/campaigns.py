@@ -8,7 +8,7 @@ the rest to one, labelers taken round-robin so that the load is even.
 ``gold_items`` more segments (drawn from the rest) are hidden gold: every
 labeler gets them, their label is the dataset's ground truth (a segment is
 optimal when its mean confidence is at least
-``pcail.data.labels.BINARY_THRESHOLD`` of the highest, as simulated labels
+``pcail.data.label_sets.BINARY_THRESHOLD`` of the highest, as simulated labels
 are), and only researchers ever see it.
 
 An item is *pending* until every labeler assigned to it answered, then
@@ -31,7 +31,7 @@ from sqlalchemy.orm import Session
 from pcail.data import Dataset
 from pcail.data.agreement import Agreement, agreement, consensus
 from pcail.data.label_formats import Item
-from pcail.data.labels import BINARY_THRESHOLD
+from pcail.data.label_sets import BINARY_THRESHOLD
 from pcail_service import models, suggest
 from pcail_service.models import CampaignAnswer, CampaignItem, utcnow
 

@@ -10,7 +10,7 @@ from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 
 from pcail.data import Dataset
-from pcail.data.labels import LabelSet, Segment
+from pcail.data.label_sets import LabelSet, Segment
 from pcail_service import models
 from pcail_service.models import utcnow
 from pcail_service.schemas.labels import Coverage, LabelerCoverage, SegmentBase
@@ -120,7 +120,7 @@ def step_labels(data: Dataset, segments: list[models.LabelSegment]) -> np.ndarra
 
 
 def export(session: Session, label_set: models.LabelSet) -> dict[str, Any]:
-    """The label file a worker hands to training (``pcail.data.labels`` format)."""
+    """The label file a worker hands to training (``pcail.data.label_sets`` format)."""
     dataset = session.get(models.Dataset, label_set.dataset_id)
     segments = tuple(
         Segment(

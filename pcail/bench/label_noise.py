@@ -3,7 +3,7 @@
 Every cell is a label-using method on one task, seed and *label condition*:
 
 - ``clean``: the simulated labels of every other suite (20 % of the
-  transitions, :func:`pcail.data.labels.simulate_labels` with the run's
+  transitions, :func:`pcail.data.label_sets.simulate_labels` with the run's
   seed exactly as :func:`pcail.run_inputs.step_labels` draws them), so these
   cells are the ones ``paper-core`` and ``ablation`` already hold;
 - ``flip20`` / ``flip40``: the same label set with 20 / 40 % of its
@@ -142,7 +142,7 @@ def noisy_labels(config: TrainConfig, condition: LabelCondition):
     """The label set a cell trains on: the run's simulated labels (the draw
     of :func:`pcail.run_inputs.step_labels`), made wrong by ``condition``."""
     from pcail.data.label_noise import flip_labels, labeler_consensus
-    from pcail.data.labels import simulate_labels
+    from pcail.data.label_sets import simulate_labels
     from pcail.data.loading import load_dataset
 
     dataset = load_dataset(config.dataset, env_id=config.env_id)

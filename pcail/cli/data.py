@@ -115,7 +115,7 @@ def _generate(args: argparse.Namespace) -> int:
 
 
 def _info(args: argparse.Namespace) -> int:
-    from pcail.data.labels import LabelSet
+    from pcail.data.label_sets import LabelSet
     from pcail.data.loading import load_dataset
     from pcail.data.stats import format_summary, summarize
 
@@ -132,7 +132,7 @@ def _info(args: argparse.Namespace) -> int:
 def _label(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from pcail.data.labels import LabelError, simulate_labels
+    from pcail.data.label_sets import LabelError, simulate_labels
     from pcail.data.loading import load_dataset
 
     dataset = load_dataset(args.path, env_id=args.env_id)

@@ -24,7 +24,7 @@ from pcail.data.label_formats import (
     write_campaign,
     write_label_set,
 )
-from pcail.data.labels import LabelError
+from pcail.data.label_sets import LabelError
 
 
 class ServiceError(RuntimeError):

@@ -4,7 +4,7 @@ A campaign is a list of :class:`Item` (a segment ``[t0, t1)`` of a trajectory
 and every labeler's answer to it); a label set is the same with one answer
 per item. Three formats, both ways:
 
-- ``json``: a label set as :meth:`pcail.data.labels.LabelSet.to_dict`; a
+- ``json``: a label set as :meth:`pcail.data.label_sets.LabelSet.to_dict`; a
   campaign as ``{"format": "pcail-campaign", "format_version": 1, "meta":
   {...}, "items": [{"traj", "t0", "t1", "answers": {labeler: 0|1}, "gold",
   "resolution"}]}``;
@@ -21,7 +21,7 @@ per item. Three formats, both ways:
   exports; ``completed_by`` may also be Label Studio's numeric user id
   (read as ``labelstudio-user-<id>``), cancelled annotations are skipped.
 
-Every reader raises :class:`pcail.data.labels.LabelError` naming the row,
+Every reader raises :class:`pcail.data.label_sets.LabelError` naming the row,
 task or field that is wrong.
 """
 
@@ -35,7 +35,7 @@ import math
 from collections.abc import Sequence
 from typing import Any, Literal
 
-from pcail.data.labels import LabelError, LabelSet, Segment, utc_now
+from pcail.data.label_sets import LabelError, LabelSet, Segment, utc_now
 
 Format = Literal["json", "csv", "labelstudio"]
 FORMATS: tuple[Format, ...] = ("json", "csv", "labelstudio")

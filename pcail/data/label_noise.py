@@ -1,6 +1,6 @@
 """Wrong labels on purpose: flipped segments and simulated labelers.
 
-Two ways a simulated label set (:func:`pcail.data.labels.simulate_labels`)
+Two ways a simulated label set (:func:`pcail.data.label_sets.simulate_labels`)
 is made noisy, both seeded by the caller's ``rng``:
 
 - :func:`flip_labels`: ``round(share * n)`` of its ``n`` segments, drawn
@@ -22,7 +22,7 @@ import dataclasses
 import numpy as np
 
 from pcail.data.agreement import Rule, consensus
-from pcail.data.labels import LabelError, LabelSet
+from pcail.data.label_sets import LabelError, LabelSet
 
 
 def flip_labels(

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from pcail.data.dataset import Dataset
-from pcail.data.labels import LabelSet
+from pcail.data.label_sets import LabelSet
 
 GROUP_KEYS = ("demonstrator", "operator")
 """``traj_meta`` keys that name who produced a trajectory, in order of preference."""

@@ -122,7 +122,7 @@ def test_labels_history_versions_coverage_and_runs(api, pendulum_file) -> None:
         len(api.call("GET", f"/labels/sets/{v2['id']}/segments", "labeler").json()) == 2
     )
     from pcail.data import load_dataset
-    from pcail.data.labels import LabelSet as LibraryLabels
+    from pcail.data.label_sets import LabelSet as LibraryLabels
     from pcail_service import label_store
     from pcail_service.db import session_factory
     from pcail_service.models import LabelSet

@@ -16,7 +16,7 @@ from sqlalchemy import select
 
 from pcail.data import Dataset as PcailDataset
 from pcail.data.label_formats import Format, read_campaign, write_campaign
-from pcail.data.labels import LabelError, LabelSet, Segment
+from pcail.data.label_sets import LabelError, LabelSet, Segment
 from pcail_service import campaigns as service
 from pcail_service.api.routes.datasets import read_dataset_file
 from pcail_service.artifacts import ArtifactStore

@@ -21,8 +21,8 @@ from fastapi.responses import Response
 from pydantic import ValidationError
 
 from pcail.data.label_formats import Format, read_label_set, write_label_set
-from pcail.data.labels import LabelError
-from pcail.data.labels import LabelSet as LabelFile
+from pcail.data.label_sets import LabelError
+from pcail.data.label_sets import LabelSet as LabelFile
 from pcail_service import crud, suggest
 from pcail_service import label_store as service
 from pcail_service.api.routes.campaigns import check_spans

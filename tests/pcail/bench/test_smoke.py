@@ -184,7 +184,7 @@ def test_changed_labels_stale_the_cells_that_read_them(suite_dir, monkeypatch):
     read labels, and only those."""
     import numpy as np
 
-    import pcail.data.labels as labels
+    import pcail.data.label_sets as labels
 
     store = SuiteStore(suite_dir, "smoke")
     result_path = store.run_dir("pendulum-pngail/pcail/lf200/s0") / "result.json"

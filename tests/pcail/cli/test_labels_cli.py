@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from pcail.cli.data import main
-from pcail.data.labels import LabelSet, Segment
+from pcail.data.label_sets import LabelSet, Segment
 
 LABELS = LabelSet(
     segments=(

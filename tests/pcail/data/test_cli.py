@@ -11,7 +11,7 @@ import pytest
 
 from pcail.cli.data import main, register
 from pcail.data import Dataset, load_dataset
-from pcail.data.labels import LabelSet
+from pcail.data.label_sets import LabelSet
 
 
 def test_import_writes_npz(peer_demos: Path, tmp_path: Path, capsys) -> None:

@@ -14,7 +14,7 @@ from pcail.data.label_formats import (
     write_campaign,
     write_label_set,
 )
-from pcail.data.labels import LabelError, LabelSet, Segment
+from pcail.data.label_sets import LabelError, LabelSet, Segment
 
 LABELS = LabelSet(
     segments=(

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pcail.data.label_noise import flip_labels, labeler_consensus, simulated_answers
-from pcail.data.labels import LabelError, LabelSet, Segment
+from pcail.data.label_sets import LabelError, LabelSet, Segment
 
 
 def _labels(n: int = 200) -> LabelSet:

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from pcail.data import load_dataset
-from pcail.data.labels import simulate_labels
+from pcail.data.label_sets import simulate_labels
 from pcail.data.stats import format_summary, summarize
 
 

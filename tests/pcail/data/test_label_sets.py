@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pcail.data import Dataset, load_dataset
-from pcail.data.labels import (
+from pcail.data.label_sets import (
     LabelError,
     LabelSet,
     Segment,
