@@ -283,6 +283,13 @@ def trajectories(
     )
 
 
+def trajectory_lengths(session: Session, dataset_id: int) -> dict[int, int]:
+    """The length of each trajectory of a dataset, by index."""
+    stmt = select(Trajectory.index, Trajectory.length)
+    rows = session.execute(stmt.where(Trajectory.dataset_id == dataset_id))
+    return {index: length for index, length in rows}
+
+
 def trajectory(session: Session, dataset_id: int, index: int) -> Trajectory | None:
     """Trajectory ``index`` of a dataset, or None."""
     return session.scalar(

@@ -12,12 +12,12 @@ from typing import Annotated
 
 from fastapi import APIRouter, Form, HTTPException, Query, UploadFile, status
 from fastapi.responses import Response
-from sqlalchemy import select
 
 from pcail.data import Dataset as PcailDataset
 from pcail.data.label_formats import Format, read_campaign, write_campaign
 from pcail.data.label_sets import LabelError, LabelSet, Segment
 from pcail_service import campaigns as service
+from pcail_service import crud, crud_campaigns
 from pcail_service.api.routes.datasets import read_dataset_file
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.deps import (
@@ -37,7 +37,6 @@ from pcail_service.models import (
     CampaignRule,
     Dataset,
     Role,
-    Trajectory,
     User,
     utcnow,
 )
@@ -71,17 +70,10 @@ def _campaign(session: SessionDep, campaign_id: int, user: User) -> Campaign:
     row = session.get(Campaign, campaign_id)
     if row is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"no campaign {campaign_id}")
-    if not _researcher(user):
-        mine = session.scalar(
-            select(CampaignAnswer.id)
-            .join(CampaignItem, CampaignAnswer.item_id == CampaignItem.id)
-            .where(
-                CampaignItem.campaign_id == row.id, CampaignAnswer.user_id == user.id
-            )
-            .limit(1)
-        )
-        if mine is None:
-            raise HTTPException(status.HTTP_404_NOT_FOUND, f"no campaign {campaign_id}")
+    if not _researcher(user) and not crud_campaigns.is_assigned(
+        session, row.id, user.id
+    ):
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"no campaign {campaign_id}")
     return row
 
 
@@ -161,12 +153,7 @@ def _dataset_data(
 @router.get("/labelers", response_model=list[LabelerOption])
 def list_labelers(session: SessionDep, _: Researcher) -> list[User]:
     """Active labelers and researchers a campaign can be assigned to."""
-    stmt = (
-        select(User)
-        .where(User.is_active.is_(True), User.role.in_([Role.labeler, Role.researcher]))
-        .order_by(User.email)
-    )
-    return list(session.scalars(stmt))
+    return crud_campaigns.assignable_users(session)
 
 
 @router.post("", response_model=CampaignPublic, status_code=status.HTTP_201_CREATED)
@@ -185,9 +172,7 @@ def create_campaign(
             f"dataset_id: no dataset {body.dataset_id}",
         )
     _name_free(session, body.dataset_id, body.name)
-    people = {
-        u.id: u for u in session.scalars(select(User).where(User.id.in_(body.labelers)))
-    }
+    people = crud_campaigns.users_with_ids(session, body.labelers)
     missing = [i for i in body.labelers if i not in people or not people[i].is_active]
     if missing:
         raise HTTPException(
@@ -220,12 +205,7 @@ def create_campaign(
 
 
 def _name_free(session: SessionDep, dataset_id: int, name: str) -> None:
-    taken = session.scalar(
-        select(Campaign.id).where(
-            Campaign.dataset_id == dataset_id, Campaign.name == name
-        )
-    )
-    if taken is not None:
+    if crud_campaigns.campaign_named(session, dataset_id, name) is not None:
         raise HTTPException(
             status.HTTP_409_CONFLICT, f"name: campaign {name!r} exists on this dataset"
         )
@@ -236,18 +216,9 @@ def list_campaigns(
     session: SessionDep, user: Labeler, dataset_id: QueryId = None
 ) -> list[CampaignPublic]:
     """Campaigns (a labeler: those they are assigned to), newest first."""
-    stmt = select(Campaign).order_by(Campaign.id.desc())
-    if dataset_id is not None:
-        stmt = stmt.where(Campaign.dataset_id == dataset_id)
-    if not _researcher(user):
-        stmt = stmt.where(
-            Campaign.id.in_(
-                select(CampaignItem.campaign_id)
-                .join(CampaignAnswer, CampaignAnswer.item_id == CampaignItem.id)
-                .where(CampaignAnswer.user_id == user.id)
-            )
-        )
-    return [_public(session, row, user) for row in session.scalars(stmt.limit(500))]
+    assigned_to = None if _researcher(user) else user.id
+    rows = crud_campaigns.campaigns(session, dataset_id, assigned_to)
+    return [_public(session, row, user) for row in rows]
 
 
 @router.get("/{campaign_id}", response_model=CampaignPublic)
@@ -462,10 +433,7 @@ async def import_campaign(
         ) from exc
     check_spans(session, dataset_id, [(i.traj, i.t0, i.t1) for i in items])
     names = list(dict.fromkeys(n for i in items for n in i.answers))
-    users = {
-        u.email: u.id
-        for u in session.scalars(select(User).where(User.email.in_(names)))
-    }
+    users = crud_campaigns.user_ids_by_email(session, names)
     covered = sum(i.t1 - i.t0 for i in items)
     total = session.get_one(Dataset, dataset_id).n_transitions or 1
     row = Campaign(
@@ -498,13 +466,7 @@ def check_spans(
     session: SessionDep, dataset_id: int, spans: list[tuple[int, int, int]]
 ) -> None:
     """422 naming the first span that does not fit the dataset's trajectories."""
-    lengths = dict(
-        session.execute(
-            select(Trajectory.index, Trajectory.length).where(
-                Trajectory.dataset_id == dataset_id
-            )
-        ).all()
-    )
+    lengths = crud.trajectory_lengths(session, dataset_id)
     for traj, t0, t1 in spans:
         if traj not in lengths:
             raise HTTPException(
