@@ -190,7 +190,11 @@ def finished_run_timings(
         .order_by(Run.id.desc())
         .limit(limit)
     )
-    return [(env_id, steps, start, end) for env_id, steps, start, end in rows]
+    return [
+        (env_id, steps, start, end)
+        for env_id, steps, start, end in rows
+        if start is not None and end is not None  # as the query keeps: for mypy
+    ]
 
 
 # -- sweeps ------------------------------------------------------------------
