@@ -519,7 +519,8 @@ def _usv(
         f"{NA}. The paper's USV return (356) is on its own task's reward scale "
         "(a Unity lake), not this simulation's, so returns are not compared.",
     ]
-    return lines, tables.metric_claim(table, key, demo)
+    rivals = [m for m in suite.methods if m != "pcail" and applies(m, task)]
+    return lines, tables.metric_claim(table, key, demo, rivals=rivals)
 
 
 def _across(

@@ -41,6 +41,7 @@ from typing import Any, Literal
 
 from pcail.bench.suites import uses_labels
 from pcail.config import METHOD_VERSIONS, NEVER_TERMINATES, PARAMS_USED, TrainConfig
+from pcail.methods import METHOD_SPECS
 from pcail.run_inputs import current_inputs_hash
 
 State = Literal["done", "resume", "fresh"]
@@ -146,14 +147,15 @@ def comparable(config: dict[str, Any]) -> dict[str, Any]:
     that reads no labels, without :data:`LABEL_FIELDS`; its ``params`` cut to
     the fields the method reads (``PARAMS_USED``), so that a new default of
     one method's hyper-parameter stales that method's cells only; on a task
-    that never terminates, without ``episode_ends`` (both treatments are the
-    same there); with the fields of :data:`ADDED_FIELDS` filled in where a
-    stored one lacks them."""
+    that never terminates, or for a method that never sees episode ends
+    (BC), without ``episode_ends`` (both treatments are the same there);
+    with the fields of :data:`ADDED_FIELDS` filled in where a stored one
+    lacks them."""
     algo = str(config.get("algo"))
     dropped = {"dataset", "tags"}
     if not uses_labels(algo):
         dropped.update(LABEL_FIELDS)
-    if config.get("env_id") in NEVER_TERMINATES:
+    if config.get("env_id") in NEVER_TERMINATES or not _reads_episode_ends(algo):
         dropped.add("episode_ends")
     out = {k: v for k, v in json.loads(json.dumps(config)).items() if k not in dropped}
     for group, added in ADDED_FIELDS.items():
@@ -207,6 +209,12 @@ class CellRecords:
         """The ids of the stored records matching ``pattern`` (a glob of ids)."""
         found = sorted(self.root.glob(f"{pattern}.json"))
         return [p.relative_to(self.root).with_suffix("").as_posix() for p in found]
+
+
+def _reads_episode_ends(algo: str) -> bool:
+    """Whether ``algo``'s runs depend on ``episode_ends`` (unknown: they do)."""
+    spec = METHOD_SPECS.get(algo)
+    return spec is None or spec.reads_episode_ends
 
 
 class SuiteStore:

@@ -313,11 +313,15 @@ def metric_claim(
     dataset: str,
     reference: Mapping[str, float],
     candidate: str = "pcail",
+    rivals: Sequence[str] = (),
 ) -> list[ClaimRow]:
     """USV (Fig. 7): ``candidate`` has the best success, path efficiency and
     safety among the methods, and is at least as good as the demonstrators.
 
     Path efficiency is better when lower (path length over straight line).
+    While one of ``rivals`` has no runs the claim is *not yet measured*
+    unless the measured ones already refute it (as in
+    :func:`best_method_claim`).
     """
     rows = []
     for name in ("success_rate", "path_efficiency", "safety_rate"):
@@ -335,15 +339,16 @@ def metric_claim(
         holds = sign * mine.mean > sign * others[best].mean and not (
             sign * mine.mean < sign * demo
         )
-        rows.append(
-            ClaimRow(
-                claim,
-                dataset,
-                "reproduced" if holds else "not reproduced",
-                f"{candidate} {mine.mean:.2f} vs best other {best} "
-                f"{others[best].mean:.2f}, demonstrators {demo:.2f}",
-            )
+        verdict: Verdict = "reproduced" if holds else "not reproduced"
+        evidence = (
+            f"{candidate} {mine.mean:.2f} vs best other {best} "
+            f"{others[best].mean:.2f}, demonstrators {demo:.2f}"
         )
+        missing = [m for m in rivals if m not in others]
+        if missing:
+            evidence += f"; not yet measured: {', '.join(missing)}"
+            verdict = "not yet measured" if holds else verdict
+        rows.append(ClaimRow(claim, dataset, verdict, evidence))
     return rows
 
 

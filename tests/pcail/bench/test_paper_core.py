@@ -48,6 +48,19 @@ def test_paper_shares_the_20_percent_cells_and_the_store():
     assert COMMITTED_ROOTS["paper"] == COMMITTED_ROOTS["paper-core"]
 
 
+def test_episode_ends_stale_only_the_cells_of_methods_that_see_them():
+    core = {r.run_id: r for r in PAPER_CORE.runs()}
+    for run_id, stale in (
+        ("usv-operators/bc/nolabels/s0", False),  # BC never sees terminations
+        ("usv-operators/bc-conf/lf200/s0", False),
+        ("usv-operators/gail/nolabels/s0", True),
+        ("pendulum-pngail/gail/nolabels/s0", False),  # Pendulum never terminates
+    ):
+        today = PAPER_CORE.config(core[run_id], "d").to_dict()
+        before = {k: v for k, v in today.items() if k != "episode_ends"}
+        assert (comparable(before) != comparable(today)) is stale, run_id
+
+
 def test_ant_progression_from_the_uid_files(tmp_path, peer_demos, monkeypatch):
     monkeypatch.setenv("PCAIL_PEER_DEMOS", str(peer_demos))
     path = dataset_path(ANT_UID, tmp_path)

@@ -226,6 +226,14 @@ def test_usv_metrics_skip_undefined_seeds_and_lower_path_is_better():
     demo = {"success_rate": 0.62, "path_efficiency": 1.48, "safety_rate": 0.82}
     rows = tables.metric_claim(table, "usv", demo)
     assert [r.verdict for r in rows] == ["reproduced", "not reproduced", "reproduced"]
+    # a rival without runs leaves a win open, never a loss
+    rows = tables.metric_claim(table, "usv", demo, rivals=["gail", "bc"])
+    assert [r.verdict for r in rows] == [
+        "not yet measured",
+        "not reproduced",
+        "not yet measured",
+    ]
+    assert rows[0].evidence.endswith("not yet measured: bc")
 
 
 def test_peak_is_the_best_evaluation_of_each_run():
