@@ -5,7 +5,6 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import socket
 import subprocess
 import sys
 import tempfile
@@ -17,43 +16,20 @@ from pathlib import Path
 import httpx
 
 from pcail.data.fetch import peer_demos_root
+from pcail_service.loadtest.bench import database as fresh_database
+from pcail_service.loadtest.bench import free_port as free_port  # re-exported
 
 ROOT = Path(__file__).resolve().parents[1]
 PENDULUM = peer_demos_root() / "pn-gail/Pendulum-v1_mixture.npy"  # pcail data fetch
-PG_ADMIN = os.environ.get(
-    "PCAIL_TEST_PG_URL", "postgresql://postgres@127.0.0.1:5432/test"
-)
 REDIS = os.environ.get("PCAIL_BENCH_REDIS_URL", "redis://127.0.0.1:6379/14")
 
 
 @contextlib.contextmanager
 def database(kind: str) -> Iterator[str]:
-    """A fresh SQLite file or PostgreSQL database URL, removed afterwards."""
-    if kind == "sqlite":
-        with tempfile.TemporaryDirectory() as tmp:
-            yield f"sqlite:///{tmp}/bench.sqlite"
-        return
-    import psycopg
-
-    name = f"pcail_bench_{uuid.uuid4().hex[:8]}"
-    with psycopg.connect(PG_ADMIN, autocommit=True) as conn:
-        conn.execute(f'CREATE DATABASE "{name}"')
-    url = PG_ADMIN.rsplit("/", 1)[0].replace("postgresql://", "postgresql+psycopg://")
-    try:
-        yield f"{url}/{name}"
-    finally:
-        from pcail_service.db import get_engine
-
-        get_engine(f"{url}/{name}").dispose()
-        with psycopg.connect(PG_ADMIN, autocommit=True) as conn:
-            conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
-
-
-def free_port() -> int:
-    """A free TCP port on loopback."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    """A fresh SQLite file or PostgreSQL database URL, removed afterwards
+    (``pcail bench service``'s, in a temporary folder of its own)."""
+    with tempfile.TemporaryDirectory() as tmp, fresh_database(kind, Path(tmp)) as url:
+        yield url
 
 
 def service_env(

@@ -87,7 +87,8 @@ def database(kind: str, tmp: Path) -> Iterator[str]:
             conn.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
 
 
-def _free_port() -> int:
+def free_port() -> int:
+    """A free TCP port on loopback."""
     import socket
 
     with socket.socket() as s:
@@ -332,7 +333,7 @@ def measure_database(kind: str, args) -> dict:
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         with database(kind, tmp) as db:
-            port = _free_port()
+            port = free_port()
             url = f"http://127.0.0.1:{port}"
             env = _service_env(
                 tmp, db, REDIS if kind == "postgresql" else "", port, args.workers
