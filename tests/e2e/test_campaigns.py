@@ -77,6 +77,9 @@ def _answer_queue(page, label_of) -> list[str]:
         others.wait_for()
         seen.append(others.inner_text())
         queue.get_by_role("button", name="Next item").click()
+        # the answered item leaves at once and never comes back while the
+        # next one loads (it used to, offering a second answer)
+        expect(others).to_have_count(0)
 
 
 def test_two_labelers_and_a_reviewer_freeze_a_campaign_a_run_trains_on(

@@ -139,6 +139,9 @@ function Queue({ campaign }: { campaign: Campaign }) {
   const client = useQueryClient();
   const next = useQuery({ queryKey: keys.next(campaign.id), queryFn: () => fetchNext(campaign.id) });
   const [answered, setAnswered] = useState<Item | null>(null);
+  // The item just left: while the next one loads, the query still holds it,
+  // and showing it again would offer a second answer to a finished item.
+  const [left, setLeft] = useState<number | null>(null);
   const give = useMutation({
     mutationFn: ({ item, label }: { item: Item; label: 0 | 1 }) => answer(campaign.id, item.id, label),
     onSuccess: (item) => {
@@ -148,9 +151,11 @@ function Queue({ campaign }: { campaign: Campaign }) {
   });
   const mine = campaign.progress[0];
   const goOn = () => {
+    setLeft(answered?.id ?? null);
     setAnswered(null);
     void client.invalidateQueries({ queryKey: keys.next(campaign.id) });
   };
+  const fresh = next.data && next.data.id !== left ? next.data : null;
   return (
     <section className="panel" aria-label="Your queue">
       <h2>Your queue</h2>
@@ -168,9 +173,9 @@ function Queue({ campaign }: { campaign: Campaign }) {
             Next item
           </button>
         </>
-      ) : next.data ? (
-        <ItemView datasetId={campaign.dataset_id} item={next.data} verb="Answer" busy={give.isPending} onChoose={(label) => give.mutate({ item: next.data as Item, label })} />
-      ) : next.isSuccess ? (
+      ) : fresh ? (
+        <ItemView datasetId={campaign.dataset_id} item={fresh} verb="Answer" busy={give.isPending} onChoose={(label) => give.mutate({ item: fresh, label })} />
+      ) : next.isSuccess && !next.isFetching ? (
         <p aria-label="Queue done">Your queue is done.</p>
       ) : (
         <p aria-busy="true">Next item…</p>
