@@ -2,7 +2,7 @@
 
 The same :class:`TrainConfig` is what the CLI parses, what the API accepts as
 JSON, what the database stores and what a worker passes to
-:func:`pcail.train.run`. Every field carries its documentation in the
+:func:`pcail.training.run`. Every field carries its documentation in the
 attribute docstring below it and, for numbers, its bounds
 (:mod:`pcail.params`); the CLI, ``pcail algos`` and the launch form read
 both. The methods are :mod:`pcail.methods`' registry, the per-task defaults
@@ -142,7 +142,7 @@ class TrainConfig:
                 "algo",
                 f"unknown algorithm {self.algo!r}; choose from {', '.join(ALGORITHMS)}",
             )
-        from pcail.tasks import check_env_id
+        from pcail.envs.ids import check_env_id  # imports gymnasium: when needed
 
         check_env_id(self.env_id)
         if not self.dataset:

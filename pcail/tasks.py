@@ -9,7 +9,7 @@ registers ``EnvId``".
 
 Two checks, at two moments:
 
-- :func:`check_env_id` (every :class:`~pcail.config.TrainConfig`) runs no
+- :func:`pcail.envs.ids.check_env_id` (every :class:`~pcail.config.TrainConfig`) runs no
   code of the task: a plain id must be in gymnasium's registry, a
   ``module:EnvId`` id must be well formed. Importing a module is running its
   code, so the run service decides which ids it accepts before any of this
@@ -21,58 +21,11 @@ Two checks, at two moments:
 from __future__ import annotations
 
 import dataclasses
-import re
 from typing import Any
 
-from pcail.config import (
-    ENV_IDS,
-    GENERIC_PPO,
-    NEVER_TERMINATES,
-    PPO_DEFAULTS,
-    ConfigError,
-    PPOParams,
-)
-
-USER_ENV_ID = re.compile(r"^(?P<module>[A-Za-z_]\w*(?:\.[A-Za-z_]\w*)*):(?P<id>\S+)$")
-"""``module:EnvId``: a dotted module path, a colon, a gymnasium id."""
-
-_PLAIN_ID = re.compile(r"^[\w./-]+$")
-
-
-def check_env_id(env_id: str) -> None:
-    """Refuse an id that cannot name a gymnasium task, without running its code.
-
-    Raises:
-        ConfigError: On ``env_id``, saying what a valid id looks like.
-    """
-    if env_id in ENV_IDS:
-        return
-    if not isinstance(env_id, str) or not env_id:
-        raise ConfigError("env_id", "an environment id is required")
-    if ":" in env_id:
-        if not USER_ENV_ID.match(env_id):
-            raise ConfigError(
-                "env_id",
-                f"{env_id!r} is not module:EnvId (a dotted module path, a colon "
-                "and the id the module registers)",
-            )
-        return
-    if not _PLAIN_ID.match(env_id) or env_id not in _registry():
-        raise ConfigError(
-            "env_id",
-            f"unknown environment {env_id!r}: give a registered gymnasium id "
-            f"(the paper's tasks: {', '.join(ENV_IDS)}; any other with Box "
-            "observation and action spaces) or module:EnvId for a task your "
-            "own package registers",
-        )
-
-
-def _registry() -> Any:
-    import gymnasium as gym
-
-    import pcail.envs  # noqa: F401  (registers the USV task)
-
-    return gym.registry
+from pcail.envs.ids import check_env_id
+from pcail.params import ConfigError, PPOParams
+from pcail.task_defaults import GENERIC_PPO, NEVER_TERMINATES, PPO_DEFAULTS
 
 
 def ppo_defaults(env_id: str) -> tuple[PPOParams, str]:

@@ -21,14 +21,10 @@ A confidence file ``X_conf.npy`` beside ``X.npy`` is read with it.
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from pcail.data.dataset import Dataset, DatasetError
 from pcail.data.env_ids import env_dims, env_family
 from pcail.data.importers import pngail, twoiwil, uid, wgail
-
-if TYPE_CHECKING:
-    import gymnasium as gym
 
 FORMATS = (
     "a pcail dataset (*.npz)",
@@ -143,28 +139,3 @@ def _check_dims(dataset: Dataset, path: Path) -> None:
             f"{path}: obs/act widths ({dataset.obs_dim}, {dataset.act_dim}) do not "
             f"match {dataset.env_id}'s {dims}"
         )
-
-
-def validate_for_env(
-    dataset: Dataset, observation_space: gym.Space, action_space: gym.Space
-) -> None:
-    """Check that a dataset's observations and actions fit an environment.
-
-    Args:
-        dataset: The demonstrations.
-        observation_space: The environment's observation space.
-        action_space: The environment's action space.
-
-    Raises:
-        DatasetError: On a shape mismatch; the message names both shapes.
-    """
-    for what, data_shape, space in (
-        ("observation", dataset.obs.shape[1:], observation_space),
-        ("action", dataset.acts.shape[1:], action_space),
-    ):
-        if tuple(data_shape) != tuple(space.shape or ()):
-            raise DatasetError(
-                f"{what} shape mismatch: dataset {dataset.env_id!r} has "
-                f"{tuple(data_shape)}, environment {what} space has "
-                f"{tuple(space.shape or ())}"
-            )

@@ -31,7 +31,7 @@ import gymnasium as gym
 import numpy as np
 
 from pcail.data.dataset import Dataset, DatasetError
-from pcail.data.loading import validate_for_env
+from pcail.data.env_fit import validate_for_env
 
 META_KEY = "pcail"
 INFO_ARRAYS = ("confidence", "qpos", "qvel")

@@ -13,8 +13,8 @@ from typing import Any
 import gymnasium as gym
 
 from pcail.envs import USV_ENV_ID
+from pcail.envs.ids import check_env_id
 from pcail.envs.state_recorder import StateRecorder
-from pcail.tasks import check_env_id
 
 ENV_KWARGS: dict[str, dict[str, Any]] = {
     "Ant-v5": {"include_cfrc_ext_in_observation": False},
@@ -26,7 +26,7 @@ ENV_KWARGS: dict[str, dict[str, Any]] = {
 def make_env(env_id: str, *, record: bool = False, **kwargs: Any) -> gym.Env:
     """Build one task by id; ``kwargs`` override :data:`ENV_KWARGS`.
 
-    Any id :func:`pcail.tasks.check_env_id` accepts; ``module:EnvId`` imports
+    Any id :func:`pcail.envs.ids.check_env_id` accepts; ``module:EnvId`` imports
     ``module`` first (gymnasium's rule).
     """
     check_env_id(env_id)

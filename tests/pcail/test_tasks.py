@@ -8,7 +8,8 @@ import pytest
 
 from pcail.config import ENV_IDS, GENERIC_PPO, PPO_DEFAULTS, ConfigError, TrainConfig
 from pcail.envs.factory import make_env
-from pcail.tasks import check_env_id, describe_task, ppo_defaults
+from pcail.envs.ids import check_env_id
+from pcail.tasks import describe_task, ppo_defaults
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
