@@ -22,7 +22,7 @@ from pathlib import Path
 
 from pcail.config import TrainConfig
 from pcail.data.fetch import peer_demos_root
-from pcail.train import run
+from pcail.training import run
 
 ROOT = Path(__file__).resolve().parents[1]
 DATASET = peer_demos_root() / "2iwil/Hopper-v2_mixture.npy"  # pcail data fetch

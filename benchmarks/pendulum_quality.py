@@ -55,7 +55,7 @@ def _config(name: str, seed: int, timesteps: int):
 
 def _one(job: tuple[str, int, int, str]) -> tuple[str, dict]:
     name, seed, timesteps, out = job
-    from pcail.train import run
+    from pcail.training import run
 
     config = _config(name, seed, timesteps)
     return name, run(config, out_dir=out, resume=True).to_dict()

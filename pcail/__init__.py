@@ -11,7 +11,7 @@ imported on first use (docs/python-api.md):
 - ``pcail.make_config``, ``pcail.TrainConfig``, ``pcail.from_arrays`` and
   ``pcail.from_trajectories`` build its inputs.
 
-The lower-level entry point is :func:`pcail.train.run`.
+The lower-level entry point is :func:`pcail.training.run`.
 """
 
 from __future__ import annotations

@@ -160,7 +160,7 @@ def train(
     from pcail.reporting import MultiReporter, read_metrics
     from pcail.tasks import describe_task
     from pcail.trackers import open_trackers
-    from pcail.train import run
+    from pcail.training import run
 
     if env is not None:
         env_id = env if isinstance(env, str) else _register_env(env)

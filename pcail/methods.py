@@ -4,7 +4,7 @@ An entry declares what the rest of the project needs to know of a method
 without importing it (the run service imports no algorithm): its name and
 one-line description, the data it needs, the :class:`~pcail.params.AlgoParams`
 fields it reads and which trainer runs it. Config validation, ``pcail algos``,
-the launch form, the bench suites and :func:`pcail.train.run` read it; a new
+the launch form, the bench suites and :func:`pcail.training.run` read it; a new
 method is its module plus one entry here.
 """
 

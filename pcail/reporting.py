@@ -1,6 +1,6 @@
 """How a training run talks to the outside: the reporter protocol.
 
-:func:`pcail.train.run` calls ``on_metrics`` once per iteration (and per
+:func:`pcail.training.run` calls ``on_metrics`` once per iteration (and per
 evaluation) with metric keys from docs/algorithms.md, ``on_progress`` with
 timesteps done, ``on_rollout`` with each recorded evaluation episode, and asks
 ``should_stop`` once per iteration; a True answer ends the run cleanly, with

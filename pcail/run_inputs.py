@@ -1,7 +1,7 @@
 """What a run learns from besides its config: the per-step labels it reads and
 a hash over them and the demonstrations (``inputs_hash`` in ``result.json``).
 
-Kept apart from :mod:`pcail.train` so that readers of stored runs (the bench
+Kept apart from :mod:`pcail.training` so that readers of stored runs (the bench
 store, the run service's paper cells) need neither torch nor the trainer.
 """
 

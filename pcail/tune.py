@@ -248,7 +248,7 @@ def run_search(
 
             name = f"{study_name} trial {trial.number}"
             return run_remote_trial(client, trial, config, name=name, poll_s=poll_s)
-        from pcail.train import run
+        from pcail.training import run
 
         folder = out / f"trial_{trial.number:04d}"
         trial.set_user_attr("run_dir", str(folder))

@@ -1,1 +1,1 @@
-"""Celery app and thin tasks that run training through pcail.train.run."""
+"""Celery app and thin tasks that run training through pcail.training.run."""

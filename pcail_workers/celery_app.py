@@ -35,7 +35,7 @@ PRELOAD = (
     "pcail.trainer.adversarial",
     "pcail.trainer.bc_trainer",
 )
-"""Modules ``pcail.train.run`` imports lazily; imported once, before forking."""
+"""Modules ``pcail.training.run`` imports lazily; imported once, before forking."""
 
 settings = get_settings()
 app = make_celery(settings)

@@ -5,7 +5,7 @@ the message names, so a redelivered or stale message never runs a run
 twice), read the library's :class:`~pcail.config.TrainConfig` as the API
 stored it (validated and resolved), point it at local copies of the dataset
 and label set, call
-``pcail.train.run`` with a :class:`~pcail_workers.reporter.DatabaseReporter`, and
+``pcail.training.run`` with a :class:`~pcail_workers.reporter.DatabaseReporter`, and
 store the outcome: ``succeeded``, ``cancelled`` (the loop stopped on
 request), ``failed`` (an expected error: bad config, missing or unfit
 dataset) or ``errored`` (anything else, traceback kept). The run's output
@@ -28,7 +28,7 @@ from pcail.config import ConfigError, TrainConfig
 from pcail.data import DatasetError
 from pcail.reporting import MultiReporter
 from pcail.trackers import Tracker, open_trackers
-from pcail.train import run as train
+from pcail.training import run as train
 from pcail_service import datasets, label_store
 from pcail_service.artifacts import ArtifactStore, make_store
 from pcail_service.db import session_factory

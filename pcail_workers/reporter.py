@@ -1,6 +1,6 @@
 """The worker's reporter: metrics to the database in batches, heartbeat, cancel.
 
-``pcail.train.run`` calls ``on_metrics`` then ``on_progress`` at the end of
+``pcail.training.run`` calls ``on_metrics`` then ``on_progress`` at the end of
 each iteration, before it writes a checkpoint. Points are buffered and the
 whole iteration is written in one transaction at ``on_progress``, so every
 checkpoint's metrics are in the database before the checkpoint exists (a

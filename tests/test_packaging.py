@@ -45,7 +45,8 @@ sys.meta_path.insert(0, Blocker())
 
 def test_the_library_imports_and_parses_its_cli_without_the_web_stack():
     code = BLOCK_WEB_STACK + (
-        "import pcail.train, pcail.provenance, pcail.remote.client, pcail.bench.cli\n"
+        "import pcail.train, pcail.training, pcail.provenance\n"
+        "import pcail.remote.client, pcail.bench.cli\n"
         "from pcail.cli.main import build_parser\n"
         "build_parser().parse_args(['train', '--algo', 'gail'])\n"
         f"assert not any(m.split('.')[0] in {WEB_STACK!r} for m in sys.modules)\n"

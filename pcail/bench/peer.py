@@ -8,7 +8,7 @@ PPO settings (the task's :data:`~pcail.config.PPO_DEFAULTS`), network size
 ``i`` seeded ``seed + 100_000 + i``; score = mean deterministic return of
 the last 5 evaluations). Sides:
 
-- ``ours``: :func:`pcail.train.run` with ``algo="gail"``;
+- ``ours``: :func:`pcail.training.run` with ``algo="gail"``;
 - ``imitation``: the library's GAIL (``peer_scripts/imitation_gail.py`` in
   its own virtual environment, :func:`pcail.bench.imitation_peer.ensure_venv`)
   with our discriminator budget (``disc_updates`` steps of
@@ -191,7 +191,7 @@ def _curve(rows: list[dict[str, float]]) -> list[dict[str, float]]:
 
 
 def run_ours(cell: Cell, data: Path, run_dir: Path) -> dict[str, Any]:
-    from pcail.train import run
+    from pcail.training import run
 
     config = train_config(cell, data)
     result = run(config, out_dir=run_dir, resume=True)

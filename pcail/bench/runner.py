@@ -3,7 +3,7 @@
 :func:`plan` resolves every dataset once and sorts the matrix into cells
 that are done, cells to run (fresh or resumed, :mod:`pcail.bench.store`)
 and cells whose dataset is unavailable. :func:`run_suite` runs the missing
-ones through :func:`pcail.train.run` in a ``spawn`` pool of ``jobs`` worker
+ones through :func:`pcail.training.run` in a ``spawn`` pool of ``jobs`` worker
 processes with one torch thread each, in the suite's seed-major order (a
 half-finished suite has every cell at its first seeds), records each outcome
 in the suite index as it arrives, and draws a progress bar: runs done, ETA,
@@ -109,7 +109,7 @@ def _init_worker() -> None:
 def execute(job: Job) -> dict[str, Any]:
     """Run one job (in a worker); never raises, the outcome says what happened."""
     from pcail.config import TrainConfig
-    from pcail.train import run
+    from pcail.training import run
 
     try:
         result = run(

@@ -148,7 +148,7 @@ def method_rate(
 ) -> dict[str, Any]:
     """One speed run: loop rate, set-up seconds, or the error that stopped it."""
     from pcail.algorithms.base import MethodError
-    from pcail.train import run
+    from pcail.training import run
 
     config = TrainConfig(
         algo=algo,

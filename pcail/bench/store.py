@@ -5,7 +5,7 @@ suite index, what is left to run) and ``pcail bench peer``'s cell records
 Layout of ``<suite folder>`` (default ``runs/bench/<suite>``)::
 
     index.json                 {"suite": name, "runs": {run_id: entry}}
-    runs/<run_id>/             one pcail.train.run folder per cell
+    runs/<run_id>/             one pcail.training.run folder per cell
                                (config.json, metrics.jsonl, result.json, ...);
                                once done, compacted: config.json, result.json,
                                run.log and metrics.jsonl.gz (REPORT_KEYS only,

@@ -82,7 +82,7 @@ def _demo(args: argparse.Namespace) -> int:
     from pcail.cli.progress import ProgressBarReporter
     from pcail.config import TrainConfig
     from pcail.data.bundle import bundled_dataset_path
-    from pcail.train import run
+    from pcail.training import run
 
     dataset = bundled_dataset_path("pendulum_mixture")
     config = TrainConfig(

@@ -1,4 +1,4 @@
-"""The interface both trainers implement, so :func:`pcail.train.run` drives either.
+"""The interface both trainers implement, so :func:`pcail.training.run` drives either.
 
 The adversarial trainer (:class:`~pcail.trainer.adversarial.AdversarialTrainer`,
 PPO against a learned reward) and behavioural cloning

@@ -13,8 +13,8 @@ from pcail.config import PPO_DEFAULTS, AlgoParams, TrainConfig
 from pcail.data.loading import load_dataset
 from pcail.reporting import read_metrics
 from pcail.run_inputs import step_labels
-from pcail.train import run
 from pcail.trainer.setup import return_range
+from pcail.training import run
 
 PARAMS = AlgoParams(
     assess_pretrain_steps=20,

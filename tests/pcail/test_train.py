@@ -24,7 +24,7 @@ from pcail.config import (
 )
 from pcail.methods import method_spec
 from pcail.reporting import NullReporter, read_metrics
-from pcail.train import run
+from pcail.training import run
 
 TINY = AlgoParams(
     assess_pretrain_steps=20,

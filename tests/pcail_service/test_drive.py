@@ -21,7 +21,7 @@ from pcail.config import AlgoParams, TrainConfig
 from pcail.data import load_dataset
 from pcail.envs.usv.layout import Layout
 from pcail.envs.usv.planner import plan_route
-from pcail.train import run as train
+from pcail.training import run as train
 from pcail_service.drive.mixing import mix_thrusters
 from pcail_service.testing import (
     DRIVE_FAST,
