@@ -79,6 +79,8 @@ class Speed:
 
 @dataclass(frozen=True)
 class Preset:
+    """A budget of a task: what to fill in and about how long it takes."""
+
     name: str
     label: str
     total_timesteps: int

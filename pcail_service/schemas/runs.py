@@ -34,8 +34,9 @@ class RunClone(RunBase):
     changes: dict[str, Any] = Field(default_factory=dict)
 
 
-class RunPublic(RunBase):
-    """A run with where it is in its lifecycle and its result."""
+class RunState(RunBase):
+    """What both the run list and a run's page show: where the run is in its
+    lifecycle and its result."""
 
     model_config = ConfigDict(from_attributes=True)
 
@@ -43,7 +44,6 @@ class RunPublic(RunBase):
     algo: str
     env_id: str
     status: RunStatus
-    config: dict[str, Any]
     tags: list[str]
     dataset_id: int | None
     label_set_id: int | None
@@ -57,16 +57,13 @@ class RunPublic(RunBase):
     heartbeat_at: datetime | None
     worker: str | None
     attempt: int
-    resume: bool
     cancel_requested: bool
     progress_done: int
     progress_total: int
     error: str | None
-    traceback: str | None
     score: float | None
     iterations: int | None
     timesteps: int | None
-    notes: str = ""
 
     @field_validator("tags", mode="before")
     @classmethod
@@ -74,35 +71,20 @@ class RunPublic(RunBase):
         return [getattr(t, "tag", t) for t in value]
 
 
-class RunSummary(RunBase):
+class RunPublic(RunState):
+    """A run in full: its config, traceback and note besides its state."""
+
+    config: dict[str, Any]
+    resume: bool
+    traceback: str | None
+    notes: str = ""
+
+
+class RunSummary(RunState):
     """A run as the run list shows it: no config, traceback or notes (those are
     on ``GET /runs/{id}``), its seed lifted out of the config."""
 
-    id: int
-    algo: str
-    env_id: str
-    status: RunStatus
     seed: int | None
-    tags: list[str]
-    dataset_id: int | None
-    label_set_id: int | None
-    sweep_id: int | None
-    parent_id: int | None
-    created_by_id: int | None
-    created_at: datetime
-    queued_at: datetime | None
-    started_at: datetime | None
-    finished_at: datetime | None
-    heartbeat_at: datetime | None
-    worker: str | None
-    attempt: int
-    cancel_requested: bool
-    progress_done: int
-    progress_total: int
-    error: str | None
-    score: float | None
-    iterations: int | None
-    timesteps: int | None
 
 
 class RunNotes(BaseModel):

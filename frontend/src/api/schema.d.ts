@@ -2494,10 +2494,10 @@ export interface components {
             safety_rate: number | null;
         };
         /**
-         * PresetPublic
+         * Preset
          * @description A budget of a task: what to fill in and about how long it takes.
          */
-        PresetPublic: {
+        Preset: {
             /** Name */
             name: string;
             /** Label */
@@ -2652,7 +2652,7 @@ export interface components {
         };
         /**
          * RunPublic
-         * @description A run with where it is in its lifecycle and its result.
+         * @description A run in full: its config, traceback and note besides its state.
          */
         RunPublic: {
             /**
@@ -2667,10 +2667,6 @@ export interface components {
             /** Env Id */
             env_id: string;
             status: components["schemas"]["RunStatus"];
-            /** Config */
-            config: {
-                [key: string]: unknown;
-            };
             /** Tags */
             tags: string[];
             /** Dataset Id */
@@ -2700,8 +2696,6 @@ export interface components {
             worker: string | null;
             /** Attempt */
             attempt: number;
-            /** Resume */
-            resume: boolean;
             /** Cancel Requested */
             cancel_requested: boolean;
             /** Progress Done */
@@ -2710,14 +2704,20 @@ export interface components {
             progress_total: number;
             /** Error */
             error: string | null;
-            /** Traceback */
-            traceback: string | null;
             /** Score */
             score: number | null;
             /** Iterations */
             iterations: number | null;
             /** Timesteps */
             timesteps: number | null;
+            /** Config */
+            config: {
+                [key: string]: unknown;
+            };
+            /** Resume */
+            resume: boolean;
+            /** Traceback */
+            traceback: string | null;
             /**
              * Notes
              * @default
@@ -2748,8 +2748,6 @@ export interface components {
             /** Env Id */
             env_id: string;
             status: components["schemas"]["RunStatus"];
-            /** Seed */
-            seed: number | null;
             /** Tags */
             tags: string[];
             /** Dataset Id */
@@ -2793,6 +2791,8 @@ export interface components {
             iterations: number | null;
             /** Timesteps */
             timesteps: number | null;
+            /** Seed */
+            seed: number | null;
         };
         /**
          * SegmentCreate
@@ -3007,7 +3007,7 @@ export interface components {
             /** Schedule Window */
             schedule_window: number;
             /** Presets */
-            presets: components["schemas"]["PresetPublic"][];
+            presets: components["schemas"]["Preset"][];
         };
         /**
          * TrajectoryArrays

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from datetime import UTC, datetime, timedelta
-from typing import Annotated
+from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, HTTPException, Request, Response, status
 from fastapi.concurrency import run_in_threadpool
@@ -102,14 +102,35 @@ def _session_expiry(settings: Settings) -> datetime:
     return datetime.now(UTC) + timedelta(hours=settings.session_token_hours)
 
 
-@router.post(
-    "/login",
-    dependencies=[SameOriginSignIn],
-    response_model=LoginToken,
-    responses={
+async def _sign_in(
+    request: Request,
+    session: Session,
+    settings: Settings,
+    form: LoginForm,
+    limiter: LoginLimiter,
+    name: str,
+) -> tuple[User, str, datetime]:
+    """The user, a new session token named ``name`` and when it expires."""
+    user = await _authenticate(request, session, form, limiter)
+    expires = _session_expiry(settings)
+    _, secret = await run_in_threadpool(_issue, session, user, name, expires)
+    return user, secret, expires
+
+
+_SIGN_IN: dict[str, Any] = {
+    "dependencies": [SameOriginSignIn],
+    "responses": {
         403: {"description": "Posted by a page of another site (login CSRF)."},
         429: {"description": "Too many attempts; see Retry-After."},
     },
+}
+"""What both sign-in routes declare: the origin check and their refusals."""
+
+
+@router.post(
+    "/login",
+    **_SIGN_IN,
+    response_model=LoginToken,
 )
 async def login(
     request: Request,
@@ -123,9 +144,9 @@ async def login(
     Emails are compared case-insensitively. Repeated failures of an account
     or an address are answered 429 with ``Retry-After``.
     """
-    user = await _authenticate(request, session, form, limiter)
-    expires = _session_expiry(settings)
-    _, secret = await run_in_threadpool(_issue, session, user, "login", expires)
+    user, secret, expires = await _sign_in(
+        request, session, settings, form, limiter, "login"
+    )
     return LoginToken(
         access_token=secret,
         expires_at=expires,
@@ -157,12 +178,8 @@ def set_session_cookies(
 
 @router.post(
     "/session",
-    dependencies=[SameOriginSignIn],
+    **_SIGN_IN,
     response_model=SessionPublic,
-    responses={
-        403: {"description": "Posted by a page of another site (login CSRF)."},
-        429: {"description": "Too many attempts; see Retry-After."},
-    },
 )
 async def open_session(
     request: Request,
@@ -178,9 +195,9 @@ async def open_session(
     signed by the cookie must send the ``pcail_csrf`` cookie's value as the
     ``X-CSRF-Token`` header.
     """
-    user = await _authenticate(request, session, form, limiter)
-    expires = _session_expiry(settings)
-    _, secret = await run_in_threadpool(_issue, session, user, "browser", expires)
+    user, secret, expires = await _sign_in(
+        request, session, settings, form, limiter, "browser"
+    )
     csrf = set_session_cookies(response, request, secret, expires)
     return SessionPublic(
         user=UserPublic.model_validate(user), expires_at=expires, csrf_token=csrf

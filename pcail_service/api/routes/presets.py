@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 from fastapi import APIRouter
 from pydantic import BaseModel
 from sqlalchemy.orm import Session
@@ -15,18 +13,6 @@ from pcail_service.deps import Labeler, SessionDep
 router = APIRouter(prefix="/presets", tags=["envs"])
 
 
-class PresetPublic(BaseModel):
-    """A budget of a task: what to fill in and about how long it takes."""
-
-    name: str
-    label: str
-    total_timesteps: int
-    eval_every: int
-    iterations: int
-    expected_s: float
-    explanation: str
-
-
 class TaskPresets(BaseModel):
     """A task's presets, its speed and PCAIL's schedule window."""
 
@@ -35,7 +21,7 @@ class TaskPresets(BaseModel):
     speed_source: str
     steps_per_iteration: int
     schedule_window: int
-    presets: list[PresetPublic]
+    presets: list[presets.Preset]
 
 
 FINISHED_RUNS = 50
@@ -80,10 +66,7 @@ def list_presets(session: SessionDep, _: Labeler) -> list[TaskPresets]:
                 speed_source=speed.source,
                 steps_per_iteration=presets.steps_per_iteration(env_id),
                 schedule_window=AlgoParams().window,
-                presets=[
-                    PresetPublic(**dataclasses.asdict(p))
-                    for p in presets.presets_for(env_id, speed)
-                ],
+                presets=presets.presets_for(env_id, speed),
             )
         )
     return out
