@@ -219,5 +219,5 @@ def test_two_labelers_and_a_reviewer_freeze_a_campaign_a_run_trains_on(
         lambda r: r["status"] in ("succeeded", "failed", "errored"),
         timeout=300,
     )
-    assert done["status"] == "succeeded", done
+    assert done["status"] == "succeeded", done.get("traceback") or done
     assert done["label_set_id"] == label_set_id
