@@ -1,5 +1,6 @@
 """FastAPI dependencies: settings, a database session, the caller and their role,
-the app's artifact store, run queue and stream limits, and the run of a path.
+the app's artifact store, run queue, stream limits and series cache, and the
+run of a path.
 
 Routes take what the app holds through these (``ArtifactsDep``, ``QueueDep``,
 ``SettingsDep``...), never from ``request.app.state``.
@@ -27,6 +28,7 @@ from pcail_service.queue import RunQueue
 from pcail_service.ratelimit import LoginLimiter
 from pcail_service.run_feed import RunFeeds
 from pcail_service.security import token_hash
+from pcail_service.series_cache import SeriesCache
 from pcail_service.settings import Settings
 from pcail_service.streams import StreamCaller, StreamSlots
 
@@ -88,6 +90,14 @@ def get_login_limiter(request: Request) -> LoginLimiter:
 
 
 LoginLimiterDep = Annotated[LoginLimiter, Depends(get_login_limiter)]
+
+
+def get_series_cache(request: Request) -> SeriesCache:
+    """This process's memory of finished runs' series answers."""
+    return request.app.state.series
+
+
+SeriesCacheDep = Annotated[SeriesCache, Depends(get_series_cache)]
 
 
 SESSION_COOKIE = "pcail_session"

@@ -38,6 +38,7 @@ from pcail_service.queue import RunQueue
 from pcail_service.ratelimit import LoginLimiter
 from pcail_service.run_feed import RunFeeds
 from pcail_service.runs import TooManyActive
+from pcail_service.series_cache import SeriesCache
 from pcail_service.settings import Settings, get_settings
 from pcail_service.streams import StreamSlots
 
@@ -90,6 +91,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     app.state.stream_slots = StreamSlots(
         settings.sqlalchemy_url, settings.sse_streams_per_user
     )
+    app.state.series = SeriesCache()
     app.state.run_feeds = RunFeeds(settings.sqlalchemy_url, settings.sse_poll_s)
     app.state.login_limiter = LoginLimiter(
         settings.sqlalchemy_url,

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import math
+import operator
 from collections.abc import Iterable, Sequence
 
 from sqlalchemy import func, select, text
@@ -143,10 +145,12 @@ def read_series(
 
     Short series come back whole from one query; a longer one is cut into
     equal step buckets inside the database, each giving its last step, mean,
-    minimum and maximum.
+    minimum and maximum. Rows are read as plain tuples (SQLAlchemy Core): the
+    ORM's per-row processing cost as much as the query.
     """
+    db = session.connection()
     ids = dict(
-        session.execute(
+        db.execute(
             select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(keys))
         ).all()
     )
@@ -155,7 +159,7 @@ def read_series(
         where.append(Metric.step > since)
     spans = {
         key_id: (count, first, last)
-        for key_id, count, first, last in session.execute(
+        for key_id, count, first, last in db.execute(
             select(
                 Metric.key_id,
                 func.count(),
@@ -169,14 +173,14 @@ def read_series(
     short = [k for k, (count, _, _) in spans.items() if count <= max_points]
     whole: dict[int, tuple[list[int], list[float]]] = {k: ([], []) for k in short}
     if short:
-        rows = session.execute(
+        rows = db.execute(
             select(Metric.key_id, Metric.step, Metric.value)
             .where(*where[:1], Metric.key_id.in_(short), *where[2:])
             .order_by(Metric.key_id, Metric.step)
-        )
-        for key_id, step, value in rows:
-            whole[key_id][0].append(step)
-            whole[key_id][1].append(value)
+        ).all()
+        for key_id, points in itertools.groupby(rows, key=operator.itemgetter(0)):
+            _, steps, values = zip(*points, strict=True)
+            whole[key_id] = (list(steps), list(values))
     out = []
     for key in keys:
         key_id = ids.get(key, -1)
@@ -220,7 +224,7 @@ def _downsampled(
         .group_by(bucket)
         .order_by(bucket)
     )
-    rows = session.execute(stmt).all()
+    rows = session.connection().execute(stmt).all()
     return MetricSeries(
         key=key,
         steps=[r[0] for r in rows],

@@ -109,3 +109,59 @@ def test_points_downsamples_keeping_every_extreme(api, runs) -> None:
     assert not whole["series"][0]["downsampled"]
     refused = api.call("GET", f"/runs/{run_id}/metrics", params={"points": 1})
     assert refused.status_code == 422
+
+
+def _write(api, run_id: int, steps: range, value: float) -> None:
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        points = [(s, "eval/return_mean", value) for s in steps]
+        metrics.write_points(session, run_id, points)
+        session.commit()
+
+
+def _set(api, run_id: int, **fields) -> None:
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        run = session.get(Run, run_id)
+        for name, value in fields.items():
+            setattr(run, name, value)
+        session.commit()
+
+
+def test_series_are_remembered_only_while_a_run_is_finished(api, runs) -> None:
+    run_id = runs[0]
+    path = f"/runs/{run_id}/metrics"
+
+    def values() -> list[float]:
+        return api.call("GET", path, params={"keys": "eval/*"}).json()["series"][0][
+            "values"
+        ]
+
+    _write(api, run_id, range(3), 1.0)
+    assert values() == [1.0] * 3  # pending: read every time
+    _write(api, run_id, range(3, 4), 2.0)
+    assert values() == [1.0] * 3 + [2.0]
+    _set(api, run_id, status="succeeded")
+    first = values()
+    _write(api, run_id, range(4, 5), 3.0)  # a write the finished run never makes
+    assert values() == first  # answered from memory
+    _set(api, run_id, status="running", attempt=2)  # retried
+    assert values() == [*first, 3.0]
+    _set(api, run_id, status="succeeded")
+    assert values() == [*first, 3.0]
+    _set(api, run_id, status="lost")
+    _write(api, run_id, range(5, 6), 4.0)  # a late worker's write
+    assert values()[-1] == 4.0
+
+
+def test_series_answer_304_to_their_etag(api, runs) -> None:
+    _write(api, runs[0], range(10), 1.0)
+    path = f"/runs/{runs[0]}/alpha"
+    first = api.call("GET", f"/runs/{runs[0]}/metrics")
+    tag = first.headers["etag"]
+    again = api.call("GET", f"/runs/{runs[0]}/metrics", headers={"If-None-Match": tag})
+    assert again.status_code == 304 and again.content == b""
+    _write(api, runs[0], range(10, 11), 2.0)
+    changed = api.call(
+        "GET", f"/runs/{runs[0]}/metrics", headers={"If-None-Match": tag}
+    )
+    assert changed.status_code == 200 and changed.json()["last_step"] == 10
+    assert api.call("GET", path).json()["series"] == []  # no schedule/* keys

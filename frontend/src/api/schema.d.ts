@@ -953,6 +953,9 @@ export interface paths {
         /**
          * Get Metrics
          * @description Series by key (``prefix/*`` for groups; all when none), after ``since``.
+         *
+         *     With an ``ETag`` (304 when unchanged); a finished run's answers are
+         *     remembered by the process (:mod:`pcail_service.series_cache`).
          */
         get: operations["get_metrics_api_v1_runs__run_id__metrics_get"];
         put?: never;
@@ -972,7 +975,8 @@ export interface paths {
         };
         /**
          * Alpha Trace
-         * @description The phase-aware schedule trace: every ``schedule/*`` series.
+         * @description The phase-aware schedule trace: every ``schedule/*`` series (with an
+         *     ``ETag``, remembered for a finished run like ``/metrics``).
          */
         get: operations["alpha_trace_api_v1_runs__run_id__alpha_get"];
         put?: never;

@@ -5,12 +5,22 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Request, Response
 from sqlalchemy.orm import Session
 
 from pcail_service import metrics
-from pcail_service.deps import Id, Labeler, RunDep, SessionDep, run_or_404
+from pcail_service.deps import (
+    Id,
+    Labeler,
+    RunDep,
+    SeriesCacheDep,
+    SessionDep,
+    run_or_404,
+)
+from pcail_service.etags import etagged
+from pcail_service.models import Run
 from pcail_service.schemas.runs import RunMetrics
+from pcail_service.series_cache import SeriesCache
 
 router = APIRouter(prefix="/runs", tags=["runs"])
 Points = Annotated[
@@ -41,41 +51,59 @@ def metric_keys(_: Labeler, run: RunDep, session: SessionDep) -> list[str]:
 @router.get("/{run_id}/metrics", response_model=RunMetrics)
 def get_metrics(
     run_id: Id,
+    request: Request,
     session: SessionDep,
+    cache: SeriesCacheDep,
     _: Labeler,
     keys: Annotated[list[str] | None, Query(max_length=100)] = None,
     since: Since = None,
     points: Points = None,
     max_points: MaxPoints = None,
-) -> RunMetrics:
-    """Series by key (``prefix/*`` for groups; all when none), after ``since``."""
+) -> Response:
+    """Series by key (``prefix/*`` for groups; all when none), after ``since``.
+
+    With an ``ETag`` (304 when unchanged); a finished run's answers are
+    remembered by the process (:mod:`pcail_service.series_cache`).
+    """
     run = run_or_404(session, run_id)
-    return _series(session, run.id, keys or [], since, points or max_points or 2000)
+    limit = points or max_points or 2000
+    return _series(request, session, cache, run, keys or [], since, limit)
 
 
 @router.get("/{run_id}/alpha", response_model=RunMetrics)
 def alpha_trace(
     run_id: Id,
+    request: Request,
     session: SessionDep,
+    cache: SeriesCacheDep,
     _: Labeler,
     since: Since = None,
     points: Points = None,
     max_points: MaxPoints = None,
-) -> RunMetrics:
-    """The phase-aware schedule trace: every ``schedule/*`` series."""
+) -> Response:
+    """The phase-aware schedule trace: every ``schedule/*`` series (with an
+    ``ETag``, remembered for a finished run like ``/metrics``)."""
     run = run_or_404(session, run_id)
-    points = points or max_points or 2000
-    return _series(session, run.id, ["schedule/*"], since, points)
+    limit = points or max_points or 2000
+    return _series(request, session, cache, run, ["schedule/*"], since, limit)
 
 
 def _series(
+    request: Request,
     session: Session,
-    run_id: int,
+    cache: SeriesCache,
+    run: Run,
     patterns: list[str],
     since: int | None,
     max_points: int,
-) -> RunMetrics:
-    names = metrics.resolve_keys(session, run_id, patterns)
-    series = metrics.read_series(session, run_id, names, since, max_points)
-    steps = [s.steps[-1] for s in series if s.steps]
-    return RunMetrics(run_id=run_id, series=series, last_step=max(steps, default=since))
+) -> Response:
+    def encode() -> bytes:
+        names = metrics.resolve_keys(session, run.id, patterns)
+        series = metrics.read_series(session, run.id, names, since, max_points)
+        steps = [s.steps[-1] for s in series if s.steps]
+        last = max(steps, default=since)
+        answer = RunMetrics(run_id=run.id, series=series, last_step=last)
+        return answer.model_dump_json().encode()
+
+    query = (tuple(patterns), since, max_points)
+    return etagged(request, cache.answer(run, query, encode))
