@@ -13,7 +13,10 @@ A task is what one page asks for: ``run_page`` is the run, its metric keys,
 every series (``points`` 1,000), the alpha trace and the rollouts, also
 reported together as ``run page data (5 requests)``; ``compare`` is
 the run, keys and returns of 10 runs, together as ``compare data (10 runs)``.
-Like a browser, a user sends back the ``ETag`` it got (``If-None-Match``).
+Like a browser, a user sends back the ``ETag`` it got for a URL
+(``If-None-Match``). Users are locust's ``FastHttpUser`` (geventhttpclient):
+the load generator shares the server's cores, and it costs a fraction of the
+``requests``-based ``HttpUser``'s CPU per request.
 """
 
 from __future__ import annotations
@@ -24,8 +27,9 @@ import os
 import random
 import re
 import time
+from urllib.parse import urlencode
 
-from locust import HttpUser, between, events, task
+from locust import FastHttpUser, between, events, task
 from locust.exception import StopUser
 
 SCENARIO = os.environ.get("PCAIL_LOAD_SCENARIO", "runs")
@@ -37,30 +41,29 @@ API = "/api/v1"
 _numbers = itertools.count()
 
 
-class DashboardUser(HttpUser):
+class DashboardUser(FastHttpUser):
     """One person with the dashboard open on the scenario's page."""
 
     wait_time = between(0.5 * WAIT_S, 1.5 * WAIT_S)
 
     def on_start(self) -> None:
         number = next(_numbers)
-        self.client.headers["Authorization"] = f"Bearer {TOKENS[number % len(TOKENS)]}"
+        self.auth = {"Authorization": f"Bearer {TOKENS[number % len(TOKENS)]}"}
         self.rng = random.Random(number)
         self.tasks_done = 0
         self.etags: dict[str, str] = {}
         self.assets: list[str] = []
 
     def _fetch(self, path: str, name: str, **params) -> None:
-        headers = {}
-        if path in self.etags and not params:
-            headers["If-None-Match"] = self.etags[path]
-        with self.client.get(
-            path, params=params or None, headers=headers, name=name, catch_response=True
-        ) as r:
+        url = f"{path}?{urlencode(params, doseq=True)}" if params else path
+        headers = dict(self.auth)
+        if url in self.etags:
+            headers["If-None-Match"] = self.etags[url]
+        with self.client.get(url, headers=headers, name=name, catch_response=True) as r:
             if r.status_code not in (200, 304):
-                r.failure(f"{r.status_code}: {r.text[:200]}")
-            elif "etag" in r.headers and not params:
-                self.etags[path] = r.headers["etag"]
+                r.failure(f"{r.status_code}: {(r.text or '')[:200]}")
+            elif r.headers.get("etag"):
+                self.etags[url] = r.headers["etag"]
 
     def _timed(self, name: str, calls) -> None:
         start = time.perf_counter()
