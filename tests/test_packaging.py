@@ -3,12 +3,12 @@
 The wheel is built from this tree and installed with ``--no-deps`` into a new
 virtual environment outside the repository. Its dependencies come from the
 test environment's site-packages through a ``.pth`` line: appended after the
-new environment's own folder, so ``pcail``, ``backend`` and ``workers`` are
-the wheel's (asserted), and a path line does not run that folder's own
-``.pth`` files (the checkout's editable-install hook stays out). There it
-trains a tiny GAIL run on the bundled dataset from the CLI, applies the
-migrations, starts the service, which answers ``/health`` and serves the
-dashboard.
+new environment's own folder, so ``pcail``, ``pcail_service`` and
+``pcail_workers`` are the wheel's (asserted), and a path line does not run
+that folder's own ``.pth`` files (the checkout's editable-install hook stays
+out). There it trains a tiny GAIL run on the bundled dataset from the CLI,
+applies the migrations, starts the service, which answers ``/health`` and
+serves the dashboard.
 """
 
 from __future__ import annotations
