@@ -13,7 +13,7 @@ from datetime import UTC, datetime
 from typing import Any, Literal
 
 from sqlalchemy import delete, func, select, update
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, joinedload
 
 from pcail_service.models import (
     ApiToken,
@@ -39,11 +39,14 @@ from pcail_service.security import token_hash
 
 
 def lookup_user(session: Session, token: str | None) -> User | None:
-    """The active user of an unexpired, unrevoked token, or None."""
+    """The active user of an unexpired, unrevoked token, or None (one query:
+    the token row with its user)."""
     if not token or len(token) > 200:
         return None
     row = session.scalar(
-        select(ApiToken).where(ApiToken.token_hash == token_hash(token))
+        select(ApiToken)
+        .options(joinedload(ApiToken.user))
+        .where(ApiToken.token_hash == token_hash(token))
     )
     if (
         row is None

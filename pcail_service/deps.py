@@ -17,7 +17,7 @@ from urllib.parse import urlsplit
 from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, lazyload
 
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
@@ -300,13 +300,15 @@ QueryId = Annotated[int | None, Query(ge=-MAX_ID, le=MAX_ID)]
 """An optional row id in a query string."""
 
 
-def run_or_404(session: Session, run_id: int) -> Run:
-    """Run ``run_id``.
+def run_or_404(session: Session, run_id: int, *, tags: bool = True) -> Run:
+    """Run ``run_id``; ``tags=False`` leaves its tags unread until used (one
+    query fewer for a route that never shows them).
 
     Raises:
         HTTPException: 404 when there is none.
     """
-    run = session.get(Run, run_id)
+    options = () if tags else (lazyload(Run.tags),)
+    run = session.get(Run, run_id, options=options)
     if run is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")
     return run

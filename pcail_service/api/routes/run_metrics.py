@@ -65,7 +65,7 @@ def get_metrics(
     With an ``ETag`` (304 when unchanged); a finished run's answers are
     remembered by the process (:mod:`pcail_service.series_cache`).
     """
-    run = run_or_404(session, run_id)
+    run = run_or_404(session, run_id, tags=False)
     limit = points or max_points or 2000
     return _series(request, session, cache, run, keys or [], since, limit)
 
@@ -83,7 +83,7 @@ def alpha_trace(
 ) -> Response:
     """The phase-aware schedule trace: every ``schedule/*`` series (with an
     ``ETag``, remembered for a finished run like ``/metrics``)."""
-    run = run_or_404(session, run_id)
+    run = run_or_404(session, run_id, tags=False)
     limit = points or max_points or 2000
     return _series(request, session, cache, run, ["schedule/*"], since, limit)
 
