@@ -5,7 +5,10 @@ database, dropped afterwards), applies the migrations, fills the lab
 (:mod:`pcail_service.loadtest.lab`), starts the API (``python -m pcail_service api``,
 ``PCAIL_API_WORKERS`` processes) on 127.0.0.1 and runs locust headless once
 per scenario, each bounded by ``--seconds`` and by ``--max-tasks`` tasks per
-user. Scenarios: each page alone (``health``, ``static``, ``runs``,
+user. Clients start ``--spawn-rate`` a second (default 10) and the counts
+start once all have started (locust's ``--reset-stats``): the figures are the
+steady state, not 50 first requests sent in the same instant to cold
+processes. Scenarios: each page alone (``health``, ``static``, ``runs``,
 ``run_page``, ``compare``), then the run list and a run's page while 20 runs
 report metrics, and while 100 event streams are open on one run. During
 each, the API's processes are sampled for CPU (their CPU seconds over the
@@ -226,7 +229,8 @@ def _locust(
             "-u",
             str(args.users),
             "-r",
-            str(args.users),
+            str(args.spawn_rate),
+            "--reset-stats",
             "-t",
             f"{args.seconds}s",
             "--host",
@@ -428,6 +432,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=int, default=20, help="per scenario")
     parser.add_argument("--max-tasks", type=int, default=60, help="per client")
     parser.add_argument(
+        "--spawn-rate",
+        type=float,
+        default=10.0,
+        help="clients started a second; counting starts once all have",
+    )
+    parser.add_argument(
         "--wait", type=float, default=1.0, help="mean pause between a client's tasks"
     )
     parser.add_argument(
@@ -452,6 +462,7 @@ def main(argv: list[str] | None = None) -> int:
         "seconds": args.seconds,
         "max_tasks": args.max_tasks,
         "wait_s": args.wait,
+        "spawn_rate": args.spawn_rate,
         "workers": args.workers,
         "cpus": os.cpu_count(),
         "load_start": os.getloadavg()[0],

@@ -86,7 +86,9 @@ def write(folder: Path) -> Path:
             f"## {run['label']} ({run['when']})",
             "",
             f"{run['users']} clients, {run['seconds']} s per scenario, at most "
-            f"{run['max_tasks']} tasks per client, wait {run['wait_s']} s; "
+            f"{run['max_tasks']} tasks per client, wait {run['wait_s']} s, "
+            + _start(run)
+            + "; "
             f"{run['cpus']} cores shared with other work: load average "
             f"{run['load_start']:.1f} at the start, {run['load_end']:.1f} at the end.",
             "",
@@ -127,3 +129,11 @@ def write(folder: Path) -> Path:
     path = folder / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _start(run: dict) -> str:
+    """How the clients started, and whether the start was counted."""
+    rate = run.get("spawn_rate")
+    if rate is None:
+        return "every client started at once and counted from its first request"
+    return f"clients started {rate:g} a second, counted once all had started"
