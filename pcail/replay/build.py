@@ -34,7 +34,7 @@ from pcail.replay.poses import (
     focus_node,
 )
 from pcail.replay.style import GHOST_TRAIL, MAIN_TRAIL
-from pcail.replay.tasks import ReplayError, frame_period, task_kind
+from pcail.replay.task_scenes import ReplayError, frame_period, task_kind
 
 Source = Episode | Mapping[str, Any]
 """An :class:`~pcail.replay.episode.Episode` or a rollout recording."""

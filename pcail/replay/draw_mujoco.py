@@ -22,7 +22,7 @@ from mjviser.conversions import group_geoms_by_visual_compat, merge_geoms
 
 from pcail.replay.poses import VISIBLE_GEOM_GROUPS, body_nodes
 from pcail.replay.style import GHOST_COLOR, GHOST_OPACITY
-from pcail.replay.tasks import mujoco_model
+from pcail.replay.task_scenes import mujoco_model
 
 
 def draw_mujoco(

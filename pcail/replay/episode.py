@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from pcail.data.dataset import Dataset
-from pcail.replay.tasks import PENDULUM_ID, ReplayError, task_kind
+from pcail.replay.task_scenes import PENDULUM_ID, ReplayError, task_kind
 
 SERIES = ("rews", "learned_rews", "confidence", "promise")
 """Per-step values an episode may carry, in the order they are shown."""

@@ -26,7 +26,7 @@ import numpy as np
 from mjviser.conversions import get_body_name, is_fixed_body
 
 from pcail.replay.episode import Episode, as_episode
-from pcail.replay.tasks import mujoco_model, task_kind
+from pcail.replay.task_scenes import mujoco_model, task_kind
 
 MAIN = "/main"
 """Node prefix of the replayed episode."""

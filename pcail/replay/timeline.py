@@ -27,7 +27,7 @@ import numpy as np
 from pcail.replay.build import Source, camera_distance
 from pcail.replay.episode import SERIES, Episode, as_episode
 from pcail.replay.poses import GHOST, MAIN, episode_poser, focus_node
-from pcail.replay.tasks import frame_period
+from pcail.replay.task_scenes import frame_period
 
 TIMELINE_VERSION = 1
 LABELS = {

@@ -27,7 +27,7 @@ from pcail.data.generators.usv_operators import generate_operator_dataset
 from pcail.envs import USV_ENV_ID
 from pcail.replay.poses import frame_poses
 from pcail.replay.scene_file import read_replay
-from pcail.replay.tasks import frame_period
+from pcail.replay.task_scenes import frame_period
 from pcail_service.testing import CHROMIUM, CHROMIUM_ARGS
 from tests.pcail.replay.recorded import record
 

@@ -74,7 +74,7 @@ def _unprocessable(exc: Exception) -> HTTPException:
 
 def _recording(store: ArtifactStore, rollout: Rollout) -> Episode:
     from pcail.replay.episode import from_recording
-    from pcail.replay.tasks import ReplayError
+    from pcail.replay.task_scenes import ReplayError
 
     recording = read_recording(store, rollout)
     try:
@@ -93,7 +93,7 @@ def _trajectory(
 ) -> tuple[Episode, Dataset]:
     """A dataset trajectory as an episode, with its dataset (blind for labelers)."""
     from pcail.replay.episode import from_trajectory
-    from pcail.replay.tasks import ReplayError
+    from pcail.replay.task_scenes import ReplayError
 
     row = session.get(Dataset, dataset_id)
     if row is None:
@@ -118,7 +118,7 @@ def _replay(
     store: ArtifactStore, key: str, episode: Episode, ghost: Episode | None
 ) -> Response:
     from pcail.replay.build import build_replay
-    from pcail.replay.tasks import ReplayError
+    from pcail.replay.task_scenes import ReplayError
 
     try:
         data = store.get_bytes(key)
@@ -136,7 +136,7 @@ def _replay(
 
 
 def _timeline(episode: Episode, ghost: Episode | None) -> dict[str, Any]:
-    from pcail.replay.tasks import ReplayError
+    from pcail.replay.task_scenes import ReplayError
     from pcail.replay.timeline import timeline
 
     try:

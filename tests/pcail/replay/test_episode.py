@@ -16,7 +16,7 @@ from pcail.replay.build import save_replay
 from pcail.replay.episode import Episode, from_recording, from_trajectory
 from pcail.replay.poses import frame_poses
 from pcail.replay.scene_file import read_replay
-from pcail.replay.tasks import ReplayError
+from pcail.replay.task_scenes import ReplayError
 from tests.pcail.replay.recorded import record
 
 

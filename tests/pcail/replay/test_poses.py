@@ -10,7 +10,7 @@ from pcail.envs import USV_ENV_ID
 from pcail.replay.build import build_replay
 from pcail.replay.poses import PENDULUM_LENGTH, PIVOT_HEIGHT, frame_poses
 from pcail.replay.scene_file import read_replay
-from pcail.replay.tasks import frame_period
+from pcail.replay.task_scenes import frame_period
 from tests.pcail.replay.recorded import record
 
 STEPS = 40

@@ -13,7 +13,7 @@ from pcail.replay.build import build_replay
 from pcail.replay.episode import Episode, from_trajectory
 from pcail.replay.poses import GHOST, MAIN, frame_poses
 from pcail.replay.scene_file import read_replay
-from pcail.replay.tasks import ReplayError, frame_period
+from pcail.replay.task_scenes import ReplayError, frame_period
 from pcail.replay.timeline import timeline
 from tests.pcail.replay.recorded import record
 
