@@ -171,7 +171,7 @@ def read_series(
         )
     }
     short = [k for k, (count, _, _) in spans.items() if count <= max_points]
-    whole: dict[int, tuple[list[int], list[float]]] = {k: ([], []) for k in short}
+    whole: dict[int, tuple[list[int], list[float]]] = {}
     if short:
         rows = db.execute(
             select(Metric.key_id, Metric.step, Metric.value)

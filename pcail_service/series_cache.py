@@ -60,6 +60,3 @@ class SeriesCache:
         old = self._entries.pop(key, None)
         if old is not None:
             self._bytes -= len(old[1])
-
-    def __len__(self) -> int:
-        return len(self._entries)

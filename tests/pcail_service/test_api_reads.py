@@ -154,14 +154,12 @@ def test_series_are_remembered_only_while_a_run_is_finished(api, runs) -> None:
 
 def test_series_answer_304_to_their_etag(api, runs) -> None:
     _write(api, runs[0], range(10), 1.0)
-    path = f"/runs/{runs[0]}/alpha"
-    first = api.call("GET", f"/runs/{runs[0]}/metrics")
-    tag = first.headers["etag"]
-    again = api.call("GET", f"/runs/{runs[0]}/metrics", headers={"If-None-Match": tag})
+    path = f"/runs/{runs[0]}/metrics"
+    tag = api.call("GET", path).headers["etag"]
+    again = api.call("GET", path, headers={"If-None-Match": tag})
     assert again.status_code == 304 and again.content == b""
     _write(api, runs[0], range(10, 11), 2.0)
-    changed = api.call(
-        "GET", f"/runs/{runs[0]}/metrics", headers={"If-None-Match": tag}
-    )
+    changed = api.call("GET", path, headers={"If-None-Match": tag})
     assert changed.status_code == 200 and changed.json()["last_step"] == 10
-    assert api.call("GET", path).json()["series"] == []  # no schedule/* keys
+    alpha = api.call("GET", f"/runs/{runs[0]}/alpha")
+    assert alpha.json()["series"] == [] and alpha.headers["etag"]
