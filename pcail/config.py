@@ -119,14 +119,16 @@ class TrainConfig:
     (eval/return_stochastic_mean); the score stays the deterministic return."""
     checkpoint_every: int = non_negative(10, 1_000_000)
     """Iterations between checkpoints (0: only at the end)."""
-    episode_ends: Literal["absorbing", "zero"] = "absorbing"
+    episode_ends: Literal["absorbing", "absorbing-by-end", "zero"] = "absorbing"
     """How a learned reward treats a terminated episode: absorbing, it leads to
     an absorbing state that the discriminator scores on both sides, worth
     ``gamma r_abs / (1 - gamma)`` to the step that terminates (Kostrikov et
-    al. 2019; pcail.trainer.absorbing); zero, nothing follows a termination
-    (value 0), so a positive reward pays for surviving. Truncations bootstrap
-    either way; on tasks that never terminate (NEVER_TERMINATES) the two are
-    the same."""
+    al. 2019; pcail.trainer.absorbing); absorbing-by-end (the project's
+    option), each terminal state leads to an absorbing state of its own, so
+    the discriminator can tell a crash from reaching the target; zero,
+    nothing follows a termination (value 0), so a positive reward pays for
+    surviving. Truncations bootstrap either way; on tasks that never
+    terminate (NEVER_TERMINATES) all three are the same."""
     device: Literal["auto", "cpu", "cuda"] = "auto"
     """Torch device; auto picks CUDA when present."""
     ppo: PPOParams | None = None
@@ -178,7 +180,12 @@ class TrainConfig:
     @property
     def absorbing(self) -> bool:
         """Whether terminations lead to an absorbing state in this run."""
-        return self.episode_ends == "absorbing" and self.env_id not in NEVER_TERMINATES
+        return self.episode_ends != "zero" and self.env_id not in NEVER_TERMINATES
+
+    @property
+    def absorbing_by_end(self) -> bool:
+        """Whether each terminal state has an absorbing state of its own."""
+        return self.absorbing and self.episode_ends == "absorbing-by-end"
 
     @property
     def steps_per_iteration(self) -> int:

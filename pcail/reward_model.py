@@ -33,14 +33,16 @@ class _RewardGraph(nn.Module):
     reads the current policy's ``log pi``). With ``absorbing`` the method
     reads observations in the absorbing-state encoding
     (:mod:`pcail.trainer.absorbing`: a last column, 0 on real states; a
-    terminal step leads to ``s_a``, the flag alone, with ``done`` 0), so the
-    graph encodes them first; the reward is the step's own, without the
-    absorbing state's value that PPO adds on termination."""
+    terminal step leads to ``s_a``, the flag alone, or with ``by_end`` the
+    step's own observation and the flag, with ``done`` 0), so the graph
+    encodes them first; the reward is the step's own, without the absorbing
+    state's value that PPO adds on termination."""
 
-    def __init__(self, method: Any, absorbing: bool) -> None:
+    def __init__(self, method: Any, absorbing: bool, by_end: bool) -> None:
         super().__init__()
         self.method = method
         self.absorbing = absorbing
+        self.by_end = by_end
 
     def forward(
         self,
@@ -53,14 +55,20 @@ class _RewardGraph(nn.Module):
         if not self.absorbing:
             return reward(obs, acts, next_obs, dones)
         zero = torch.zeros_like(obs[:, :1])
-        s_a = torch.cat([torch.zeros_like(next_obs), torch.ones_like(zero)], 1)
+        kept = obs if self.by_end else torch.zeros_like(next_obs)
+        s_a = torch.cat([kept, torch.ones_like(zero)], 1)
         ends = (dones > 0.5).unsqueeze(1)
         next_in = torch.where(ends, s_a, torch.cat([next_obs, zero], 1))
         return reward(torch.cat([obs, zero], 1), acts, next_in, torch.zeros_like(dones))
 
 
 def save_reward(
-    method: Any, out_dir: Path, obs_dim: int, act_dim: int, absorbing: bool = False
+    method: Any,
+    out_dir: Path,
+    obs_dim: int,
+    act_dim: int,
+    absorbing: bool = False,
+    by_end: bool = False,
 ) -> Path:
     """Export ``method.reward`` into ``out_dir/reward.pt2`` (and ``reward.json``).
 
@@ -70,6 +78,7 @@ def save_reward(
         obs_dim: Observation width of the task.
         act_dim: Action width.
         absorbing: Whether the method reads the absorbing-state encoding.
+        by_end: Whether each terminal state has an absorbing state of its own.
 
     Returns:
         The path of the exported reward.
@@ -82,7 +91,7 @@ def save_reward(
         torch.zeros(4, device=device),
     )
     batch = torch.export.Dim("batch", min=1)
-    graph = _RewardGraph(method, absorbing).eval()
+    graph = _RewardGraph(method, absorbing, by_end).eval()
     program = torch.export.export(
         graph, example, dynamic_shapes=tuple({0: batch} for _ in example)
     )
@@ -94,6 +103,7 @@ def save_reward(
         "act_dim": act_dim,
         "inputs": ["obs", "acts", "next_obs", "dones"],
         "absorbing": absorbing,
+        "absorbing_by_end": by_end,
         "formula": "f(s, a, s') = g(s, a) + gamma (1 - done) h(s') - h(s)"
         if hasattr(method, "shaped_reward")
         else "-log D(s, a)",

@@ -164,6 +164,7 @@ def run(
                 dataset.obs_dim,
                 dataset.act_dim,
                 trainer.absorbing,
+                trainer.by_end,
             )
         except Exception as exc:  # torch.export refusing a graph ends no run
             run_log.info(

@@ -34,11 +34,12 @@ COMMITTED_ROOTS = {
     "paper": Path("benchmarks/results/bench/paper-core"),
     "ablation": Path("benchmarks/results/bench/paper-core"),
     "few-labels": Path("benchmarks/results/bench/paper-core"),
+    "episode-ends": Path("benchmarks/results/bench/paper-core"),
 }
 """Suites whose store is committed (results only), so that they resume on any
-clone: they span sessions and machines. ``paper``, ``ablation`` and
-``few-labels`` share ``paper-core``'s store, so cells they have in common run
-once."""
+clone: they span sessions and machines. ``paper``, ``ablation``,
+``few-labels`` and ``episode-ends`` share ``paper-core``'s store, so cells
+they have in common run once."""
 PEER_ROOT = Path("benchmarks/results/bench/peer")
 """Where ``pcail bench peer`` stores its cells (committed, one small JSON each)."""
 PEER_REPORT = Path("docs/results/peer")

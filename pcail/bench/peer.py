@@ -300,7 +300,8 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
     """What a cell's result depends on besides its seed and budget: its PPO
     settings (``norm_reward`` on our side only), (the GAIL sides) the
     discriminator budget and (ours) the discriminator's gradient penalty and
-    whether terminations lead to an absorbing state."""
+    how terminations are treated (``episode_ends``; ``"zero"`` where the task
+    never terminates)."""
     from pcail.bench.imitation_peer import disc_budget, without_reward_scale
 
     out: dict[str, Any] = {"ppo": dataclasses.asdict(ppo_of(cell))}
@@ -311,7 +312,8 @@ def cell_settings(cell: Cell) -> dict[str, Any]:
         out["disc"] = disc_budget(dataclasses.asdict(params))
         if cell.side == "ours":
             out["grad_penalty"] = params.disc_grad_penalty
-            out["absorbing"] = train_config(cell, Path("-")).absorbing
+            config = train_config(cell, Path("-"))
+            out["episode_ends"] = config.episode_ends if config.absorbing else "zero"
     return out
 
 
@@ -328,7 +330,7 @@ def stored_settings(record: dict[str, Any]) -> dict[str, Any]:
     elif "params" in config:  # our TrainConfig
         out["disc"] = disc_budget(config["params"])
         out["grad_penalty"] = config["params"]["disc_grad_penalty"]
-        out["absorbing"] = config.get("episode_ends") == "absorbing"
+        out["episode_ends"] = config.get("episode_ends", "zero")  # dropped: "zero"
     return out
 
 

@@ -58,6 +58,7 @@ REPORT_KEYS = (
     "disc/labeled_suboptimal_median",
     "disc/accuracy",
     "disc/absorbing",
+    "disc/absorbing_demo",
     "rollout/terminations",
     "schedule/alpha",
     "schedule/rho",

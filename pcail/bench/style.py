@@ -66,7 +66,9 @@ METHOD_STYLES: dict[str, LineStyle] = {
     "pcail+likelihood": LineStyle(
         _C["reddish purple"], (0, (6, 2, 1, 2, 1, 2)), linewidth=1.8
     ),
+    "pcail+by-end": LineStyle(_C["orange"], (0, (1, 1)), linewidth=2.0),
     "gail": LineStyle(_C["blue"], "-", "o"),
+    "gail+by-end": LineStyle(_C["blue"], "--", "h"),
     "airl": LineStyle(_C["sky blue"], "-", "v"),
     "2iwil": LineStyle(_C["bluish green"], "-", "s"),
     "icgail": LineStyle(_C["black"], "-", "^"),

@@ -207,7 +207,9 @@ class Suite:
     def config(self, spec: RunSpec, dataset_path: str) -> TrainConfig:
         """The :class:`TrainConfig` of one cell, on the resolved dataset path."""
         task = spec.task
-        algo, overrides = VARIANTS.get(spec.method, (spec.method, ()))
+        algo, overrides, run_overrides = VARIANTS.get(
+            spec.method, (spec.method, (), ())
+        )
         return TrainConfig(
             algo=algo,
             env_id=task.dataset.env_id,
@@ -225,18 +227,25 @@ class Suite:
             ppo=task.ppo,
             params=dataclasses.replace(self.params, **dict(overrides)),
             tags=("bench", f"suite:{self.name}", spec.run_id),
+            **dict(run_overrides),
         )
 
 
-VARIANTS: dict[str, tuple[str, tuple[tuple[str, Any], ...]]] = {
-    "pcail+demo-range": ("pcail", (("progress_scale", "demo_range"),)),
-    "pcail+likelihood": ("pcail", (("promise_target", "likelihood_gain"),)),
+_Overrides = tuple[tuple[str, Any], ...]
+_BY_END: _Overrides = (("episode_ends", "absorbing-by-end"),)
+VARIANTS: dict[str, tuple[str, _Overrides, _Overrides]] = {
+    "pcail+demo-range": ("pcail", (("progress_scale", "demo_range"),), ()),
+    "pcail+likelihood": ("pcail", (("promise_target", "likelihood_gain"),), ()),
+    "gail+by-end": ("gail", (), _BY_END),
+    "pcail+by-end": ("pcail", (), _BY_END),
 }
 """The project's variants of a method, which a suite runs as methods of their
-own beside the literal default: name -> (algorithm, parameter overrides).
-``pcail+demo-range``: the scheduler reads the return on the demonstrations'
-range; ``pcail+likelihood``: the promise target is the policy's likelihood
-gain (docs/algorithms.md)."""
+own beside the literal default: name -> (algorithm, parameter overrides, run
+setting overrides). ``pcail+demo-range``: the scheduler reads the return on
+the demonstrations' range; ``pcail+likelihood``: the promise target is the
+policy's likelihood gain; ``*+by-end``: each terminal state leads to an
+absorbing state of its own (``episode_ends = "absorbing-by-end"``;
+docs/algorithms.md)."""
 
 
 def algorithm_of(method: str) -> str:
@@ -455,8 +464,26 @@ FEW_LABELS = Suite(
     method_fractions=(("pcail-d", (0.01,)), ("2iwil", (0.01,))),
 )
 
+EPISODE_ENDS = Suite(
+    name="episode-ends",
+    description=(
+        "how a learned reward treats episode ends (issue 38): gail and pcail "
+        "under DAC's one absorbing state (the default) and with an absorbing "
+        "state per end (gail+by-end, pcail+by-end) on the USV operators and "
+        "Hopper pairs, 1M timesteps, 20 % labeled, 5 seeds; shares "
+        "paper-core's cells"
+    ),
+    tasks=(
+        TaskSpec(USV_OPERATORS, _PAPER_STEPS, label_fractions=(0.2,)),
+        TaskSpec(pairs_dataset("hopper", "Hopper-v5"), _PAPER_STEPS, (0.2,)),
+    ),
+    methods=("gail", "gail+by-end", "pcail", "pcail+by-end"),
+    seeds=(0, 1, 2, 3, 4),
+)
+
 SUITES: dict[str, Suite] = {
-    s.name: s for s in (SMOKE, CPU, PAPER_CORE, ABLATION, PAPER, FEW_LABELS)
+    s.name: s
+    for s in (SMOKE, CPU, PAPER_CORE, ABLATION, PAPER, FEW_LABELS, EPISODE_ENDS)
 }
 """Every suite by name."""
 

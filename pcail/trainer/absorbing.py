@@ -24,6 +24,18 @@ is learned too. Demonstrations without terminal flags (2IWIL's pairs of
 states and actions) add no row: their absorbing state then has policy
 samples only, ``D(s_a)`` goes to 1 and ``r_a`` to 0, which is the value-0
 treatment of ``episode_ends = "zero"``.
+
+``episode_ends = "absorbing-by-end"`` (the project's option, not DAC's) gives
+each terminal state an absorbing state of its own: ``s_a(s_T)`` is the
+terminal step's observation with the flag set to 1 (action 0). The MDP is the
+same up to that relabeling, so matching occupancies still imitates; but the
+discriminator can now tell where an episode ended. DAC's single ``s_a`` is the
+one input on which policy and demonstrations look alike, so while D separates
+the policy's ordinary steps it reads ``s_a`` as the most expert-like state
+(GAIL on the USV task: D(s_a) 0.58-0.68 against D(policy) 0.73-0.89), and any
+end pays, a crash as much as reaching the target. With one absorbing state
+per end, ending where the demonstrators end pays and ending where only the
+policy ends (a collision the operators avoid) costs.
 """
 
 from __future__ import annotations
@@ -41,9 +53,20 @@ def with_flag(obs: torch.Tensor, flag: float = 0.0) -> torch.Tensor:
     return torch.cat([obs, column], 1)
 
 
-def absorbing_rows(n: int, obs_dim: int, act_dim: int, like: torch.Tensor):
-    """``n`` absorbing states ``(obs, acts)``; ``obs_dim`` counts the flag."""
+def absorbing_rows(
+    n: int,
+    obs_dim: int,
+    act_dim: int,
+    like: torch.Tensor,
+    ends: torch.Tensor | None = None,
+):
+    """``n`` absorbing states ``(obs, acts)``; ``obs_dim`` counts the flag.
+    With ``ends`` (``n`` terminal observations, without the flag) each row is
+    the absorbing state of its own end (``"absorbing-by-end"``); without, all
+    are DAC's one ``s_a``."""
     obs = torch.zeros(n, obs_dim, dtype=like.dtype, device=like.device)
+    if ends is not None:
+        obs[:, :-1] = ends
     obs[:, -1] = 1.0
     return obs, torch.zeros(n, act_dim, dtype=like.dtype, device=like.device)
 
@@ -53,14 +76,17 @@ def transitions_with_absorbing(
     acts: torch.Tensor,
     next_obs: torch.Tensor,
     terminated: torch.Tensor,
+    by_end: bool = False,
 ) -> dict[str, torch.Tensor]:
     """A batch of transitions in the absorbing encoding: real rows first (a
     terminal one leads to ``s_a``, ``done`` 0), then one ``s_a -> s_a`` row per
-    termination, in the order of the terminal rows."""
+    termination, in the order of the terminal rows; ``by_end``: each end's own
+    ``s_a(s_T)``."""
     ends = terminated > 0.5
     obs_a, next_a = with_flag(obs), with_flag(next_obs)
     n_end = int(ends.sum())
-    s_a, a_a = absorbing_rows(n_end, obs_a.shape[1], acts.shape[1], obs)
+    kept = obs[ends] if by_end else None
+    s_a, a_a = absorbing_rows(n_end, obs_a.shape[1], acts.shape[1], obs, kept)
     next_a[ends] = s_a
     return {
         "obs": torch.cat([obs_a, s_a]),
@@ -82,12 +108,14 @@ def terminal_rewards(
     return out
 
 
-def demos_with_absorbing(demos: DemoTensors) -> DemoTensors:
+def demos_with_absorbing(demos: DemoTensors, by_end: bool = False) -> DemoTensors:
     """The demonstrations in the absorbing encoding, one ``s_a`` row appended per
-    terminal step (labeled as that step), its next state ``s_a``."""
+    terminal step (labeled as that step), its next state ``s_a``; ``by_end``:
+    each end's own ``s_a(s_T)``."""
     obs_dim = demos.obs.shape[1] + 1
     ends = torch.nonzero(demos.dones > 0.5).squeeze(1)
-    s_a, a_a = absorbing_rows(len(ends), obs_dim, demos.acts.shape[1], demos.obs)
+    kept = demos.obs[ends] if by_end else None
+    s_a, a_a = absorbing_rows(len(ends), obs_dim, demos.acts.shape[1], demos.obs, kept)
     next_obs = None
     if demos.next_obs is not None:
         next_obs = with_flag(demos.next_obs)

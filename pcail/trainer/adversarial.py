@@ -115,8 +115,9 @@ class AdversarialTrainer:
             return_range=return_range,
         )
         self.absorbing = config.absorbing
+        self.by_end = config.absorbing_by_end
         if self.absorbing:
-            demos = demos_with_absorbing(demos)
+            demos = demos_with_absorbing(demos, self.by_end)
         self.method: AdversarialMethod = METHODS[config.algo](demos, ctx).to(device)
         self.iteration = 0
         self.last_return: float | None = None  # no training episode has ended yet
@@ -139,7 +140,7 @@ class AdversarialTrainer:
         transitions, returns = self.recorder.pop_transitions()
         rews, batch = self._learned_rewards(transitions)
         if self.absorbing:
-            self._iter_metrics["disc/absorbing"] = self._absorbing_d()
+            self._iter_metrics.update(self._absorbing_d(batch))
             terminations = float(transitions["dones"].sum())
             self._iter_metrics["rollout/terminations"] = terminations
         relabel_rollout(
@@ -165,28 +166,43 @@ class AdversarialTrainer:
             return rews, PolicyBatch(**transitions, rews=rews)
         terminated = transitions["dones"]
         rows = transitions_with_absorbing(
-            transitions["obs"], transitions["acts"], transitions["next_obs"], terminated
+            transitions["obs"],
+            transitions["acts"],
+            transitions["next_obs"],
+            terminated,
+            self.by_end,
         )
         rews = self.method.reward(**rows)
         gamma = self.config.ppo_params.gamma
         return terminal_rewards(rews, terminated, gamma), PolicyBatch(**rows, rews=rews)
 
     @torch.no_grad()
-    def _absorbing_d(self) -> float:
-        """``D(s_a)``, the discriminator on the absorbing state (before this
-        iteration's update, as the rewards saw it)."""
-        obs, acts = absorbing_rows(
-            1,
-            self.method.demos.obs.shape[1],
-            self.method.demos.acts.shape[1],
-            self.method.demos.obs,
-        )
-        return float(
-            torch.sigmoid(
-                self.method.disc_logits(
-                    obs, acts, obs, torch.zeros(1, device=obs.device)
-                )
+    def _absorbing_d(self, batch: PolicyBatch) -> dict[str, float]:
+        """D on the absorbing state(s), before this iteration's update (as the
+        rewards saw it): ``disc/absorbing``, DAC's one ``s_a`` or, by end, the
+        mean over this rollout's ends (absent without one); by end also
+        ``disc/absorbing_demo``, the mean over the demonstrations' ends."""
+        demos = self.method.demos
+        if not self.by_end:
+            obs, acts = absorbing_rows(
+                1, demos.obs.shape[1], demos.acts.shape[1], demos.obs
             )
+            return {"disc/absorbing": self._mean_d(obs, acts)}
+        out: dict[str, float] = {}
+        ends = batch.obs[:, -1] > 0.5
+        if ends.any():
+            out["disc/absorbing"] = self._mean_d(batch.obs[ends], batch.acts[ends])
+        if demos.n_absorbing:
+            out["disc/absorbing_demo"] = self._mean_d(
+                demos.obs[demos.n_steps :], demos.acts[demos.n_steps :]
+            )
+        return out
+
+    def _mean_d(self, obs: torch.Tensor, acts: torch.Tensor) -> float:
+        """The mean of D over absorbing rows (each its own next state)."""
+        dones = torch.zeros(len(obs), device=obs.device)
+        return float(
+            torch.sigmoid(self.method.disc_logits(obs, acts, obs, dones)).mean()
         )
 
     # -- the loop ------------------------------------------------------------

@@ -191,3 +191,37 @@ def test_airls_exported_reward_is_its_shaped_reward(tmp_path, monkeypatch):
     obs = np.zeros((2, 2), np.float32)
     f = result.reward(obs, np.zeros((2, 1)), obs, np.zeros(2))
     assert f.shape == (2,) and np.isfinite(f).all()
+
+
+def test_a_run_with_an_absorbing_state_per_end_logs_both_sides_and_exports_it(
+    tmp_path, monkeypatch
+):
+    monkeypatch.syspath_prepend(str(EXAMPLES))
+    from point_mass import PointMass
+
+    env, pushed_out = PointMass(), []
+    for i in range(3):  # demonstrations that end: pushed until |x| > 2
+        obs, _ = env.reset(seed=i)
+        states, acts, terminated = [obs], [], False
+        while not terminated:
+            obs, _, terminated, *_ = env.step(np.ones(1, np.float32))
+            states.append(obs)
+            acts.append(np.ones(1, np.float32))
+        pushed_out.append(
+            {"obs": np.array(states), "acts": np.array(acts), "terminal": True}
+        )
+    result = pcail.train(
+        {**TINY, "episode_ends": "absorbing-by-end"},
+        demos=pushed_out,
+        env=ENV_ID,
+        out_dir=tmp_path / "by-end",
+    )
+    logged = [m for m in result.metrics if "disc/absorbing_demo" in m]
+    assert len(logged) == 2 and all(
+        0.0 < m["disc/absorbing_demo"] < 1.0 for m in logged
+    )
+    meta = json.loads((result.run_dir / "reward.json").read_text())
+    assert meta["absorbing"] and meta["absorbing_by_end"]
+    obs = np.array([[2.5, 1.0], [-2.5, -1.0]], np.float32)
+    rew = result.reward(obs, np.ones((2, 1)), obs, np.ones(2))  # two terminal steps
+    assert rew.shape == (2,) and np.isfinite(rew).all()

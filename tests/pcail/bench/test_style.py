@@ -6,7 +6,12 @@ from pcail.bench.style import CYCLE, GREY, METHOD_STYLES, OKABE_ITO, styles
 from pcail.bench.suites import SUITES, VARIANTS
 from pcail.config import ALGORITHMS
 
-FAMILY = ("pcail", "pcail-d", "pcail-s", *VARIANTS)
+FAMILY = (
+    "pcail",
+    "pcail-d",
+    "pcail-s",
+    *(v for v in VARIANTS if v.startswith("pcail")),
+)
 
 
 def test_every_method_of_every_suite_has_its_own_style():

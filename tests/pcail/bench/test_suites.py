@@ -1,11 +1,13 @@
 """Suite declarations: the project's variants of PCAIL run as methods of their
-own, and the few-label suite's matrix (Fig. 6 and 8)."""
+own, the episode-ends suite's variants, and the few-label suite's matrix
+(Fig. 6 and 8)."""
 
 from __future__ import annotations
 
 from collections import Counter
 
-from pcail.bench.suites import ABLATION, FEW_LABELS, uses_labels
+from pcail.bench.store import comparable
+from pcail.bench.suites import ABLATION, EPISODE_ENDS, FEW_LABELS, uses_labels
 
 
 def test_a_variant_runs_its_algorithm_with_its_overrides_under_its_own_name():
@@ -30,3 +32,21 @@ def test_few_labels_sweeps_pcail_and_runs_the_references_at_one_percent():
         assert fractions["pcail", lf] == 6 * 5
     assert fractions["pcail-d", 0.01] == fractions["2iwil", 0.01] == 6 * 5
     assert len(runs) == len({r.run_id for r in runs}) == 7 * 30
+
+
+def test_the_by_end_variants_change_only_how_episode_ends_are_treated():
+    runs = {(r.method, r.task.dataset.key, r.seed): r for r in EPISODE_ENDS.runs()}
+    assert len(runs) == 4 * 2 * 5
+    for algo in ("gail", "pcail"):
+        plain = EPISODE_ENDS.config(runs[algo, "usv-operators", 0], "d.npz").to_dict()
+        by_end = EPISODE_ENDS.config(
+            runs[f"{algo}+by-end", "usv-operators", 0], "d.npz"
+        )
+        assert by_end.algo == algo and by_end.absorbing_by_end
+        assert plain["episode_ends"] == "absorbing"
+        changed = {
+            k
+            for k, v in comparable(by_end.to_dict()).items()
+            if comparable(plain)[k] != v
+        }
+        assert changed == {"episode_ends"}  # so the store tells the cells apart

@@ -53,6 +53,66 @@ def test_demonstrations_gain_one_labeled_absorbing_row_per_terminal_step():
     assert not out.dones.any()
 
 
+def test_by_end_each_terminal_state_has_an_absorbing_state_of_its_own():
+    obs = torch.arange(12.0).reshape(4, 3)
+    terminated = torch.tensor([0.0, 1.0, 0.0, 1.0])
+    rows = transitions_with_absorbing(
+        obs, torch.ones(4, 2), obs + 100, terminated, True
+    )
+    ends = [[3.0, 4, 5, 1], [9.0, 10, 11, 1]]  # steps 1 and 3, flag set
+    assert rows["obs"][4:].tolist() == ends and not rows["acts"][4:].any()
+    assert rows["next_obs"][[1, 3]].tolist() == ends  # where each terminal step leads
+    assert rows["next_obs"][4:].tolist() == ends  # and each stays there
+
+
+def test_by_end_the_demonstrations_ends_keep_their_states():
+    obs = torch.randn(5, 2)
+    demos = demo_tensors(obs, torch.zeros(5, 1))
+    demos.dones = torch.tensor([0.0, 1.0, 0.0, 0.0, 1.0])
+    out = demos_with_absorbing(demos, by_end=True)
+    assert out.n_absorbing == 2
+    assert torch.equal(out.obs[5:, :2], obs[[1, 4]]) and out.obs[5:, 2].tolist() == [
+        1,
+        1,
+    ]
+
+
+def _ending_d(by_end: bool) -> tuple[float, float]:
+    """GAIL trained on 200 demonstration steps that end 20 times near x = +2 (the
+    target) against 200 policy steps that end 20 times near x = -2 (a crash);
+    D on the policy's and on the demonstrations' absorbing rows."""
+    gen = torch.Generator().manual_seed(0)
+    obs, acts = torch.randn(200, 2, generator=gen), torch.randn(200, 1, generator=gen)
+    goal, crash = obs.clone(), obs.clone()
+    goal[:20, 0] += 2.0
+    crash[:20, 0] -= 2.0
+    demos = demo_tensors(goal, acts)
+    demos.dones = torch.zeros(200)
+    demos.dones[:20] = 1.0
+    demo_rows = demos_with_absorbing(demos, by_end)
+    params = AlgoParams(disc_lr=3e-3, disc_updates=400, disc_batch_size=512)
+    method = prepared("gail", demo_rows, params)
+    rows = transitions_with_absorbing(crash, acts, crash, demos.dones, by_end)
+    method.update(PolicyBatch(**rows, rews=torch.zeros(len(rows["obs"]))), None)
+
+    def d(states: torch.Tensor) -> float:
+        zeros = torch.zeros(len(states))
+        logit = method.disc_logits(states, torch.zeros(len(states), 1), states, zeros)
+        return float(torch.sigmoid(logit).mean().detach())
+
+    return d(rows["obs"][200:]), d(demo_rows.obs[200:])
+
+
+def test_by_end_a_crash_the_demonstrators_never_make_costs():
+    crash, goal = _ending_d(by_end=True)
+    assert (
+        crash > 0.8 and goal < 0.2
+    )  # -log D: about 0 for a crash, over 1.6 at the target
+    single_crash, single_goal = _ending_d(by_end=False)
+    assert single_crash == pytest.approx(0.5, abs=0.1)  # DAC's one s_a: any end alike
+    assert single_crash == pytest.approx(single_goal)
+
+
 def test_the_absorbing_flag_passes_the_normaliser_unscaled():
     flagless = torch.cat([torch.randn(100, 2) * 5 + 3, torch.zeros(100, 1)], 1)
     norm = FixedNormalizer(flagless)
@@ -101,3 +161,8 @@ def test_absorbing_states_only_where_a_task_can_terminate():
     assert absorbing("pcail/USVRecon-v0") and absorbing("Hopper-v5")
     assert not absorbing("Pendulum-v1") and not absorbing("Swimmer-v5")
     assert not absorbing("Hopper-v5", episode_ends="zero")
+    assert absorbing("Hopper-v5", episode_ends="absorbing-by-end")
+    by_end = TrainConfig(
+        algo="gail", env_id="Pendulum-v1", dataset="x", episode_ends="absorbing-by-end"
+    )
+    assert not by_end.absorbing and not by_end.absorbing_by_end

@@ -37,7 +37,8 @@ const SPECS: Spec[] = [
   {
     title: "Episode ends: D on the absorbing state, terminations per iteration",
     keys: [
-      { key: "disc/absorbing", label: "D(absorbing)" },
+      { key: "disc/absorbing", label: "D(absorbing), policy" },
+      { key: "disc/absorbing_demo", label: "D(absorbing), demonstrations" },
       { key: "rollout/terminations", label: "terminations", scale: "ends" },
     ],
     extraAxes: [{ scale: "ends", side: 1, label: "terminations", grid: { show: false } }],
