@@ -9,7 +9,7 @@ Routes take what the app holds through these (``ArtifactsDep``, ``QueueDep``,
 from __future__ import annotations
 
 import hmac
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import AsyncIterator, Awaitable, Callable, Mapping
 from http.cookies import CookieError, SimpleCookie
 from typing import Annotated
 from urllib.parse import urlsplit
@@ -18,6 +18,7 @@ from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
 from sqlalchemy.orm import Session, lazyload
+from starlette.concurrency import run_in_threadpool
 
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
@@ -35,7 +36,7 @@ from pcail_service.streams import StreamCaller, StreamSlots
 oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
 
 
-def get_settings_dep(connection: HTTPConnection) -> Settings:
+async def get_settings_dep(connection: HTTPConnection) -> Settings:
     """The settings the app was made with (for requests and websockets)."""
     return connection.app.state.settings
 
@@ -43,16 +44,21 @@ def get_settings_dep(connection: HTTPConnection) -> Settings:
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 
 
-def get_db(settings: SettingsDep) -> Iterator[Session]:
-    """A session for one request; the route commits what it changes."""
-    with session_factory(settings.sqlalchemy_url)() as session:
+async def get_db(settings: SettingsDep) -> AsyncIterator[Session]:
+    """A session for one request; the route commits what it changes. It is
+    made on the event loop (a session connects when first used) and closed
+    in the thread pool (closing hands its connection back: a rollback)."""
+    session = session_factory(settings.sqlalchemy_url)()
+    try:
         yield session
+    finally:
+        await run_in_threadpool(session.close)
 
 
 SessionDep = Annotated[Session, Depends(get_db)]
 
 
-def get_artifacts(connection: HTTPConnection) -> ArtifactStore:
+async def get_artifacts(connection: HTTPConnection) -> ArtifactStore:
     """The app's artifact store (datasets, run outputs, recordings)."""
     return connection.app.state.artifacts
 
@@ -60,7 +66,7 @@ def get_artifacts(connection: HTTPConnection) -> ArtifactStore:
 ArtifactsDep = Annotated[ArtifactStore, Depends(get_artifacts)]
 
 
-def get_queue(request: Request) -> RunQueue:
+async def get_queue(request: Request) -> RunQueue:
     """The app's run queue (it sends runs to the workers)."""
     return request.app.state.queue
 
@@ -68,7 +74,7 @@ def get_queue(request: Request) -> RunQueue:
 QueueDep = Annotated[RunQueue, Depends(get_queue)]
 
 
-def get_stream_slots(request: Request) -> StreamSlots:
+async def get_stream_slots(request: Request) -> StreamSlots:
     """The event-stream slots shared by every API process."""
     return request.app.state.stream_slots
 
@@ -76,7 +82,7 @@ def get_stream_slots(request: Request) -> StreamSlots:
 StreamSlotsDep = Annotated[StreamSlots, Depends(get_stream_slots)]
 
 
-def get_run_feeds(request: Request) -> RunFeeds:
+async def get_run_feeds(request: Request) -> RunFeeds:
     """This process's shared poll loops of streamed runs."""
     return request.app.state.run_feeds
 
@@ -84,7 +90,7 @@ def get_run_feeds(request: Request) -> RunFeeds:
 RunFeedsDep = Annotated[RunFeeds, Depends(get_run_feeds)]
 
 
-def get_login_limiter(request: Request) -> LoginLimiter:
+async def get_login_limiter(request: Request) -> LoginLimiter:
     """The sign-in throttle shared by every API process."""
     return request.app.state.login_limiter
 
@@ -92,7 +98,7 @@ def get_login_limiter(request: Request) -> LoginLimiter:
 LoginLimiterDep = Annotated[LoginLimiter, Depends(get_login_limiter)]
 
 
-def get_series_cache(request: Request) -> SeriesCache:
+async def get_series_cache(request: Request) -> SeriesCache:
     """This process's memory of finished runs' series answers."""
     return request.app.state.series
 
@@ -168,7 +174,7 @@ def request_token(request: Request, bearer: str | None) -> str | None:
 CROSS_SITE = "a sign-in from a page of another site is refused"
 
 
-def same_origin_sign_in(request: Request, settings: SettingsDep) -> None:
+async def same_origin_sign_in(request: Request, settings: SettingsDep) -> None:
     """Refuse a sign-in posted by a page of another site (login CSRF).
 
     Browsers say where a request comes from: ``Sec-Fetch-Site`` must be
@@ -257,10 +263,10 @@ _GRANTS: dict[Role, frozenset[Role]] = {
 """The roles whose permissions each role has (an admin may do everything)."""
 
 
-def require(role: Role) -> Callable[[User], User]:
+def require(role: Role) -> Callable[[User], Awaitable[User]]:
     """A dependency that lets through only users who hold ``role``'s permissions."""
 
-    def check(user: CurrentUser) -> User:
+    async def check(user: CurrentUser) -> User:
         if role not in _GRANTS[Role(user.role)]:
             raise HTTPException(
                 status.HTTP_403_FORBIDDEN, f"this needs the {role.value} role"
@@ -328,7 +334,7 @@ def get_path_run(run_id: Id, session: SessionDep) -> Run:
 RunDep = Annotated[Run, Depends(get_path_run)]
 
 
-def get_owned_run(user: Researcher, run: RunDep) -> Run:
+async def get_owned_run(user: Researcher, run: RunDep) -> Run:
     """The run of the path, if the caller launched it or is an admin (403 else)."""
     check_owner(user, run.created_by_id, f"run {run.id}")
     return run
