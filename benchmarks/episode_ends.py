@@ -1,9 +1,11 @@
 """Episode ends before and after absorbing states (issue 38), on the stored cells.
 
 Reads ``paper-core``'s cells of the tasks that terminate (the USV task and
-Hopper) and writes, per method, the seed mean +- std of the score, the USV
-outcome shares, the mean evaluation episode length and the median D on
-policy samples over each run's second half. ``--snapshot FILE`` saves those
+Hopper) and the ``episode-ends`` suite's (an absorbing state per end:
+``gail+by-end``, ``pcail+by-end``) and writes, per method, the seed mean +-
+std of the score, the USV outcome shares, the mean evaluation episode length
+and the medians over each run's second half of D on policy samples, on the
+policy's absorbing states and on the demonstrations'. ``--snapshot FILE`` saves those
 figures of every stored cell (the "before", taken before its cells are rerun
 under the new settings); without it only the cells current under today's
 settings are read;
@@ -29,7 +31,7 @@ from typing import Any
 
 from pcail.bench.records import load_records, run_record
 from pcail.bench.store import SuiteStore, read_run_metrics
-from pcail.bench.suites import PAPER_CORE
+from pcail.bench.suites import EPISODE_ENDS, PAPER_CORE
 
 ROOT = Path("benchmarks/results/bench/paper-core")
 DATASETS = ("usv-operators", "hopper-2iwil")
@@ -40,7 +42,15 @@ COLUMNS = (
     ("timeout_rate", "timeout"),
     ("length_mean", "length"),
     ("disc_policy", "D(policy)"),
+    ("disc_absorbing", "D(policy's ends)"),
+    ("disc_absorbing_demo", "D(demonstrations' ends)"),
 )
+SECOND_HALF = {
+    "disc_policy": "disc/policy_median",
+    "disc_absorbing": "disc/absorbing",
+    "disc_absorbing_demo": "disc/absorbing_demo",
+}
+"""Figures read as medians over a run's second half: name -> metric key."""
 
 
 def _second_half_median(rows: list[dict[str, float]], key: str) -> float:
@@ -52,26 +62,29 @@ def measure(root: Path, current: bool) -> dict[str, dict[str, list[float]]]:
     """Per ``<dataset>/<method>``: each figure's value per stored seed, of the
     cells done under today's settings or (``current`` False) of every stored
     cell with a final result."""
-    suite = PAPER_CORE.subset(datasets=DATASETS)
-    store = SuiteStore(root, suite.name)
     out: dict[str, dict[str, list[float]]] = defaultdict(lambda: defaultdict(list))
-    if current:
-        records = load_records(suite, root)
-    else:
-        finished = [
-            spec
-            for spec in suite.runs()
-            if not (store.result(spec.run_id) or {"stopped": True}).get("stopped")
-        ]
-        records = [run_record(spec, store) for spec in finished]
-    for record in records:
+    records = {}
+    for suite in (PAPER_CORE.subset(datasets=DATASETS), EPISODE_ENDS):
+        store = SuiteStore(root, suite.name)
+        if current:
+            found = load_records(suite, root)
+        else:
+            finished = [
+                spec
+                for spec in suite.runs()
+                if not (store.result(spec.run_id) or {"stopped": True}).get("stopped")
+            ]
+            found = [run_record(spec, store) for spec in finished]
+        records.update({r.run_id: r for r in found})  # shared cells once
+    for record in records.values():
         cell = out[f"{record.dataset}/{record.method}"]
         cell["seed"].append(record.seed)
         cell["score"].append(record.score)
         for name, value in record.task_metrics.items():
             cell[name].append(value)
         rows = read_run_metrics(store.run_dir(record.run_id))
-        cell["disc_policy"].append(_second_half_median(rows, "disc/policy_median"))
+        for name, key in SECOND_HALF.items():
+            cell[name].append(_second_half_median(rows, key))
     return {k: dict(v) for k, v in out.items()}
 
 
