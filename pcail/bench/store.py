@@ -33,7 +33,9 @@ atomically.
 
 from __future__ import annotations
 
+import contextlib
 import datetime as dt
+import fcntl
 import json
 import os
 from pathlib import Path
@@ -260,16 +262,28 @@ class SuiteStore:
         return dict(data.get("runs", {})) if isinstance(data, dict) else {}
 
     def record(self, run_id: str, status: str, **fields: Any) -> None:
-        """Set a cell's outcome in the index (atomic rewrite)."""
-        runs = self.index()
-        runs[run_id] = {
-            "status": status,
-            "updated": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
-            **fields,
-        }
-        write_json(
-            self.index_path,
-            {"suite": self.suite, "runs": runs},
-            indent=1,
-            sort_keys=True,
-        )
+        """Set a cell's outcome in the index (atomic rewrite, under a lock
+        file so that two invocations on one store keep each other's entries)."""
+        with self._index_lock():
+            runs = self.index()
+            runs[run_id] = {
+                "status": status,
+                "updated": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
+                **fields,
+            }
+            write_json(
+                self.index_path,
+                {"suite": self.suite, "runs": runs},
+                indent=1,
+                sort_keys=True,
+            )
+
+    @contextlib.contextmanager
+    def _index_lock(self):
+        self.root.mkdir(parents=True, exist_ok=True)
+        with (self.root / ".index.lock").open("a") as handle:
+            fcntl.flock(handle, fcntl.LOCK_EX)
+            try:
+                yield
+            finally:
+                fcntl.flock(handle, fcntl.LOCK_UN)
