@@ -17,6 +17,7 @@ from urllib.parse import urlsplit
 from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
+from sqlalchemy import select
 from sqlalchemy.orm import Session, lazyload
 from starlette.concurrency import run_in_threadpool
 
@@ -332,6 +333,19 @@ def get_path_run(run_id: Id, session: SessionDep) -> Run:
 
 
 RunDep = Annotated[Run, Depends(get_path_run)]
+
+
+def get_path_run_id(run_id: Id, session: SessionDep) -> int:
+    """The run id of the path, once a run with it is known to exist (404 if
+    there is none), for routes that read only rows that point at the run: one
+    indexed lookup, no run row loaded. Declared after the caller, like
+    :func:`get_path_run`."""
+    if session.scalar(select(Run.id).where(Run.id == run_id)) is None:
+        raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")
+    return run_id
+
+
+RunIdDep = Annotated[int, Depends(get_path_run_id)]
 
 
 async def get_owned_run(user: Researcher, run: RunDep) -> Run:

@@ -175,3 +175,15 @@ def test_event_stream_needs_a_token_and_a_run(api) -> None:
     token = api.tokens["labeler"]
     r = api.client.get("/api/v1/runs/999/events", params={"access_token": token})
     assert r.status_code == 404
+
+
+def test_a_runs_rows_are_401_to_a_stranger_and_404_for_no_run(api, pendulum_file):
+    run = api.call("POST", "/runs", json={"config": _config(pendulum_file)}).json()
+    for tail in ("metrics/keys", "rollouts", "rollouts/latest"):
+        assert api.client.get(f"/api/v1/runs/999999/{tail}").status_code == 401
+        r = api.call("GET", f"/runs/999999/{tail}", "labeler")
+        assert r.status_code == 404 and "There is no run 999999" in r.text
+    assert api.call("GET", f"/runs/{run['id']}/metrics/keys", "labeler").json() == []
+    assert api.call("GET", f"/runs/{run['id']}/rollouts", "labeler").json() == []
+    r = api.call("GET", f"/runs/{run['id']}/rollouts/latest", "labeler")
+    assert r.status_code == 404 and "has no rollout yet" in r.text

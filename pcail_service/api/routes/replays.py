@@ -28,7 +28,7 @@ from pcail_service.deps import (
     ArtifactsDep,
     Id,
     Labeler,
-    RunDep,
+    RunIdDep,
     SessionDep,
     SettingsDep,
     rollout_or_404,
@@ -161,12 +161,12 @@ def _with_ghost(
 
 
 @router.get("/runs/{run_id}/rollouts/latest", response_model=RolloutPublic)
-def latest_rollout(_: Labeler, run: RunDep, session: SessionDep) -> Rollout:
+def latest_rollout(_: Labeler, run_id: RunIdDep, session: SessionDep) -> Rollout:
     """The run's newest recorded evaluation episode (404 until there is one)."""
-    rollout = crud.latest_rollout(session, run.id)
+    rollout = crud.latest_rollout(session, run_id)
     if rollout is None:
         raise HTTPException(
-            status.HTTP_404_NOT_FOUND, f"run {run.id} has no rollout yet"
+            status.HTTP_404_NOT_FOUND, f"run {run_id} has no rollout yet"
         )
     return rollout
 

@@ -12,7 +12,7 @@ from pcail_service import metrics
 from pcail_service.deps import (
     Id,
     Labeler,
-    RunDep,
+    RunIdDep,
     SeriesCacheDep,
     SessionDep,
     run_or_404,
@@ -43,9 +43,9 @@ Since = Annotated[
 
 
 @router.get("/{run_id}/metrics/keys", response_model=list[str])
-def metric_keys(_: Labeler, run: RunDep, session: SessionDep) -> list[str]:
+def metric_keys(_: Labeler, run_id: RunIdDep, session: SessionDep) -> list[str]:
     """Every metric key the run has points for."""
-    return metrics.run_keys(session, run.id)
+    return metrics.run_keys(session, run_id)
 
 
 @router.get("/{run_id}/metrics", response_model=RunMetrics)

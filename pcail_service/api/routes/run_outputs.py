@@ -16,7 +16,7 @@ from pcail_service.deps import (
     Id,
     Labeler,
     RolloutDep,
-    RunDep,
+    RunIdDep,
     SessionDep,
     run_or_404,
 )
@@ -42,9 +42,9 @@ def read_recording(store: ArtifactStore, rollout: Rollout) -> dict[str, Any]:
 
 
 @router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
-def list_rollouts(_: Labeler, run: RunDep, session: SessionDep) -> list[Rollout]:
+def list_rollouts(_: Labeler, run_id: RunIdDep, session: SessionDep) -> list[Rollout]:
     """Recorded evaluation episodes, oldest first."""
-    return crud.run_rollouts(session, run.id)
+    return crud.run_rollouts(session, run_id)
 
 
 @router.get("/{run_id}/log", response_model=RunLog)
