@@ -21,6 +21,7 @@ from sqlalchemy import (
     ForeignKey,
     Index,
     Integer,
+    LargeBinary,
     MetaData,
     String,
     Text,
@@ -474,6 +475,22 @@ class RunMetricKey(Base):
     key_id: Mapped[int] = mapped_column(
         ForeignKey("metric_keys.id", ondelete="CASCADE"), primary_key=True
     )
+
+
+class SeriesAnswer(Base):
+    """A finished run's encoded answer to one series query, kept for every API
+    process (:mod:`pcail_service.series_cache`)."""
+
+    __tablename__ = "series_answers"
+
+    run_id: Mapped[int] = mapped_column(
+        ForeignKey("runs.id", ondelete="CASCADE"), primary_key=True
+    )
+    query: Mapped[str] = mapped_column(String(64), primary_key=True)
+    """A hash of the query (keys, ``since``, ``points``)."""
+    version: Mapped[str] = mapped_column(String(64))
+    """The run's attempt and finish time when answered: another is stale."""
+    body: Mapped[bytes] = mapped_column(LargeBinary)
 
 
 class Rollout(Base):

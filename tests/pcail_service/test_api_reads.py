@@ -1,14 +1,19 @@
-"""Cheap reads: the run list's summaries and ETags, downsampled series by ``points``."""
+"""Cheap reads: the run list's summaries and ETags, downsampled series by
+``points``, finished runs' series answers remembered and shared."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from datetime import timedelta
 
 import pytest
+from fastapi.testclient import TestClient
+from sqlalchemy import select
 
 from pcail_service import metrics
 from pcail_service.db import session_factory
-from pcail_service.models import Run, RunTag
+from pcail_service.main import create_app
+from pcail_service.models import Run, RunTag, SeriesAnswer, utcnow
 from pcail_service.testing import make_settings, start_api
 
 
@@ -163,3 +168,42 @@ def test_series_answer_304_to_their_etag(api, runs) -> None:
     assert changed.status_code == 200 and changed.json()["last_step"] == 10
     alpha = api.call("GET", f"/runs/{runs[0]}/alpha")
     assert alpha.json()["series"] == [] and alpha.headers["etag"]
+
+
+def _answers(api, run_id: int) -> list[tuple[str, str]]:
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        rows = session.execute(
+            select(SeriesAnswer.query, SeriesAnswer.version).where(
+                SeriesAnswer.run_id == run_id
+            )
+        )
+        return sorted(tuple(r) for r in rows)
+
+
+def test_a_finished_runs_answers_are_shared_by_every_api_process(api, runs) -> None:
+    run_id = runs[0]
+    path = f"/api/v1/runs/{run_id}/metrics"
+    other = TestClient(create_app(api.settings))  # a second API process
+    auth = {"Authorization": f"Bearer {api.tokens['labeler']}"}
+
+    def values(client) -> list[float]:
+        body = client.get(path, params={"keys": "eval/*"}, headers=auth).json()
+        return body["series"][0]["values"]
+
+    _write(api, run_id, range(3), 1.0)
+    _set(api, run_id, status="succeeded", finished_at=utcnow())
+    assert values(api.client) == [1.0] * 3
+    assert _answers(api, run_id) == []  # just finished: a late write may come
+    _set(api, run_id, finished_at=utcnow() - timedelta(hours=1))
+    assert values(api.client) == [1.0] * 3
+    (kept,) = _answers(api, run_id)
+    _write(api, run_id, range(3, 4), 2.0)  # a write the finished run never makes
+    assert values(other) == [1.0] * 3  # the first process's answer
+    _set(api, run_id, status="running", attempt=2)  # retried
+    assert values(other) == [1.0] * 3 + [2.0]
+    _set(api, run_id, status="succeeded", finished_at=utcnow() - timedelta(hours=1))
+    assert values(other) == [1.0] * 3 + [2.0]
+    (replaced,) = _answers(api, run_id)  # the first attempt's answer is gone
+    assert replaced[0] == kept[0] and replaced[1] != kept[1]
+    assert api.call("DELETE", f"/runs/{run_id}", "admin").status_code == 204
+    assert _answers(api, run_id) == []

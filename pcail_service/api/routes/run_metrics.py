@@ -63,7 +63,7 @@ def get_metrics(
     """Series by key (``prefix/*`` for groups; all when none), after ``since``.
 
     With an ``ETag`` (304 when unchanged); a finished run's answers are
-    remembered by the process (:mod:`pcail_service.series_cache`).
+    remembered by every API process (:mod:`pcail_service.series_cache`).
     """
     run = run_or_404(session, run_id, tags=False)
     limit = points or max_points or 2000
@@ -106,4 +106,4 @@ def _series(
         return answer.model_dump_json().encode()
 
     query = (tuple(patterns), since, max_points)
-    return etagged(request, cache.answer(run, query, encode))
+    return etagged(request, cache.answer(run, query, encode, session))
