@@ -335,17 +335,17 @@ def get_path_run(run_id: Id, session: SessionDep) -> Run:
 RunDep = Annotated[Run, Depends(get_path_run)]
 
 
-def get_path_run_id(run_id: Id, session: SessionDep) -> int:
-    """The run id of the path, once a run with it is known to exist (404 if
-    there is none), for routes that read only rows that point at the run: one
-    indexed lookup, no run row loaded. Declared after the caller, like
-    :func:`get_path_run`."""
+def check_run_exists(session: Session, run_id: int) -> None:
+    """404 unless run ``run_id`` exists: one indexed lookup, no run row loaded,
+    for routes that read only rows that point at the run. Called in the
+    route's body (after its caller is checked), which is one thread-pool
+    hop fewer than a dependency.
+
+    Raises:
+        HTTPException: 404 when there is none.
+    """
     if session.scalar(select(Run.id).where(Run.id == run_id)) is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")
-    return run_id
-
-
-RunIdDep = Annotated[int, Depends(get_path_run_id)]
 
 
 async def get_owned_run(user: Researcher, run: RunDep) -> Run:

@@ -955,7 +955,7 @@ export interface paths {
          * @description Series by key (``prefix/*`` for groups; all when none), after ``since``.
          *
          *     With an ``ETag`` (304 when unchanged); a finished run's answers are
-         *     remembered by the process (:mod:`pcail_service.series_cache`).
+         *     remembered by every API process (:mod:`pcail_service.series_cache`).
          */
         get: operations["get_metrics_api_v1_runs__run_id__metrics_get"];
         put?: never;

@@ -28,9 +28,9 @@ from pcail_service.deps import (
     ArtifactsDep,
     Id,
     Labeler,
-    RunIdDep,
     SessionDep,
     SettingsDep,
+    check_run_exists,
     rollout_or_404,
 )
 from pcail_service.models import Dataset, Rollout, User
@@ -161,8 +161,9 @@ def _with_ghost(
 
 
 @router.get("/runs/{run_id}/rollouts/latest", response_model=RolloutPublic)
-def latest_rollout(_: Labeler, run_id: RunIdDep, session: SessionDep) -> Rollout:
+def latest_rollout(_: Labeler, run_id: Id, session: SessionDep) -> Rollout:
     """The run's newest recorded evaluation episode (404 until there is one)."""
+    check_run_exists(session, run_id)
     rollout = crud.latest_rollout(session, run_id)
     if rollout is None:
         raise HTTPException(

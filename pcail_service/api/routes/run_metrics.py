@@ -12,9 +12,9 @@ from pcail_service import metrics
 from pcail_service.deps import (
     Id,
     Labeler,
-    RunIdDep,
     SeriesCacheDep,
     SessionDep,
+    check_run_exists,
     run_or_404,
 )
 from pcail_service.etags import etagged
@@ -43,8 +43,9 @@ Since = Annotated[
 
 
 @router.get("/{run_id}/metrics/keys", response_model=list[str])
-def metric_keys(_: Labeler, run_id: RunIdDep, session: SessionDep) -> list[str]:
+def metric_keys(_: Labeler, run_id: Id, session: SessionDep) -> list[str]:
     """Every metric key the run has points for."""
+    check_run_exists(session, run_id)
     return metrics.run_keys(session, run_id)
 
 

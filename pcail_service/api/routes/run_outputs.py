@@ -16,8 +16,8 @@ from pcail_service.deps import (
     Id,
     Labeler,
     RolloutDep,
-    RunIdDep,
     SessionDep,
+    check_run_exists,
     run_or_404,
 )
 from pcail_service.models import Rollout
@@ -42,8 +42,9 @@ def read_recording(store: ArtifactStore, rollout: Rollout) -> dict[str, Any]:
 
 
 @router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
-def list_rollouts(_: Labeler, run_id: RunIdDep, session: SessionDep) -> list[Rollout]:
+def list_rollouts(_: Labeler, run_id: Id, session: SessionDep) -> list[Rollout]:
     """Recorded evaluation episodes, oldest first."""
+    check_run_exists(session, run_id)
     return crud.run_rollouts(session, run_id)
 
 

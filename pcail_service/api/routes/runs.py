@@ -26,7 +26,6 @@ from pcail_service.deps import (
     QueryId,
     QueueDep,
     Researcher,
-    RunDep,
     SessionDep,
     SettingsDep,
     run_or_404,
@@ -149,9 +148,9 @@ _SUMMARY_PAGE = TypeAdapter(Page[RunSummary])
 
 
 @router.get("/{run_id}", response_model=RunPublic)
-def get_run(user: Labeler, run: RunDep) -> RunPublic:
+def get_run(user: Labeler, run_id: Id, session: SessionDep) -> RunPublic:
     """One run (labelers: its config without server paths)."""
-    return _public(run, blind.is_blind(user))
+    return _public(run_or_404(session, run_id), blind.is_blind(user))
 
 
 def _public(run: Run, hide_paths: bool) -> RunPublic:
