@@ -3,12 +3,13 @@
 Reads ``paper-core``'s cells of the tasks that terminate (the USV task and
 Hopper) and the ``episode-ends`` suite's (an absorbing state per end:
 ``gail+by-end``, ``pcail+by-end``) and writes, per method, the seed mean +-
-std of the score, the USV outcome shares, the mean evaluation episode length
-and the medians over each run's second half of D on policy samples, on the
-policy's absorbing states and on the demonstrations'. ``--snapshot FILE`` saves those
-figures of every stored cell (the "before", taken before its cells are rerun
-under the new settings); without it only the cells current under today's
-settings are read;
+std of the score, the USV outcome shares and path efficiency, the mean
+evaluation episode length and the medians over each run's second half of D
+on policy samples, on the policy's absorbing states and on the
+demonstrations'. ``--snapshot FILE`` saves those figures of every stored
+cell (the "before", taken before its cells are rerun under the new
+settings); without it only the cells current under today's settings are
+read;
 ``--before FILE`` puts a saved snapshot beside the store's figures in the
 report::
 
@@ -40,6 +41,7 @@ COLUMNS = (
     ("success_rate", "success"),
     ("collision_rate", "collision"),
     ("timeout_rate", "timeout"),
+    ("path_efficiency", "path efficiency"),
     ("length_mean", "length"),
     ("disc_policy", "D(policy)"),
     ("disc_absorbing", "D(policy's ends)"),
