@@ -20,7 +20,11 @@ from tests.conftest import peer_demos_skip_reason
 from tests.e2e.stack import shot
 
 CELL = "pendulum-pngail/pcail/lf200"
-STORED = re.compile(r"± [\d.,]+ std over 5 seeds|5 seeds made under earlier settings")
+STORED = re.compile(
+    r"± [\d.,]+ std over [1-5] seeds?|[1-5] seeds? made under earlier settings"
+)
+"""The stored result as the picker shows it, whichever of the cell's five seeds
+the store holds under the current settings."""
 
 
 def _bare_dataset(stack) -> int:
