@@ -50,6 +50,17 @@ def session_factory(url: str) -> sessionmaker[Session]:
     return sessionmaker(get_engine(url), expire_on_commit=False)
 
 
+@lru_cache(maxsize=8)
+def read_session_factory(url: str) -> sessionmaker[Session]:
+    """Sessions for requests that only read (GET, HEAD): the same pool in
+    autocommit, so a read is its statements alone, without the BEGIN and
+    the ROLLBACK that a transaction costs PostgreSQL in round trips. What
+    such a request writes (a cached answer) commits statement by statement.
+    """
+    engine = get_engine(url).execution_options(isolation_level="AUTOCOMMIT")
+    return sessionmaker(engine, expire_on_commit=False)
+
+
 @contextmanager
 def session_scope(url: str) -> Iterator[Session]:
     """A session that commits on success and rolls back on error."""
@@ -68,3 +79,4 @@ def forget_engines() -> None:
     _engine_urls.clear()
     get_engine.cache_clear()
     session_factory.cache_clear()
+    read_session_factory.cache_clear()

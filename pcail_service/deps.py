@@ -18,13 +18,13 @@ from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
 from sqlalchemy import select
-from sqlalchemy.orm import Session, lazyload
+from sqlalchemy.orm import Session, joinedload, lazyload
 from starlette.concurrency import run_in_threadpool
 
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.crud import lookup_user
-from pcail_service.db import session_factory
+from pcail_service.db import read_session_factory, session_factory
 from pcail_service.models import Role, Rollout, Run, User
 from pcail_service.queue import RunQueue
 from pcail_service.ratelimit import LoginLimiter
@@ -45,11 +45,20 @@ async def get_settings_dep(connection: HTTPConnection) -> Settings:
 SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 
 
-async def get_db(settings: SettingsDep) -> AsyncIterator[Session]:
+READ_ONLY_METHODS = frozenset({"GET", "HEAD"})
+"""Methods whose requests get a session in autocommit (:func:`read_session_factory`)."""
+
+
+async def get_db(
+    connection: HTTPConnection, settings: SettingsDep
+) -> AsyncIterator[Session]:
     """A session for one request; the route commits what it changes. It is
     made on the event loop (a session connects when first used) and closed
-    in the thread pool (closing hands its connection back: a rollback)."""
-    session = session_factory(settings.sqlalchemy_url)()
+    in the thread pool (closing hands its connection back: a rollback).
+    A GET or HEAD gets one in autocommit (no transaction to begin and end)."""
+    reads = connection.scope.get("method") in READ_ONLY_METHODS
+    factory = read_session_factory if reads else session_factory
+    session = factory(settings.sqlalchemy_url)()
     try:
         yield session
     finally:
@@ -308,13 +317,13 @@ QueryId = Annotated[int | None, Query(ge=-MAX_ID, le=MAX_ID)]
 
 
 def run_or_404(session: Session, run_id: int, *, tags: bool = True) -> Run:
-    """Run ``run_id``; ``tags=False`` leaves its tags unread until used (one
-    query fewer for a route that never shows them).
+    """Run ``run_id`` with its tags in the same query (a join, not a second
+    select); ``tags=False`` leaves them unread until used.
 
     Raises:
         HTTPException: 404 when there is none.
     """
-    options = () if tags else (lazyload(Run.tags),)
+    options = (joinedload(Run.tags),) if tags else (lazyload(Run.tags),)
     run = session.get(Run, run_id, options=options)
     if run is None:
         raise HTTPException(status.HTTP_404_NOT_FOUND, f"There is no run {run_id}.")

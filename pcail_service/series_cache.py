@@ -75,12 +75,12 @@ class SeriesCache:
             if hit is not None and now - hit[0] < self.ttl_s:
                 self._entries.move_to_end(key)
                 return hit[1]
-        shared = session is not None and self._shareable(run)
-        body = _read_shared(session, run, query) if shared else None
+        shared = session if session is not None and self._shareable(run) else None
+        body = _read_shared(shared, run, query) if shared is not None else None
         if body is None:
             body = encode()
-            if shared and len(body) <= self.max_shared_bytes:
-                _write_shared(session, run, query, body)
+            if shared is not None and len(body) <= self.max_shared_bytes:
+                _write_shared(shared, run, query, body)
         if len(body) <= self.max_bytes:
             with self._lock:
                 self._drop(key)
@@ -99,10 +99,7 @@ class SeriesCache:
         """Whether ``run`` ended long enough ago for its answers to be kept."""
         if run.finished_at is None:
             return False
-        finished = run.finished_at
-        if finished.tzinfo is None:
-            finished = finished.replace(tzinfo=UTC)
-        age = (datetime.now(UTC) - finished).total_seconds()
+        age = (datetime.now(UTC) - run.finished_at).total_seconds()
         return age > self.share_after_s
 
 
@@ -115,8 +112,7 @@ def _version(run: Run) -> str:
     return f"{run.attempt}/{finished}"
 
 
-def _read_shared(session: Session | None, run: Run, query: Hashable) -> bytes | None:
-    assert session is not None
+def _read_shared(session: Session, run: Run, query: Hashable) -> bytes | None:
     return session.scalar(
         select(SeriesAnswer.body).where(
             SeriesAnswer.run_id == run.id,
@@ -126,13 +122,11 @@ def _read_shared(session: Session | None, run: Run, query: Hashable) -> bytes | 
     )
 
 
-def _write_shared(
-    session: Session | None, run: Run, query: Hashable, body: bytes
-) -> None:
+def _write_shared(session: Session, run: Run, query: Hashable, body: bytes) -> None:
     """Keep ``body`` for every process, replacing the run's stale answers; a
     process that lost the race to write it, or a busy database, leaves the
-    row as it is (it is a cache)."""
-    assert session is not None
+    row as it is (it is a cache). The request's session reads in autocommit
+    (a GET), so the delete and the insert commit one by one."""
     run_id, version, digest = run.id, _version(run), _query_hash(query)
     try:
         session.execute(

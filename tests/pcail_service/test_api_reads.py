@@ -3,15 +3,16 @@
 
 from __future__ import annotations
 
+import sqlite3
 from collections.abc import Iterator
 from datetime import timedelta
 
 import pytest
 from fastapi.testclient import TestClient
-from sqlalchemy import select
+from sqlalchemy import event, select
 
 from pcail_service import metrics
-from pcail_service.db import session_factory
+from pcail_service.db import get_engine, session_factory
 from pcail_service.main import create_app
 from pcail_service.models import Run, RunTag, SeriesAnswer, utcnow
 from pcail_service.testing import make_settings, start_api
@@ -207,3 +208,37 @@ def test_a_finished_runs_answers_are_shared_by_every_api_process(api, runs) -> N
     assert replaced[0] == kept[0] and replaced[1] != kept[1]
     assert api.call("DELETE", f"/runs/{run_id}", "admin").status_code == 204
     assert _answers(api, run_id) == []
+
+
+def _autocommit(dbapi_connection) -> bool:
+    """Whether a DBAPI connection (sqlite3 or psycopg) commits each statement."""
+    if isinstance(dbapi_connection, sqlite3.Connection):
+        return dbapi_connection.isolation_level is None
+    return bool(dbapi_connection.autocommit)
+
+
+def test_reads_run_outside_a_transaction_and_writes_inside_one(api, runs) -> None:
+    """A GET's statements run in autocommit (no BEGIN and ROLLBACK around a
+    read), a write's in one transaction; the pool hands writes a connection
+    that is not in autocommit, whatever a read left it in."""
+    seen: list[tuple[str, bool]] = []
+
+    def record(conn, _cursor, statement, *_args) -> None:
+        auto = _autocommit(conn.connection.dbapi_connection)
+        seen.append((statement.split()[0].upper(), auto))
+
+    engine = get_engine(api.settings.sqlalchemy_url)
+    event.listen(engine, "before_cursor_execute", record)
+    try:
+        assert api.call("GET", f"/runs/{runs[0]}").status_code == 200
+        reads, seen[:] = list(seen), []
+        assert reads and all(auto for _, auto in reads)
+        note = {"notes": "kept"}
+        put = api.call("PUT", f"/runs/{runs[0]}/notes", "admin", json=note)
+        assert put.status_code == 200, put.text
+        writes = list(seen)
+        assert any(kind == "UPDATE" for kind, _ in writes)
+        assert not any(auto for _, auto in writes)
+    finally:
+        event.remove(engine, "before_cursor_execute", record)
+    assert api.call("GET", f"/runs/{runs[0]}").json()["notes"] == "kept"

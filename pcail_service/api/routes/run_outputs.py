@@ -59,7 +59,7 @@ def run_log(
     ] = 65536,
 ) -> RunLog:
     """The end of the run's ``run.log`` (empty until the worker has written one)."""
-    run = run_or_404(session, run_id)
+    run = run_or_404(session, run_id, tags=False)
     try:
         raw = store.get_bytes(f"{run.out_prefix or f'runs/{run.id}'}/run.log")
     except FileNotFoundError:
