@@ -9,7 +9,8 @@ user. Clients start ``--spawn-rate`` a second (default 10) and the counts
 start once all have started (locust's ``--reset-stats``): the figures are the
 steady state, not 50 first requests sent in the same instant to cold
 processes. Scenarios: each page alone (``health``, ``static``, ``runs``,
-``run_page``, ``compare``), then the run list and a run's page while 20 runs
+``run_page`` as the dashboard loads it, the same run's endpoints one by one,
+``compare``), then the run list and a run's page while 20 runs
 report metrics, and while 100 event streams are open on one run. During
 each, the API's processes are sampled for CPU (their CPU seconds over the
 wall time, 100 % = one core) and resident memory (the peak of their sum).
@@ -59,6 +60,7 @@ SCENARIOS = (
     ("static", "static", None),
     ("runs", "runs", None),
     ("run_page", "run_page", None),
+    ("run_page, each endpoint in turn", "run_page_each", None),
     ("compare", "compare", None),
     ("runs + 20 reporting", "runs", "reporters"),
     ("run_page + 20 reporting", "run_page", "reporters"),

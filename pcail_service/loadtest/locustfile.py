@@ -1,17 +1,22 @@
 """What a simulated dashboard user requests, one scenario per locust run.
 
 Read from the environment (set by :mod:`pcail_service.loadtest.bench`):
-``PCAIL_LOAD_SCENARIO`` (``runs``, ``run_page``, ``compare``, ``static``,
-``health``), ``PCAIL_LOAD_TOKENS`` (JSON list: the lab users' tokens, shared
-round-robin), ``PCAIL_LOAD_RUNS`` (JSON list of run ids with series),
-``PCAIL_LOAD_MAX_TASKS`` (each user stops after this many tasks: the count
-bound beside locust's ``--run-time``) and ``PCAIL_LOAD_WAIT_S`` (a user's
-pause between tasks, uniform in [0.5, 1.5] times it: a person's dashboard
-refreshing).
+``PCAIL_LOAD_SCENARIO`` (``runs``, ``run_page``, ``run_page_each``,
+``compare``, ``static``, ``health``), ``PCAIL_LOAD_TOKENS`` (JSON list: the
+lab users' tokens, shared round-robin), ``PCAIL_LOAD_RUNS`` (JSON list of
+run ids with series), ``PCAIL_LOAD_MAX_TASKS`` (each user stops after this
+many tasks: the count bound beside locust's ``--run-time``) and
+``PCAIL_LOAD_WAIT_S`` (a user's pause between tasks, uniform in [0.5, 1.5]
+times it: a person's dashboard refreshing).
 
-A task is what one page asks for: ``run_page`` is the run, its metric keys,
-every series (``points`` 1,000), the alpha trace and the rollouts, also
-reported together as ``run page data (5 requests)``; ``compare`` is
+A task is what one page asks for. ``run_page`` is what the dashboard's run
+page requests, in its order: the run, then at once (as a browser sends
+them) every series (``points`` 5,000; the series carry the metric keys and
+the alpha trace ``schedule/alpha``), the rollouts and the log, reported
+together as ``run page data (run, then 3 at once)``. ``run_page_each`` asks
+every run endpoint in turn (the run, its metric keys, every series, the
+alpha trace, the rollouts), together as ``run page data (5 requests in
+turn)``: the cost of a client that reads them one by one. ``compare`` is
 the run, keys and returns of 10 runs, together as ``compare data (10 runs)``.
 Like a browser, a user sends back the ``ETag`` it got for a URL
 (``If-None-Match``). Users are locust's ``FastHttpUser`` (geventhttpclient):
@@ -29,6 +34,7 @@ import re
 import time
 from urllib.parse import urlencode
 
+from gevent.pool import Group
 from locust import FastHttpUser, between, events, task
 from locust.exception import StopUser
 
@@ -65,12 +71,20 @@ class DashboardUser(FastHttpUser):
             elif r.headers.get("etag"):
                 self.etags[url] = r.headers["etag"]
 
-    def _timed(self, name: str, calls) -> None:
+    def _timed(self, name: str, steps) -> None:
+        """Time ``steps`` as one page: each step is a call, or a tuple of calls
+        sent at once (the page waits for all of them)."""
         start = time.perf_counter()
         error = None
         try:
-            for call in calls:
-                call()
+            for step in steps:
+                if isinstance(step, tuple):
+                    group = Group()
+                    for call in step:
+                        group.spawn(call)
+                    group.join(raise_error=True)
+                else:
+                    step()
         except Exception as exc:  # reported as the group's failure
             error = exc
         events.request.fire(
@@ -96,7 +110,26 @@ class DashboardUser(FastHttpUser):
         run = self.rng.choice(RUNS)
         base = f"{API}/runs/{run}"
         self._timed(
-            "run page data (5 requests)",
+            "run page data (run, then 3 at once)",
+            [
+                lambda: self._fetch(base, "GET /runs/{id}"),
+                (
+                    lambda: self._fetch(
+                        f"{base}/metrics",
+                        "GET /runs/{id}/metrics (all keys)",
+                        points=5000,
+                    ),
+                    lambda: self._fetch(f"{base}/rollouts", "GET /runs/{id}/rollouts"),
+                    lambda: self._fetch(f"{base}/log", "GET /runs/{id}/log"),
+                ),
+            ],
+        )
+
+    def run_page_each(self) -> None:
+        run = self.rng.choice(RUNS)
+        base = f"{API}/runs/{run}"
+        self._timed(
+            "run page data (5 requests in turn)",
             [
                 lambda: self._fetch(base, "GET /runs/{id}"),
                 lambda: self._fetch(
