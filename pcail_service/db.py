@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
@@ -21,33 +22,75 @@ def _sqlite_pragmas(dbapi_connection: Any, _record: Any) -> None:
     cursor.close()
 
 
-_engine_urls: set[str] = set()
+_engine_urls: set[tuple[str, bool]] = set()
+
+
+@dataclass(frozen=True)
+class PoolLimits:
+    """How many connections an engine of this process holds (no overflow
+    beyond ``size``), and how long a checkout waits for one."""
+
+    size: int = 5
+    timeout_s: float = 30.0
+
+
+_pool = PoolLimits()
+
+
+def configure_pool(limits: PoolLimits) -> None:
+    """Make this process's engines with ``limits`` (the API calls it with its
+    settings before it serves); engines made with other limits are dropped."""
+    global _pool
+    if limits != _pool:
+        _pool = limits
+        forget_engines(close=True)
+
+
+SIDE_POOL_SIZE = 2
+"""Connections of the side engine (:func:`side_session_factory`)."""
 
 
 @lru_cache(maxsize=8)
-def get_engine(url: str) -> Engine:
+def get_engine(url: str, side: bool = False) -> Engine:
     """The engine of a database URL, made once per process.
 
     Args:
         url: A SQLAlchemy URL (``sqlite:///...`` or ``postgresql+psycopg://...``).
+        side: The side engine, :data:`SIDE_POOL_SIZE` connections of its own,
+            for state kept beside a request (login throttle, stream leases,
+            run feeds): a request that holds one of the main pool's
+            connections never waits on its own pool for a second one.
 
     Returns:
         The engine; SQLite connections get WAL, a busy timeout and foreign keys.
     """
-    _engine_urls.add(url)
+    _engine_urls.add((url, side))
+    limits: dict[str, Any] = {
+        "pool_size": SIDE_POOL_SIZE if side else _pool.size,
+        "max_overflow": 0,
+        "pool_timeout": _pool.timeout_s,
+    }
     if url.startswith("sqlite"):
         engine = create_engine(
-            url, connect_args={"check_same_thread": False, "timeout": 30}
+            url,
+            connect_args={"check_same_thread": False, "timeout": 30},
+            **limits,
         )
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
-    return create_engine(url, pool_pre_ping=True, pool_size=10, max_overflow=20)
+    return create_engine(url, pool_pre_ping=True, **limits)
 
 
 @lru_cache(maxsize=8)
 def session_factory(url: str) -> sessionmaker[Session]:
     """The session factory bound to a database URL."""
     return sessionmaker(get_engine(url), expire_on_commit=False)
+
+
+@lru_cache(maxsize=8)
+def side_session_factory(url: str) -> sessionmaker[Session]:
+    """Sessions on the side engine (``get_engine(url, side=True)``)."""
+    return sessionmaker(get_engine(url, side=True), expire_on_commit=False)
 
 
 @lru_cache(maxsize=8)
@@ -68,15 +111,17 @@ def session_scope(url: str) -> Iterator[Session]:
         yield session
 
 
-def forget_engines() -> None:
-    """Drop inherited engines in a forked child, leaving the parent's connections.
+def forget_engines(close: bool = False) -> None:
+    """Drop this process's engines; the next use makes new ones.
 
     A forked worker process must neither use nor close the connections (and
-    locks) it inherited: it starts with fresh engines.
+    locks) it inherited (``close=False``, the parent's stay open); a process
+    whose pool limits change closes its own.
     """
-    for url in list(_engine_urls):
-        get_engine(url).dispose(close=False)
+    for url, side in list(_engine_urls):
+        get_engine(url, side).dispose(close=close)
     _engine_urls.clear()
     get_engine.cache_clear()
     session_factory.cache_clear()
+    side_session_factory.cache_clear()
     read_session_factory.cache_clear()

@@ -22,7 +22,8 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.exceptions import RequestValidationError
 from fastapi.middleware.cors import CORSMiddleware
 from fastapi.responses import JSONResponse
-from sqlalchemy.exc import DataError
+from sqlalchemy.exc import DataError, OperationalError
+from sqlalchemy.exc import TimeoutError as PoolTimeout
 
 from pcail.config import ConfigError
 from pcail.data import DatasetError
@@ -30,7 +31,7 @@ from pcail_service import reaper
 from pcail_service.api.router import api_router
 from pcail_service.apidocs import mount_docs
 from pcail_service.artifacts import make_store
-from pcail_service.db import session_factory
+from pcail_service.db import PoolLimits, configure_pool, session_factory
 from pcail_service.frontend import dashboard_dir, mount_frontend
 from pcail_service.logs import redact_access_log
 from pcail_service.middleware import RequestGuard, SecurityHeaders, token_check
@@ -67,6 +68,7 @@ async def _reap_forever(settings: Settings) -> None:
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the app; tables must already exist (``pcail_service.migrate.upgrade``)."""
     settings = settings or get_settings()
+    configure_pool(PoolLimits(settings.db_pool_size, settings.db_pool_timeout_s))
 
     @contextlib.asynccontextmanager
     async def lifespan(app: FastAPI) -> AsyncIterator[None]:
@@ -114,7 +116,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             allow_headers=["*"],
         )
     app.add_middleware(SecurityHeaders, hsts_seconds=settings.hsts_seconds)
-    _add_error_handlers(app)
+    _add_error_handlers(app, settings)
     redact_access_log()
     app.include_router(api_router, prefix=API_PREFIX)
     mount_docs(app, API_PREFIX)
@@ -137,7 +139,16 @@ def json_safe(value: Any, limit: int = 200) -> Any:
     return value
 
 
-def _add_error_handlers(app: FastAPI) -> None:
+def _busy(detail: str) -> JSONResponse:
+    """503 with ``detail``, asking the client to come back in 5 s."""
+    return JSONResponse(
+        {"detail": detail},
+        status_code=status.HTTP_503_SERVICE_UNAVAILABLE,
+        headers={"Retry-After": "5"},
+    )
+
+
+def _add_error_handlers(app: FastAPI, settings: Settings) -> None:
     @app.exception_handler(RequestValidationError)
     async def invalid_request(_: Request, exc: RequestValidationError) -> JSONResponse:
         """FastAPI's 422, also when the input is NaN or holds lone surrogates
@@ -160,6 +171,23 @@ def _add_error_handlers(app: FastAPI) -> None:
         return JSONResponse(
             {"detail": "a value is out of range or not allowed by the database"},
             status_code=status.HTTP_422_UNPROCESSABLE_CONTENT,
+        )
+
+    @app.exception_handler(PoolTimeout)
+    async def pool_exhausted(_: Request, exc: PoolTimeout) -> JSONResponse:
+        log.warning("no free database connection: %s", exc)
+        return _busy(
+            "the database is busy: every connection of this API process stayed "
+            f"in use for {settings.db_pool_timeout_s:g} s; try again in a "
+            "few seconds (operators: PCAIL_DB_POOL_SIZE, docs/deploy.md)"
+        )
+
+    @app.exception_handler(OperationalError)
+    async def database_unavailable(_: Request, exc: OperationalError) -> JSONResponse:
+        log.error("the database could not answer: %s", exc.orig)
+        return _busy(
+            "the database could not answer (it may be down, restarting or at "
+            "its connection limit); try again in a few seconds"
         )
 
     @app.exception_handler(OverflowError)

@@ -125,6 +125,14 @@ class Settings(BaseSettings):
     """API processes (uvicorn workers) sharing the port; 0 means one per core.
     With more than one, each reads its settings from the environment; the
     login throttle and the stream slots are in the database they share."""
+    db_pool_size: int = Field(default=5, ge=1, le=500)
+    """Database connections one API process holds at most; a request that
+    finds them all in use waits for one. Keep processes x this, plus the
+    workers' connections, under the server's ``max_connections`` (PostgreSQL:
+    100 by default)."""
+    db_pool_timeout_s: float = Field(default=30.0, gt=0, le=600)
+    """How long a request waits for a free connection before it is answered
+    503 (the database is busy)."""
     host: str = "127.0.0.1"
     """Address the embedded server listens on."""
     port: int = 8000

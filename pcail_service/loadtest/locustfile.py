@@ -17,7 +17,9 @@ together as ``run page data (run, then 3 at once)``. ``run_page_each`` asks
 every run endpoint in turn (the run, its metric keys, every series, the
 alpha trace, the rollouts), together as ``run page data (5 requests in
 turn)``: the cost of a client that reads them one by one. ``compare`` is
-the run, keys and returns of 10 runs, together as ``compare data (10 runs)``.
+the run, keys and returns of 10 runs, all asked at once as the Compare page
+does, together as ``compare data (10 runs)``. A user has a browser's six
+connections.
 Like a browser, a user sends back the ``ETag`` it got for a URL
 (``If-None-Match``). Users are locust's ``FastHttpUser`` (geventhttpclient):
 the load generator shares the server's cores, and it costs a fraction of the
@@ -51,6 +53,8 @@ class DashboardUser(FastHttpUser):
     """One person with the dashboard open on the scenario's page."""
 
     wait_time = between(0.5 * WAIT_S, 1.5 * WAIT_S)
+    concurrency = 6
+    """Connections per user: a browser's six per host (HTTP/1.1)."""
 
     def on_start(self) -> None:
         number = next(_numbers)
@@ -148,7 +152,7 @@ class DashboardUser(FastHttpUser):
 
     def compare(self) -> None:
         picked = self.rng.sample(RUNS, 10)
-        calls = []
+        calls: list = []
         for run in picked:
             base = f"{API}/runs/{run}"
             calls += [
@@ -164,7 +168,7 @@ class DashboardUser(FastHttpUser):
                     max_points=1000,
                 ),
             ]
-        self._timed("compare data (10 runs)", calls)
+        self._timed("compare data (10 runs)", [tuple(calls)])
 
     def static(self) -> None:
         if not self.assets:

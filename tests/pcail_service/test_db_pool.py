@@ -1,0 +1,73 @@
+"""A burst of requests waits for the API process's few database connections
+instead of opening more than the database allows; a request that waits too
+long, or finds the database unable to answer, gets a 503 that says so."""
+
+from __future__ import annotations
+
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+from sqlalchemy import event
+
+from pcail_service.db import get_engine
+from pcail_service.testing import make_settings, start_api
+
+
+def test_a_burst_shares_the_pool_and_never_opens_more_connections(
+    tmp_path, db_url
+) -> None:
+    """Before the limit, 16 concurrent reads held up to 16 connections of one
+    process (PostgreSQL's 100 ran out at 4 processes: 500, "too many clients")."""
+    api = start_api(make_settings(tmp_path, db_url, db_pool_size=2))
+    engine = get_engine(api.settings.sqlalchemy_url)
+    lock, out, most = threading.Lock(), [0], [0]
+
+    def checkout(*_args) -> None:
+        with lock:
+            out[0] += 1
+            most[0] = max(most[0], out[0])
+
+    def checkin(*_args) -> None:
+        with lock:
+            out[0] -= 1
+
+    event.listen(engine, "checkout", checkout)
+    event.listen(engine, "checkin", checkin)
+    try:
+        with api.client, ThreadPoolExecutor(16) as threads:
+            answers = threads.map(lambda _: api.call("GET", "/runs"), range(48))
+            codes = [a.status_code for a in answers]
+    finally:
+        event.remove(engine, "checkout", checkout)
+        event.remove(engine, "checkin", checkin)
+    assert codes == [200] * 48
+    assert 1 <= most[0] <= 2
+
+
+def test_no_free_connection_in_time_is_a_503_that_says_so(tmp_path, db_url) -> None:
+    settings = make_settings(tmp_path, db_url, db_pool_size=1, db_pool_timeout_s=0.3)
+    api = start_api(settings)
+    with api.client:
+        with get_engine(settings.sqlalchemy_url).connect():  # the only connection
+            busy = api.call("GET", "/runs")
+        assert busy.status_code == 503
+        assert busy.headers["retry-after"] == "5"
+        assert "every connection of this API process" in busy.json()["detail"]
+        assert "PCAIL_DB_POOL_SIZE" in busy.json()["detail"]
+        assert api.call("GET", "/runs").status_code == 200
+
+
+def test_a_database_that_cannot_answer_is_a_503(tmp_path, sqlite_url) -> None:
+    settings = make_settings(tmp_path, sqlite_url)
+    api = start_api(settings)
+    with api.client:
+        get_engine(settings.sqlalchemy_url).dispose()
+        database = Path(settings.sqlalchemy_url.removeprefix("sqlite:///"))
+        for suffix in ("", "-wal", "-shm"):
+            Path(f"{database}{suffix}").unlink(missing_ok=True)
+        database.mkdir()  # a folder where the file was: SQLite cannot open it
+        gone = api.call("GET", "/runs")
+    assert gone.status_code == 503, gone.text
+    assert gone.headers["retry-after"] == "5"
+    assert "could not answer" in gone.json()["detail"]
