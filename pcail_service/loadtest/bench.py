@@ -253,8 +253,8 @@ def _locust(
     rows = {}
     with open(f"{prefix}_stats.csv") as f:
         for row in csv.DictReader(f):
-            if row["Name"] == "Aggregated":
-                continue
+            if row["Name"] == "Aggregated" or row["Request Count"] == "0":
+                continue  # locust gives no percentiles ("N/A") for no requests
             rows[row["Name"]] = {
                 "requests": int(row["Request Count"]),
                 "failures": int(row["Failure Count"]),
