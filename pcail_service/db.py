@@ -46,7 +46,7 @@ def configure_pool(limits: PoolLimits) -> None:
         forget_engines(close=True)
 
 
-SIDE_POOL_SIZE = 2
+SIDE_POOL_SIZE = 3
 """Connections of the side engine (:func:`side_session_factory`)."""
 
 
@@ -57,9 +57,13 @@ def get_engine(url: str, side: bool = False) -> Engine:
     Args:
         url: A SQLAlchemy URL (``sqlite:///...`` or ``postgresql+psycopg://...``).
         side: The side engine, :data:`SIDE_POOL_SIZE` connections of its own,
-            for state kept beside a request (login throttle, stream leases,
-            run feeds): a request that holds one of the main pool's
-            connections never waits on its own pool for a second one.
+            for every session opened and closed within one call (the token
+            check of a body, the login throttle, stream leases and polls,
+            run feeds, the reaper). The main pool serves the requests'
+            sessions alone, which hold a connection across several
+            thread-pool hops; ``pcail_service.deps.get_db`` admits only as
+            many of them at once as the pool has connections, so none waits
+            for a connection while holding a thread another one needs.
 
     Returns:
         The engine; SQLite connections get WAL, a busy timeout and foreign keys.

@@ -24,7 +24,11 @@ from starlette.concurrency import run_in_threadpool
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.crud import lookup_user
-from pcail_service.db import read_session_factory, session_factory
+from pcail_service.db import (
+    read_session_factory,
+    session_factory,
+    side_session_factory,
+)
 from pcail_service.models import Role, Rollout, Run, User
 from pcail_service.queue import RunQueue
 from pcail_service.ratelimit import LoginLimiter
@@ -55,14 +59,18 @@ async def get_db(
     """A session for one request; the route commits what it changes. It is
     made on the event loop (a session connects when first used) and closed
     in the thread pool (closing hands its connection back: a rollback).
-    A GET or HEAD gets one in autocommit (no transaction to begin and end)."""
+    A GET or HEAD gets one in autocommit (no transaction to begin and end).
+    At most ``db_pool_size`` requests of a process hold a session at once
+    (``app.state.db_permits``); the others wait on the event loop, not in
+    a thread, so the pool always has a connection for those admitted."""
     reads = connection.scope.get("method") in READ_ONLY_METHODS
     factory = read_session_factory if reads else session_factory
-    session = factory(settings.sqlalchemy_url)()
-    try:
-        yield session
-    finally:
-        await run_in_threadpool(session.close)
+    async with connection.app.state.db_permits:
+        session = factory(settings.sqlalchemy_url)()
+        try:
+            yield session
+        finally:
+            await run_in_threadpool(session.close)
 
 
 SessionDep = Annotated[Session, Depends(get_db)]
@@ -255,7 +263,7 @@ def get_stream_caller(
     re-check at every poll. No database session outlives this call.
     """
     secret = request_token(request, token) or access_token
-    with session_factory(settings.sqlalchemy_url)() as session:
+    with side_session_factory(settings.sqlalchemy_url)() as session:
         user = _user_of(session, secret)
         return StreamCaller(
             user_id=user.id, token=str(secret), blind=user.role == Role.labeler

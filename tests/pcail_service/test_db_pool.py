@@ -71,3 +71,17 @@ def test_a_database_that_cannot_answer_is_a_503(tmp_path, sqlite_url) -> None:
     assert gone.status_code == 503, gone.text
     assert gone.headers["retry-after"] == "5"
     assert "could not answer" in gone.json()["detail"]
+
+
+def test_more_requests_than_threads_never_wait_out_the_pool(tmp_path, db_url) -> None:
+    """64 requests at once on one connection: each request holds its
+    connection across several thread-pool hops, so before requests were
+    admitted only as many at a time as the pool has connections, the 40
+    threads all waited for the one connection while its holder waited for a
+    thread, until the pool's timeout answered 503."""
+    settings = make_settings(tmp_path, db_url, db_pool_size=1, db_pool_timeout_s=3)
+    api = start_api(settings)
+    with api.client, ThreadPoolExecutor(64) as threads:
+        answers = threads.map(lambda _: api.call("GET", "/runs"), range(128))
+        codes = [a.status_code for a in answers]
+    assert codes == [200] * 128
