@@ -27,8 +27,9 @@ _engine_urls: set[tuple[str, bool]] = set()
 
 @dataclass(frozen=True)
 class PoolLimits:
-    """How many connections an engine of this process holds (no overflow
-    beyond ``size``), and how long a checkout waits for one."""
+    """How many connections the request engine of this process holds (no
+    overflow beyond ``size``), and how long a checkout of any engine waits
+    for one."""
 
     size: int = 5
     timeout_s: float = 30.0
@@ -46,31 +47,33 @@ def configure_pool(limits: PoolLimits) -> None:
         forget_engines(close=True)
 
 
-SIDE_POOL_SIZE = 3
-"""Connections of the side engine (:func:`side_session_factory`)."""
+SHORT_POOL_SIZE = 3
+"""Connections of a process's engine for short sessions (``get_engine(url)``)."""
 
 
 @lru_cache(maxsize=8)
-def get_engine(url: str, side: bool = False) -> Engine:
+def get_engine(url: str, requests: bool = False) -> Engine:
     """The engine of a database URL, made once per process.
 
     Args:
         url: A SQLAlchemy URL (``sqlite:///...`` or ``postgresql+psycopg://...``).
-        side: The side engine, :data:`SIDE_POOL_SIZE` connections of its own,
-            for every session opened and closed within one call (the token
-            check of a body, the login throttle, stream leases and polls,
-            run feeds, the reaper). The main pool serves the requests'
-            sessions alone, which hold a connection across several
-            thread-pool hops; ``pcail_service.deps.get_db`` admits only as
-            many of them at once as the pool has connections, so none waits
-            for a connection while holding a thread another one needs.
+        requests: The API's request engine, for ``pcail_service.deps.get_db``
+            alone: ``PoolLimits.size`` connections. A request's session holds
+            its connection across several thread-pool hops, so ``get_db``
+            admits only as many requests at once as this pool has
+            connections, and none waits for a connection while holding a
+            thread another one needs. Without it: the engine of every session
+            opened and closed within one call (the token check of a body, the
+            login throttle, stream leases and polls, run feeds, the reaper,
+            the workers), :data:`SHORT_POOL_SIZE` connections, which no
+            request's session can take.
 
     Returns:
         The engine; SQLite connections get WAL, a busy timeout and foreign keys.
     """
-    _engine_urls.add((url, side))
+    _engine_urls.add((url, requests))
     limits: dict[str, Any] = {
-        "pool_size": SIDE_POOL_SIZE if side else _pool.size,
+        "pool_size": _pool.size if requests else SHORT_POOL_SIZE,
         "max_overflow": 0,
         "pool_timeout": _pool.timeout_s,
     }
@@ -87,24 +90,21 @@ def get_engine(url: str, side: bool = False) -> Engine:
 
 @lru_cache(maxsize=8)
 def session_factory(url: str) -> sessionmaker[Session]:
-    """The session factory bound to a database URL."""
+    """Short sessions (opened and closed within one call) of a database URL."""
     return sessionmaker(get_engine(url), expire_on_commit=False)
 
 
-@lru_cache(maxsize=8)
-def side_session_factory(url: str) -> sessionmaker[Session]:
-    """Sessions on the side engine (``get_engine(url, side=True)``)."""
-    return sessionmaker(get_engine(url, side=True), expire_on_commit=False)
-
-
-@lru_cache(maxsize=8)
-def read_session_factory(url: str) -> sessionmaker[Session]:
-    """Sessions for requests that only read (GET, HEAD): the same pool in
-    autocommit, so a read is its statements alone, without the BEGIN and
-    the ROLLBACK that a transaction costs PostgreSQL in round trips. What
-    such a request writes (a cached answer) commits statement by statement.
+@lru_cache(maxsize=16)
+def request_session_factory(url: str, reads: bool) -> sessionmaker[Session]:
+    """Sessions of API requests, on the request engine. A request that only
+    reads (``reads``: GET, HEAD) gets one in autocommit, so a read is its
+    statements alone, without the BEGIN and the ROLLBACK that a transaction
+    costs PostgreSQL in round trips; what it writes (a cached answer)
+    commits statement by statement. Other requests get a transaction.
     """
-    engine = get_engine(url).execution_options(isolation_level="AUTOCOMMIT")
+    engine = get_engine(url, requests=True)
+    if reads:
+        engine = engine.execution_options(isolation_level="AUTOCOMMIT")
     return sessionmaker(engine, expire_on_commit=False)
 
 
@@ -122,10 +122,9 @@ def forget_engines(close: bool = False) -> None:
     locks) it inherited (``close=False``, the parent's stay open); a process
     whose pool limits change closes its own.
     """
-    for url, side in list(_engine_urls):
-        get_engine(url, side).dispose(close=close)
+    for url, requests in list(_engine_urls):
+        get_engine(url, requests).dispose(close=close)
     _engine_urls.clear()
     get_engine.cache_clear()
     session_factory.cache_clear()
-    side_session_factory.cache_clear()
-    read_session_factory.cache_clear()
+    request_session_factory.cache_clear()

@@ -24,11 +24,7 @@ from starlette.concurrency import run_in_threadpool
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
 from pcail_service.crud import lookup_user
-from pcail_service.db import (
-    read_session_factory,
-    session_factory,
-    side_session_factory,
-)
+from pcail_service.db import request_session_factory, session_factory
 from pcail_service.models import Role, Rollout, Run, User
 from pcail_service.queue import RunQueue
 from pcail_service.ratelimit import LoginLimiter
@@ -50,23 +46,24 @@ SettingsDep = Annotated[Settings, Depends(get_settings_dep)]
 
 
 READ_ONLY_METHODS = frozenset({"GET", "HEAD"})
-"""Methods whose requests get a session in autocommit (:func:`read_session_factory`)."""
+"""Methods whose requests get a session in autocommit
+(:func:`pcail_service.db.request_session_factory`)."""
 
 
 async def get_db(
     connection: HTTPConnection, settings: SettingsDep
 ) -> AsyncIterator[Session]:
-    """A session for one request; the route commits what it changes. It is
-    made on the event loop (a session connects when first used) and closed
-    in the thread pool (closing hands its connection back: a rollback).
-    A GET or HEAD gets one in autocommit (no transaction to begin and end).
-    At most ``db_pool_size`` requests of a process hold a session at once
+    """A session for one request, on the request engine; the route commits
+    what it changes. It is made on the event loop (a session connects when
+    first used) and closed in the thread pool (closing hands its connection
+    back, rolling back what a write left uncommitted). A GET or HEAD gets
+    one in autocommit (no transaction to begin and end). At most
+    ``db_pool_size`` requests of a process hold a session at once
     (``app.state.db_permits``); the others wait on the event loop, not in
     a thread, so the pool always has a connection for those admitted."""
     reads = connection.scope.get("method") in READ_ONLY_METHODS
-    factory = read_session_factory if reads else session_factory
     async with connection.app.state.db_permits:
-        session = factory(settings.sqlalchemy_url)()
+        session = request_session_factory(settings.sqlalchemy_url, reads)()
         try:
             yield session
         finally:
@@ -263,7 +260,7 @@ def get_stream_caller(
     re-check at every poll. No database session outlives this call.
     """
     secret = request_token(request, token) or access_token
-    with side_session_factory(settings.sqlalchemy_url)() as session:
+    with session_factory(settings.sqlalchemy_url)() as session:
         user = _user_of(session, secret)
         return StreamCaller(
             user_id=user.id, token=str(secret), blind=user.role == Role.labeler

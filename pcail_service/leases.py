@@ -13,7 +13,7 @@ import time
 
 from sqlalchemy import delete, func, select, update
 
-from pcail_service.db import side_session_factory
+from pcail_service.db import session_factory
 from pcail_service.models import Lease
 
 
@@ -21,7 +21,7 @@ class Leases:
     """The leases of one kind (``stream``, ``login``...)."""
 
     def __init__(self, url: str, kind: str, limit: int, ttl_s: float) -> None:
-        self.factory = side_session_factory(url)
+        self.factory = session_factory(url)
         self.kind = kind
         self.limit = limit
         self.ttl_s = ttl_s

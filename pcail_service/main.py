@@ -31,7 +31,7 @@ from pcail_service import reaper
 from pcail_service.api.router import api_router
 from pcail_service.apidocs import mount_docs
 from pcail_service.artifacts import make_store
-from pcail_service.db import PoolLimits, configure_pool, side_session_factory
+from pcail_service.db import PoolLimits, configure_pool, session_factory
 from pcail_service.frontend import dashboard_dir, mount_frontend
 from pcail_service.logs import redact_access_log
 from pcail_service.middleware import RequestGuard, SecurityHeaders, token_check
@@ -49,7 +49,7 @@ FRONTEND_DIST = dashboard_dir()
 
 
 async def _reap_forever(settings: Settings) -> None:
-    factory = side_session_factory(settings.sqlalchemy_url)
+    factory = session_factory(settings.sqlalchemy_url)
 
     def once() -> list[int]:
         with factory() as session:

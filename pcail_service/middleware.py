@@ -184,10 +184,10 @@ async def _answer(
 def token_check(settings: Settings) -> TokenCheck:
     """Whether a request carries a valid token (header or cookie), from the DB."""
     from pcail_service.crud import lookup_user
-    from pcail_service.db import side_session_factory
+    from pcail_service.db import session_factory
     from pcail_service.deps import token_of_headers
 
-    factory = side_session_factory(settings.sqlalchemy_url)
+    factory = session_factory(settings.sqlalchemy_url)
 
     def valid(token: str) -> bool:
         with factory() as session:

@@ -24,7 +24,7 @@ import time
 
 from sqlalchemy import delete, func, select
 
-from pcail_service.db import side_session_factory
+from pcail_service.db import session_factory
 from pcail_service.leases import Leases
 from pcail_service.models import LoginFailure
 
@@ -35,7 +35,7 @@ class Throttle:
     def __init__(
         self, url: str, kind: str, free: int, base_s: float, window_s: float
     ) -> None:
-        self.factory = side_session_factory(url)
+        self.factory = session_factory(url)
         self.kind = kind
         self.free = free
         self.base_s = base_s

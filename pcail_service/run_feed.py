@@ -33,7 +33,7 @@ from sqlalchemy import func, select
 
 from pcail_service import blind, metrics
 from pcail_service.crud import lookup_user
-from pcail_service.db import side_session_factory
+from pcail_service.db import session_factory
 from pcail_service.models import TERMINAL, Metric, Run, RunMetricKey
 from pcail_service.schemas.runs import MetricSeries, RunMetrics, RunPublic
 from pcail_service.settings import Settings
@@ -68,7 +68,7 @@ class RunFeeds:
     """The feeds of one API process."""
 
     def __init__(self, url: str, poll_s: float) -> None:
-        self.factory = side_session_factory(url)
+        self.factory = session_factory(url)
         self.poll_s = poll_s
         self.feeds: dict[int, Feed] = {}
 
@@ -186,7 +186,7 @@ class StreamCursor:
     def __init__(
         self, settings: Settings, run_id: int, since: int | None, caller: StreamCaller
     ) -> None:
-        self.factory = side_session_factory(settings.sqlalchemy_url)
+        self.factory = session_factory(settings.sqlalchemy_url)
         self.caller = caller
         self.run_id = run_id
         self.since = since

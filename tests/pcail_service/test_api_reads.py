@@ -227,7 +227,7 @@ def test_reads_run_outside_a_transaction_and_writes_inside_one(api, runs) -> Non
         auto = _autocommit(conn.connection.dbapi_connection)
         seen.append((statement.split()[0].upper(), auto))
 
-    engine = get_engine(api.settings.sqlalchemy_url)
+    engine = get_engine(api.settings.sqlalchemy_url, requests=True)
     event.listen(engine, "before_cursor_execute", record)
     try:
         assert api.call("GET", f"/runs/{runs[0]}").status_code == 200

@@ -8,9 +8,9 @@ import threading
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from sqlalchemy import event
+from sqlalchemy import event, select
 
-from pcail_service.db import get_engine
+from pcail_service.db import get_engine, session_factory
 from pcail_service.testing import make_settings, start_api
 
 
@@ -20,7 +20,7 @@ def test_a_burst_shares_the_pool_and_never_opens_more_connections(
     """Before the limit, 16 concurrent reads held up to 16 connections of one
     process (PostgreSQL's 100 ran out at 4 processes: 500, "too many clients")."""
     api = start_api(make_settings(tmp_path, db_url, db_pool_size=2))
-    engine = get_engine(api.settings.sqlalchemy_url)
+    engine = get_engine(api.settings.sqlalchemy_url, requests=True)
     lock, out, most = threading.Lock(), [0], [0]
 
     def checkout(*_args) -> None:
@@ -49,7 +49,8 @@ def test_no_free_connection_in_time_is_a_503_that_says_so(tmp_path, db_url) -> N
     settings = make_settings(tmp_path, db_url, db_pool_size=1, db_pool_timeout_s=0.3)
     api = start_api(settings)
     with api.client:
-        with get_engine(settings.sqlalchemy_url).connect():  # the only connection
+        only_connection = get_engine(settings.sqlalchemy_url, requests=True)
+        with only_connection.connect():
             busy = api.call("GET", "/runs")
         assert busy.status_code == 503
         assert busy.headers["retry-after"] == "5"
@@ -62,6 +63,7 @@ def test_a_database_that_cannot_answer_is_a_503(tmp_path, sqlite_url) -> None:
     settings = make_settings(tmp_path, sqlite_url)
     api = start_api(settings)
     with api.client:
+        get_engine(settings.sqlalchemy_url, requests=True).dispose()
         get_engine(settings.sqlalchemy_url).dispose()
         database = Path(settings.sqlalchemy_url.removeprefix("sqlite:///"))
         for suffix in ("", "-wal", "-shm"):
@@ -85,3 +87,19 @@ def test_more_requests_than_threads_never_wait_out_the_pool(tmp_path, db_url) ->
         answers = threads.map(lambda _: api.call("GET", "/runs"), range(128))
         codes = [a.status_code for a in answers]
     assert codes == [200] * 128
+
+
+def test_short_sessions_never_take_a_request_connection(tmp_path, db_url) -> None:
+    """Every session opened with ``session_factory`` (token checks, leases,
+    feeds, the reaper, code yet to be written) is on an engine of its own:
+    with the request engine's only connection held, one still opens at once.
+    When the request engine was the default one, such a session waited for
+    the held connection and timed out."""
+    settings = make_settings(tmp_path, db_url, db_pool_size=1, db_pool_timeout_s=0.3)
+    api = start_api(settings)
+    url = settings.sqlalchemy_url
+    with api.client, get_engine(url, requests=True).connect():
+        with session_factory(url)() as session:
+            assert session.execute(select(1)).scalar_one() == 1
+        waited = api.call("GET", "/runs")
+    assert waited.status_code == 503  # the request itself waits for its own pool

@@ -20,7 +20,7 @@ from pcail.config import ConfigError
 from pcail.envs.usv.batched import TaskParams
 from pcail_service import crud
 from pcail_service.api.routes.datasets import name_taken
-from pcail_service.db import side_session_factory
+from pcail_service.db import session_factory
 from pcail_service.deps import (
     SESSION_COOKIE,
     ArtifactsDep,
@@ -196,7 +196,7 @@ async def drive_socket(
     Browsers are signed in by the session cookie (from the page's own origin
     only); scripts may pass ``?access_token=`` (never written to the log).
     """
-    factory = side_session_factory(settings.sqlalchemy_url)
+    factory = session_factory(settings.sqlalchemy_url)
     token = access_token
     if token is None:
         token = websocket.cookies.get(SESSION_COOKIE)

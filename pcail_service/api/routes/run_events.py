@@ -10,7 +10,7 @@ from fastapi.concurrency import run_in_threadpool
 from fastapi.sse import EventSourceResponse, ServerSentEvent
 
 from pcail_service.api.routes.run_metrics import Since
-from pcail_service.db import side_session_factory
+from pcail_service.db import session_factory
 from pcail_service.deps import (
     Id,
     RunFeedsDep,
@@ -38,7 +38,7 @@ async def _stream_slot(
 def _existing_run_id(run_id: Id, settings: SettingsDep, _: StreamCallerDep) -> int:
     """A run id the caller may stream (checked in a short session, after the
     token, before the stream starts)."""
-    with side_session_factory(settings.sqlalchemy_url)() as session:
+    with session_factory(settings.sqlalchemy_url)() as session:
         return run_or_404(session, run_id).id
 
 
