@@ -1,6 +1,11 @@
 """The /api/v1 router: every resource's router, in one place.
 
-Their order is the order of the paths in the OpenAPI schema
+A request is matched against the routes in this order, one after the
+other, at a cost of about 50 Python calls per route it passes (FastAPI's
+included routers), so the routes the dashboard asks most often come first:
+the runs' (the run list, a run's page, its metrics and events), then the
+health check. Routes under different prefixes never overlap, so the order
+changes no answer. It is also the order of the paths in the OpenAPI schema
 (``frontend/openapi.json``); :mod:`pcail_service.main` mounts it.
 """
 
@@ -30,6 +35,11 @@ from pcail_service.api.routes import (
 
 api_router = APIRouter()
 for module in (
+    runs,
+    run_metrics,
+    run_outputs,
+    run_events,
+    run_files,
     health,
     auth,
     users,
@@ -37,11 +47,6 @@ for module in (
     dataset_deletes,
     labels,
     campaigns,
-    runs,
-    run_metrics,
-    run_outputs,
-    run_events,
-    run_files,
     sweeps,
     algorithms,
     envs,

@@ -4,6 +4,329 @@
  */
 
 export interface paths {
+    "/api/v1/runs": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Runs
+         * @description Runs filtered by status, method, task, tag, sweep, name or id; sorted.
+         *
+         *     The default is newest first; runs without a value of the sort column
+         *     (no score yet) come last in either order. Each run is a summary (no
+         *     config, traceback or notes: ``GET /runs/{id}`` has them). The answer
+         *     carries an ``ETag``; a request whose ``If-None-Match`` matches it gets
+         *     304 and no body (browsers do this by themselves).
+         */
+        get: operations["list_runs_api_v1_runs_get"];
+        put?: never;
+        /**
+         * Create Run
+         * @description Validate a TrainConfig, commit a pending run, then queue it.
+         *
+         *     A user may have at most ``PCAIL_MAX_ACTIVE_RUNS`` pending or running runs.
+         */
+        post: operations["create_run_api_v1_runs_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Get Run
+         * @description One run (labelers: its config without server paths).
+         */
+        get: operations["get_run_api_v1_runs__run_id__get"];
+        put?: never;
+        post?: never;
+        /**
+         * Delete Run
+         * @description Delete a finished run with its metrics, rollouts and artifacts.
+         */
+        delete: operations["delete_run_api_v1_runs__run_id__delete"];
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/cancel": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Cancel Run
+         * @description Cancel a pending run now, or ask a running one to stop (metrics are kept).
+         *
+         *     Only the run's owner or an admin may cancel, retry or delete it.
+         */
+        post: operations["cancel_run_api_v1_runs__run_id__cancel_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/retry": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Retry Run
+         * @description Start a new attempt; a lost run resumes from its last checkpoint.
+         */
+        post: operations["retry_run_api_v1_runs__run_id__retry_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/clone": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        put?: never;
+        /**
+         * Clone Run
+         * @description Launch a copy of a run with changes merged into its config.
+         *
+         *     Anyone who may launch runs may clone anyone's run; the copy is theirs.
+         */
+        post: operations["clone_run_api_v1_runs__run_id__clone_post"];
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/metrics/keys": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Metric Keys
+         * @description Every metric key the run has points for.
+         */
+        get: operations["metric_keys_api_v1_runs__run_id__metrics_keys_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/metrics": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Get Metrics
+         * @description Series by key (``prefix/*`` for groups; all when none), after ``since``.
+         *
+         *     With an ``ETag`` (304 when unchanged); a finished run's answers are
+         *     remembered by every API process (:mod:`pcail_service.series_cache`).
+         */
+        get: operations["get_metrics_api_v1_runs__run_id__metrics_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/alpha": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Alpha Trace
+         * @description The phase-aware schedule trace: every ``schedule/*`` series (with an
+         *     ``ETag``, remembered for a finished run like ``/metrics``).
+         */
+        get: operations["alpha_trace_api_v1_runs__run_id__alpha_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/rollouts": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * List Rollouts
+         * @description Recorded evaluation episodes, oldest first.
+         */
+        get: operations["list_rollouts_api_v1_runs__run_id__rollouts_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/log": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Run Log
+         * @description The end of the run's ``run.log`` (empty until the worker has written one).
+         */
+        get: operations["run_log_api_v1_runs__run_id__log_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/rollouts/{rollout_id}/recording": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Rollout Recording
+         * @description The recorded episode itself (per-step simulator state and more).
+         */
+        get: operations["rollout_recording_api_v1_runs__run_id__rollouts__rollout_id__recording_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/events": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Run Events
+         * @description Server-sent events: ``status`` on each change, ``metrics`` with new points.
+         *
+         *     The stream ends after the run reaches a final status, and as soon as its
+         *     token stops being valid (revoked, signed out, user deactivated). Browsers
+         *     pass the token as ``?access_token=`` (EventSource sends no headers) or
+         *     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
+         *     streams open across every API process (429 beyond). After its first
+         *     read (everything after ``since``), a stream takes the run's shared feed
+         *     (pcail_service.run_feed: one poll per run and process, whatever the number of
+         *     streams); no database connection is held between polls.
+         */
+        get: operations["run_events_api_v1_runs__run_id__events_get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/files/{name}": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        /**
+         * Download
+         * @description A file of the run, as an attachment.
+         *
+         *     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
+         *     its normalisation and config); ``checkpoint``: the latest checkpoint as a
+         *     zip (what ``resume`` reads); ``config``: the run's config as JSON, and
+         *     ``config.yaml`` / ``config.toml`` as a file ``pcail train --config`` reads
+         *     (the dataset named as in the JSON: a bundled one by its name, any other by
+         *     its content hash);
+         *     ``metrics.csv``: every metric point, a row per step and a column per key;
+         *     ``versions``: the run's ``versions.json`` (the project's version and git
+         *     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
+         */
+        get: operations["download_api_v1_runs__run_id__files__name__get"];
+        put?: never;
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
+    "/api/v1/runs/{run_id}/notes": {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        get?: never;
+        /**
+         * Set Notes
+         * @description Replace the run's note (its owner or an admin).
+         */
+        put: operations["set_notes_api_v1_runs__run_id__notes_put"];
+        post?: never;
+        delete?: never;
+        options?: never;
+        head?: never;
+        patch?: never;
+        trace?: never;
+    };
     "/api/v1/health": {
         parameters: {
             query?: never;
@@ -797,329 +1120,6 @@ export interface paths {
          *     e-mail, so they can go on labeling).
          */
         post: operations["import_campaign_api_v1_campaigns_import_post"];
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * List Runs
-         * @description Runs filtered by status, method, task, tag, sweep, name or id; sorted.
-         *
-         *     The default is newest first; runs without a value of the sort column
-         *     (no score yet) come last in either order. Each run is a summary (no
-         *     config, traceback or notes: ``GET /runs/{id}`` has them). The answer
-         *     carries an ``ETag``; a request whose ``If-None-Match`` matches it gets
-         *     304 and no body (browsers do this by themselves).
-         */
-        get: operations["list_runs_api_v1_runs_get"];
-        put?: never;
-        /**
-         * Create Run
-         * @description Validate a TrainConfig, commit a pending run, then queue it.
-         *
-         *     A user may have at most ``PCAIL_MAX_ACTIVE_RUNS`` pending or running runs.
-         */
-        post: operations["create_run_api_v1_runs_post"];
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Get Run
-         * @description One run (labelers: its config without server paths).
-         */
-        get: operations["get_run_api_v1_runs__run_id__get"];
-        put?: never;
-        post?: never;
-        /**
-         * Delete Run
-         * @description Delete a finished run with its metrics, rollouts and artifacts.
-         */
-        delete: operations["delete_run_api_v1_runs__run_id__delete"];
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/cancel": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        get?: never;
-        put?: never;
-        /**
-         * Cancel Run
-         * @description Cancel a pending run now, or ask a running one to stop (metrics are kept).
-         *
-         *     Only the run's owner or an admin may cancel, retry or delete it.
-         */
-        post: operations["cancel_run_api_v1_runs__run_id__cancel_post"];
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/retry": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        get?: never;
-        put?: never;
-        /**
-         * Retry Run
-         * @description Start a new attempt; a lost run resumes from its last checkpoint.
-         */
-        post: operations["retry_run_api_v1_runs__run_id__retry_post"];
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/clone": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        get?: never;
-        put?: never;
-        /**
-         * Clone Run
-         * @description Launch a copy of a run with changes merged into its config.
-         *
-         *     Anyone who may launch runs may clone anyone's run; the copy is theirs.
-         */
-        post: operations["clone_run_api_v1_runs__run_id__clone_post"];
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/metrics/keys": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Metric Keys
-         * @description Every metric key the run has points for.
-         */
-        get: operations["metric_keys_api_v1_runs__run_id__metrics_keys_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/metrics": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Get Metrics
-         * @description Series by key (``prefix/*`` for groups; all when none), after ``since``.
-         *
-         *     With an ``ETag`` (304 when unchanged); a finished run's answers are
-         *     remembered by every API process (:mod:`pcail_service.series_cache`).
-         */
-        get: operations["get_metrics_api_v1_runs__run_id__metrics_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/alpha": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Alpha Trace
-         * @description The phase-aware schedule trace: every ``schedule/*`` series (with an
-         *     ``ETag``, remembered for a finished run like ``/metrics``).
-         */
-        get: operations["alpha_trace_api_v1_runs__run_id__alpha_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/rollouts": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * List Rollouts
-         * @description Recorded evaluation episodes, oldest first.
-         */
-        get: operations["list_rollouts_api_v1_runs__run_id__rollouts_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/log": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Run Log
-         * @description The end of the run's ``run.log`` (empty until the worker has written one).
-         */
-        get: operations["run_log_api_v1_runs__run_id__log_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/rollouts/{rollout_id}/recording": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Rollout Recording
-         * @description The recorded episode itself (per-step simulator state and more).
-         */
-        get: operations["rollout_recording_api_v1_runs__run_id__rollouts__rollout_id__recording_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/events": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Run Events
-         * @description Server-sent events: ``status`` on each change, ``metrics`` with new points.
-         *
-         *     The stream ends after the run reaches a final status, and as soon as its
-         *     token stops being valid (revoked, signed out, user deactivated). Browsers
-         *     pass the token as ``?access_token=`` (EventSource sends no headers) or
-         *     use the session cookie. A user has at most ``PCAIL_SSE_STREAMS_PER_USER``
-         *     streams open across every API process (429 beyond). After its first
-         *     read (everything after ``since``), a stream takes the run's shared feed
-         *     (pcail_service.run_feed: one poll per run and process, whatever the number of
-         *     streams); no database connection is held between polls.
-         */
-        get: operations["run_events_api_v1_runs__run_id__events_get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/files/{name}": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        /**
-         * Download
-         * @description A file of the run, as an attachment.
-         *
-         *     ``policy``: the final policy as a zip (``policy.zip`` or ``policy.pt`` with
-         *     its normalisation and config); ``checkpoint``: the latest checkpoint as a
-         *     zip (what ``resume`` reads); ``config``: the run's config as JSON, and
-         *     ``config.yaml`` / ``config.toml`` as a file ``pcail train --config`` reads
-         *     (the dataset named as in the JSON: a bundled one by its name, any other by
-         *     its content hash);
-         *     ``metrics.csv``: every metric point, a row per step and a column per key;
-         *     ``versions``: the run's ``versions.json`` (the project's version and git
-         *     commit, the torch, stable-baselines3, gymnasium and mujoco versions).
-         */
-        get: operations["download_api_v1_runs__run_id__files__name__get"];
-        put?: never;
-        post?: never;
-        delete?: never;
-        options?: never;
-        head?: never;
-        patch?: never;
-        trace?: never;
-    };
-    "/api/v1/runs/{run_id}/notes": {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        get?: never;
-        /**
-         * Set Notes
-         * @description Replace the run's note (its owner or an admin).
-         */
-        put: operations["set_notes_api_v1_runs__run_id__notes_put"];
-        post?: never;
         delete?: never;
         options?: never;
         head?: never;
@@ -3201,6 +3201,588 @@ export interface components {
 }
 export type $defs = Record<string, never>;
 export interface operations {
+    list_runs_api_v1_runs_get: {
+        parameters: {
+            query?: {
+                status?: components["schemas"]["RunStatus"][] | null;
+                algo?: string | null;
+                env_id?: string | null;
+                /** @description Part of a tag; several: the run has a tag matching each. */
+                tag?: string[] | null;
+                sweep_id?: number | null;
+                /** @description Part of the run's name. */
+                q?: string | null;
+                /** @description Only these runs. */
+                ids?: number[] | null;
+                /** @description Column to sort by. */
+                sort?: "id" | "name" | "status" | "algo" | "env_id" | "score" | "created_at" | "started_at" | "finished_at" | "progress";
+                order?: "asc" | "desc";
+                /** @description Rows to skip. */
+                offset?: number;
+                /** @description Rows to return. */
+                limit?: number;
+            };
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["Page_RunSummary_"];
+                };
+            };
+            /** @description Not modified: the ``ETag`` sent matches. */
+            304: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    create_run_api_v1_runs_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path?: never;
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RunCreate"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    get_run_api_v1_runs__run_id__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    delete_run_api_v1_runs__run_id__delete: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            204: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    cancel_run_api_v1_runs__run_id__cancel_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    retry_run_api_v1_runs__run_id__retry_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    clone_run_api_v1_runs__run_id__clone_post: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RunClone"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            202: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    metric_keys_api_v1_runs__run_id__metrics_keys_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": string[];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    get_metrics_api_v1_runs__run_id__metrics_get: {
+        parameters: {
+            query?: {
+                keys?: string[] | null;
+                /** @description Only points after this step. */
+                since?: number | null;
+                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
+                points?: number | null;
+                /**
+                 * @deprecated
+                 * @description Old name of ``points``.
+                 */
+                max_points?: number | null;
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunMetrics"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    alpha_trace_api_v1_runs__run_id__alpha_get: {
+        parameters: {
+            query?: {
+                /** @description Only points after this step. */
+                since?: number | null;
+                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
+                points?: number | null;
+                /**
+                 * @deprecated
+                 * @description Old name of ``points``.
+                 */
+                max_points?: number | null;
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunMetrics"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    list_rollouts_api_v1_runs__run_id__rollouts_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RolloutPublic"][];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    run_log_api_v1_runs__run_id__log_get: {
+        parameters: {
+            query?: {
+                /** @description At most this many bytes, the last. */
+                tail?: number;
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunLog"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    rollout_recording_api_v1_runs__run_id__rollouts__rollout_id__recording_get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+                /** @description A row id. */
+                rollout_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": {
+                        [key: string]: unknown;
+                    };
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    run_events_api_v1_runs__run_id__events_get: {
+        parameters: {
+            query?: {
+                /** @description Only points after this step. */
+                since?: number | null;
+                /** @description The bearer token, for scripts that cannot send headers (browsers use the session cookie). Never written to the access log. */
+                access_token?: string | null;
+            };
+            header?: never;
+            path: {
+                /** @description A row id. */
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "text/event-stream": unknown;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+            /** @description The caller has too many streams open. */
+            429: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content?: never;
+            };
+        };
+    };
+    download_api_v1_runs__run_id__files__name__get: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                run_id: number;
+                /** @description Which file. */
+                name: "policy" | "checkpoint" | "config" | "config.yaml" | "config.toml" | "metrics.csv" | "versions";
+            };
+            cookie?: never;
+        };
+        requestBody?: never;
+        responses: {
+            /** @description The file. */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": unknown;
+                    "application/octet-stream": unknown;
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
+    set_notes_api_v1_runs__run_id__notes_put: {
+        parameters: {
+            query?: never;
+            header?: never;
+            path: {
+                run_id: number;
+            };
+            cookie?: never;
+        };
+        requestBody: {
+            content: {
+                "application/json": components["schemas"]["RunNotes"];
+            };
+        };
+        responses: {
+            /** @description Successful Response */
+            200: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["RunPublic"];
+                };
+            };
+            /** @description Validation Error */
+            422: {
+                headers: {
+                    [name: string]: unknown;
+                };
+                content: {
+                    "application/json": components["schemas"]["HTTPValidationError"];
+                };
+            };
+        };
+    };
     health_api_v1_health_get: {
         parameters: {
             query?: never;
@@ -4691,588 +5273,6 @@ export interface operations {
                 };
                 content: {
                     "application/json": components["schemas"]["CampaignPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    list_runs_api_v1_runs_get: {
-        parameters: {
-            query?: {
-                status?: components["schemas"]["RunStatus"][] | null;
-                algo?: string | null;
-                env_id?: string | null;
-                /** @description Part of a tag; several: the run has a tag matching each. */
-                tag?: string[] | null;
-                sweep_id?: number | null;
-                /** @description Part of the run's name. */
-                q?: string | null;
-                /** @description Only these runs. */
-                ids?: number[] | null;
-                /** @description Column to sort by. */
-                sort?: "id" | "name" | "status" | "algo" | "env_id" | "score" | "created_at" | "started_at" | "finished_at" | "progress";
-                order?: "asc" | "desc";
-                /** @description Rows to skip. */
-                offset?: number;
-                /** @description Rows to return. */
-                limit?: number;
-            };
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["Page_RunSummary_"];
-                };
-            };
-            /** @description Not modified: the ``ETag`` sent matches. */
-            304: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content?: never;
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    create_run_api_v1_runs_post: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path?: never;
-            cookie?: never;
-        };
-        requestBody: {
-            content: {
-                "application/json": components["schemas"]["RunCreate"];
-            };
-        };
-        responses: {
-            /** @description Successful Response */
-            202: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    get_run_api_v1_runs__run_id__get: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    delete_run_api_v1_runs__run_id__delete: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            204: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content?: never;
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    cancel_run_api_v1_runs__run_id__cancel_post: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    retry_run_api_v1_runs__run_id__retry_post: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            202: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    clone_run_api_v1_runs__run_id__clone_post: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody: {
-            content: {
-                "application/json": components["schemas"]["RunClone"];
-            };
-        };
-        responses: {
-            /** @description Successful Response */
-            202: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    metric_keys_api_v1_runs__run_id__metrics_keys_get: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": string[];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    get_metrics_api_v1_runs__run_id__metrics_get: {
-        parameters: {
-            query?: {
-                keys?: string[] | null;
-                /** @description Only points after this step. */
-                since?: number | null;
-                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
-                points?: number | null;
-                /**
-                 * @deprecated
-                 * @description Old name of ``points``.
-                 */
-                max_points?: number | null;
-            };
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunMetrics"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    alpha_trace_api_v1_runs__run_id__alpha_get: {
-        parameters: {
-            query?: {
-                /** @description Only points after this step. */
-                since?: number | null;
-                /** @description At most this many points per series (default 2000): a longer series comes back in equal step buckets, each with its last step, mean, minimum and maximum (``mins``, ``maxs``), so peaks survive. */
-                points?: number | null;
-                /**
-                 * @deprecated
-                 * @description Old name of ``points``.
-                 */
-                max_points?: number | null;
-            };
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunMetrics"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    list_rollouts_api_v1_runs__run_id__rollouts_get: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RolloutPublic"][];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    run_log_api_v1_runs__run_id__log_get: {
-        parameters: {
-            query?: {
-                /** @description At most this many bytes, the last. */
-                tail?: number;
-            };
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunLog"];
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    rollout_recording_api_v1_runs__run_id__rollouts__rollout_id__recording_get: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-                /** @description A row id. */
-                rollout_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": {
-                        [key: string]: unknown;
-                    };
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    run_events_api_v1_runs__run_id__events_get: {
-        parameters: {
-            query?: {
-                /** @description Only points after this step. */
-                since?: number | null;
-                /** @description The bearer token, for scripts that cannot send headers (browsers use the session cookie). Never written to the access log. */
-                access_token?: string | null;
-            };
-            header?: never;
-            path: {
-                /** @description A row id. */
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "text/event-stream": unknown;
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-            /** @description The caller has too many streams open. */
-            429: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content?: never;
-            };
-        };
-    };
-    download_api_v1_runs__run_id__files__name__get: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                run_id: number;
-                /** @description Which file. */
-                name: "policy" | "checkpoint" | "config" | "config.yaml" | "config.toml" | "metrics.csv" | "versions";
-            };
-            cookie?: never;
-        };
-        requestBody?: never;
-        responses: {
-            /** @description The file. */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": unknown;
-                    "application/octet-stream": unknown;
-                };
-            };
-            /** @description Validation Error */
-            422: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["HTTPValidationError"];
-                };
-            };
-        };
-    };
-    set_notes_api_v1_runs__run_id__notes_put: {
-        parameters: {
-            query?: never;
-            header?: never;
-            path: {
-                run_id: number;
-            };
-            cookie?: never;
-        };
-        requestBody: {
-            content: {
-                "application/json": components["schemas"]["RunNotes"];
-            };
-        };
-        responses: {
-            /** @description Successful Response */
-            200: {
-                headers: {
-                    [name: string]: unknown;
-                };
-                content: {
-                    "application/json": components["schemas"]["RunPublic"];
                 };
             };
             /** @description Validation Error */
