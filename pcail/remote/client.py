@@ -22,6 +22,11 @@ from pcail.config import TrainConfig
 
 FINAL = frozenset({"succeeded", "failed", "errored", "cancelled", "lost"})
 """Statuses a run does not leave by itself."""
+RETRIED_METHODS = frozenset({"GET", "HEAD", "PUT", "DELETE", "OPTIONS"})
+"""Idempotent methods (RFC 9110, 9.2.2): sending one again changes nothing more,
+so a busy answer to one is retried; a POST is never sent twice."""
+BUSY = frozenset({429, 503})
+"""Statuses that say "later": retried when they carry ``Retry-After``."""
 
 
 class RemoteError(RuntimeError):
@@ -86,6 +91,19 @@ class Run:
 Series = list[tuple[int, float]]
 
 
+def _retry_after(response: httpx.Response) -> float | None:
+    """Seconds a busy answer (429, 503) asks to wait, else None. Only the
+    delay-seconds form of ``Retry-After`` is read (the service sends it)."""
+    if response.status_code not in BUSY:
+        return None
+    value = response.headers.get("retry-after", "")
+    try:
+        seconds = float(value)
+    except ValueError:
+        return None
+    return seconds if seconds >= 0 else None
+
+
 class Client:
     """Talks to one service with one bearer token."""
 
@@ -96,7 +114,21 @@ class Client:
         *,
         timeout: float = 30.0,
         transport: httpx.BaseTransport | None = None,
+        retries: int = 3,
+        max_wait_s: float = 30.0,
     ) -> None:
+        """Args:
+        url: The service (``http://host:port``).
+        token: A bearer token (:meth:`login` gets one).
+        timeout: Seconds a request may take.
+        transport: httpx's transport (tests pass an app's).
+        retries: How often an idempotent request answered 503 or 429 with
+            ``Retry-After`` (a busy database, a rate limit) is sent again,
+            after waiting what the header says.
+        max_wait_s: The longest such wait.
+        """
+        self.retries = retries
+        self.max_wait_s = max_wait_s
         headers = {"Authorization": f"Bearer {token}"} if token else {}
         self.http = httpx.Client(
             base_url=url.rstrip("/") + "/api/v1",
@@ -125,8 +157,23 @@ class Client:
     def __exit__(self, *_: object) -> None:
         self.close()
 
+    def _send(self, method: str, path: str, **kwargs: Any) -> httpx.Response:
+        """One request, sent again while the service says it is busy (see
+        ``retries``)."""
+        for attempt in range(self.retries + 1):
+            response = self.http.request(method, path, **kwargs)
+            wait = _retry_after(response)
+            if (
+                wait is None
+                or method.upper() not in RETRIED_METHODS
+                or attempt == self.retries
+            ):
+                return response
+            time.sleep(min(wait, self.max_wait_s))
+        raise AssertionError("unreachable")
+
     def _request(self, method: str, path: str, **kwargs: Any) -> Any:
-        response = self.http.request(method, path, **kwargs)
+        response = self._send(method, path, **kwargs)
         if response.is_error:
             try:
                 body = response.json()
@@ -141,7 +188,7 @@ class Client:
     # -- service ---------------------------------------------------------------
     def health(self) -> dict[str, Any]:
         """Database, broker and worker status (also when degraded, a 503)."""
-        response = self.http.get("/health")
+        response = self._send("GET", "/health")
         if response.status_code not in (200, 503):
             return self._request("GET", "/health")
         return response.json()
