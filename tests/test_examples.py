@@ -44,40 +44,20 @@ def test_own_task_then_plot_run(tmp_path) -> None:
 
 
 def test_service_sweep_submits_a_field_sweep(tmp_path) -> None:
-    import socket
-    import threading
-
-    import uvicorn
-
-    from pcail_service.testing import make_settings, start_api
+    from pcail_service.testing import make_settings, serving, start_api
 
     rng = np.random.default_rng(0)
     dataset = tmp_path / "demos.npz"
     np.savez(dataset, obs=rng.normal(size=(50, 3)), acts=rng.normal(size=(50, 1)))
     api = start_api(make_settings(tmp_path, f"sqlite:///{tmp_path / 'db.sqlite'}"))
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        port = sock.getsockname()[1]
-    server = uvicorn.Server(
-        uvicorn.Config(api.client.app, host="127.0.0.1", port=port, log_level="error")
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    try:
-        for _ in range(200):
-            if server.started:
-                break
-            thread.join(0.05)
+    with serving(api.client.app) as url:
         printed = _script(
             "service_sweep.py",
-            f"http://127.0.0.1:{port}",
+            url,
             *("--email", "researcher@x.org", "--password", "password-1"),
             *("--dataset", str(dataset), "--algo", "gail", "--algo", "bc"),
             *("--field", "params.disc_lr=0.0001,0.0003", "--timesteps", "4096"),
         )
-    finally:
-        server.should_exit = True
-        thread.join(10)
     assert "sweep 1: 4 runs" in printed
     assert "params.disc_lr=0.0003 (pending)" in printed
     with api.client:  # the list holds summaries; a run's own endpoint its config

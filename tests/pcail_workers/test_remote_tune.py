@@ -5,8 +5,6 @@ from __future__ import annotations
 
 import json
 import shutil
-import socket
-import threading
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -14,6 +12,7 @@ import pytest
 
 from pcail.cli.main import main
 from pcail.data.bundle import bundled_dataset_path
+from pcail_service.testing import serving
 
 optuna = pytest.importorskip("optuna")
 ITERATIONS = 20
@@ -22,26 +21,9 @@ ITERATIONS = 20
 @pytest.fixture
 def service_url(embedded) -> Iterator[str]:
     """The embedded stack's API under uvicorn on a loopback port, one worker."""
-    import uvicorn
-
     embedded.start_worker()
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        port = sock.getsockname()[1]
-    server = uvicorn.Server(
-        uvicorn.Config(
-            embedded.api.client.app, host="127.0.0.1", port=port, log_level="error"
-        )
-    )
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    for _ in range(200):
-        if server.started:
-            break
-        thread.join(0.05)
-    yield f"http://127.0.0.1:{port}"
-    server.should_exit = True
-    thread.join(10)
+    with serving(embedded.api.client.app) as url:
+        yield url
 
 
 def _search_file(tmp_path: Path) -> Path:
