@@ -55,9 +55,10 @@ async def get_db(
 ) -> AsyncIterator[Session]:
     """A session for one request, on the request engine; the route commits
     what it changes. It is made on the event loop (a session connects when
-    first used) and closed in the thread pool (closing hands its connection
-    back, rolling back what a write left uncommitted). A GET or HEAD gets
-    one in autocommit (no transaction to begin and end). At most
+    first used). A GET or HEAD gets one in autocommit (no transaction to
+    begin and end), so closing it hands its connection back without a word
+    to the database and is done on the loop; a write's session is closed in
+    the thread pool (closing rolls back what it left uncommitted). At most
     ``db_pool_size`` requests of a process hold a session at once
     (``app.state.db_permits``); the others wait on the event loop, not in
     a thread, so the pool always has a connection for those admitted."""
@@ -67,7 +68,10 @@ async def get_db(
         try:
             yield session
         finally:
-            await run_in_threadpool(session.close)
+            if reads:
+                session.close()
+            else:
+                await run_in_threadpool(session.close)
 
 
 SessionDep = Annotated[Session, Depends(get_db)]
