@@ -76,13 +76,30 @@ def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
         session.execute(stmt, [{"run_id": run_id, "key_id": k} for k in ids])
 
 
-def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
+def finite_keys(points: Iterable[Point]) -> set[str]:
+    """The keys of the points that :func:`write_points` writes (finite values)."""
+    return {key for _, key, value in points if math.isfinite(value)}
+
+
+def write_points(
+    session: Session, run_id: int, points: Sequence[Point], *, link: bool = True
+) -> int:
     """Upsert points of one run (a resumed run rewrites steps it had).
 
     SQLite gets one driver-level executemany of tuples; PostgreSQL one
     statement over arrays.
 
     Non-finite values are dropped: neither JSON nor SQLite can carry them.
+
+    Args:
+        session: The session whose transaction writes them.
+        run_id: The run.
+        points: ``(step, key, value)`` triples.
+        link: Record the keys as the run's (``run_metric_keys``). A writer
+            that already linked every key of ``points`` to this run in a
+            committed transaction passes False and saves a statement (the
+            worker's reporter after its first iteration: a fifth of
+            PostgreSQL's time per iteration-sized batch).
 
     Returns:
         The number of points written.
@@ -91,7 +108,8 @@ def write_points(session: Session, run_id: int, points: Sequence[Point]) -> int:
     if not finite:
         return 0
     ids = intern_keys(session, {p[1] for p in finite})
-    _link_keys(session, run_id, ids.values())
+    if link:
+        _link_keys(session, run_id, ids.values())
     rows = {(ids[key], step): value for step, key, value in finite}  # last wins
     if session.get_bind().dialect.name == "postgresql":
         session.execute(

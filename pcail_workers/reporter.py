@@ -59,6 +59,8 @@ class DatabaseReporter(NullReporter):
         self.heartbeat_s = heartbeat_s
         self.points_written = 0
         self._buffer: list[metrics.Point] = []
+        self._linked: set[str] = set()
+        """Keys this reporter has linked to the run in committed writes."""
         self._newest = -1
         self._done = run.progress_done
         self._rollouts = 0
@@ -140,18 +142,20 @@ class DatabaseReporter(NullReporter):
         """Write buffered points (all, or only steps before the newest).
 
         With ``progress`` (the work done), the run's ``progress_done`` is
-        written in the same transaction.
+        written in the same transaction. The points' keys are linked to the
+        run only while some are new to this reporter.
         """
         if complete_only:
             ready = [p for p in self._buffer if p[0] < self._newest]
             held = [p for p in self._buffer if p[0] >= self._newest]
         else:
             ready, held = self._buffer, []
+        new_keys = metrics.finite_keys(ready) - self._linked
         if ready or progress is not None:
             with self.factory() as session, session.begin():
                 if ready:
                     self.points_written += metrics.write_points(
-                        session, self.run_id, ready
+                        session, self.run_id, ready, link=bool(new_keys)
                     )
                 if progress is not None:
                     session.execute(
@@ -159,6 +163,7 @@ class DatabaseReporter(NullReporter):
                         .where(Run.id == self.run_id, Run.attempt == self.attempt)
                         .values(progress_done=progress)
                     )
+            self._linked |= new_keys
         self._buffer = held
 
     def _beat(self) -> None:

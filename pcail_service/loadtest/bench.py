@@ -303,7 +303,9 @@ class _Background:
 
 
 def _ingest(db: str, run_id: int) -> list[dict]:
-    """Points/s of write_points into ``run_id``: 40 keys a step, one writer."""
+    """Points/s of write_points into ``run_id``: 40 keys a step, one writer,
+    the keys linked to the run with the first batch, as the worker's
+    reporter does."""
     from pcail_service import metrics
     from pcail_service.db import session_factory
 
@@ -321,13 +323,14 @@ def _ingest(db: str, run_id: int) -> list[dict]:
                 for i, k in enumerate(keys)
             ]
             with factory() as session, session.begin():
-                metrics.write_points(session, run_id, batch)
+                metrics.write_points(session, run_id, batch, link=first == step0)
         elapsed = time.perf_counter() - start
         out.append(
             {
                 "batch": steps * len(keys),
                 "points": total,
                 "points_per_s": total / elapsed,
+                "links": "first batch",
             }
         )
         step0 += total

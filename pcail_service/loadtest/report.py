@@ -114,8 +114,9 @@ def write(folder: Path) -> Path:
                     "",
                     "Metric ingestion (one writer, "
                     "`pcail_service.metrics.write_points`, 40 keys a step, one "
-                    "transaction per batch, into the lab's "
-                    "database while the API idles):",
+                    "transaction per batch, "
+                    + _links(result["ingest"])
+                    + ", into the lab's database while the API idles):",
                     "",
                     "| points per transaction | points | points/s |",
                     "|---|---|---|",
@@ -129,6 +130,13 @@ def write(folder: Path) -> Path:
     path = folder / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _links(ingest: list[dict]) -> str:
+    """How the measured writer linked the keys to the run."""
+    if all(row.get("links") == "first batch" for row in ingest):
+        return "the keys linked with the first batch, as the worker's reporter does"
+    return "the keys linked with every batch"
 
 
 def _start(run: dict) -> str:
