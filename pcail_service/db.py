@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -9,6 +10,7 @@ from functools import lru_cache
 from typing import Any
 
 from sqlalchemy import Engine, create_engine, event
+from sqlalchemy.exc import DisconnectionError
 from sqlalchemy.orm import Session, sessionmaker
 
 
@@ -69,7 +71,9 @@ def get_engine(url: str, requests: bool = False) -> Engine:
             request's session can take.
 
     Returns:
-        The engine; SQLite connections get WAL, a busy timeout and foreign keys.
+        The engine; SQLite connections get WAL, a busy timeout and foreign
+        keys; a server's connections are checked before use after sitting
+        idle (:func:`_ping_when_idle`).
     """
     _engine_urls.add((url, requests))
     limits: dict[str, Any] = {
@@ -85,7 +89,40 @@ def get_engine(url: str, requests: bool = False) -> Engine:
         )
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
-    return create_engine(url, pool_pre_ping=True, **limits)
+    engine = create_engine(url, **limits)
+    event.listen(engine, "checkin", _returned)
+    event.listen(engine, "checkout", _ping_when_idle)
+    return engine
+
+
+IDLE_PING_S = 10.0
+"""A pooled connection back in the pool longer than this is pinged before use."""
+
+
+def _returned(_dbapi_connection: Any, record: Any) -> None:
+    record.info["returned_at"] = time.monotonic()
+
+
+def _ping_when_idle(dbapi_connection: Any, record: Any, _proxy: Any) -> None:
+    """Check a connection that has sat in the pool over :data:`IDLE_PING_S`
+    (``SELECT 1``) and make a new one if it is dead (a restarted or
+    failed-over server; SQLAlchemy retries the checkout on
+    ``DisconnectionError``). A connection in steady use is not pinged: a
+    ping on every checkout (``pool_pre_ping``) was one round trip in four
+    or five of a read's on PostgreSQL. One that dies in use fails its request (a
+    503) and SQLAlchemy drops the pool's other connections."""
+    returned = record.info.get("returned_at")
+    if returned is None or time.monotonic() - returned < IDLE_PING_S:
+        return
+    try:
+        cursor = dbapi_connection.cursor()
+        try:
+            cursor.execute("SELECT 1")
+        finally:
+            cursor.close()
+        dbapi_connection.rollback()  # the transaction the driver began for it
+    except Exception as error:
+        raise DisconnectionError(f"an idle connection is dead: {error}") from error
 
 
 @lru_cache(maxsize=8)

@@ -42,6 +42,23 @@ def pg_url() -> Iterator[str]:
 
 
 @pytest.fixture
+def restart_postgres(pg_url):
+    """Ends every connection to the test's PostgreSQL database, as a server
+    restart does to the API's pools."""
+    name = pg_url.rsplit("/", 1)[1]
+
+    def restart() -> None:
+        with _pg_admin() as admin:
+            admin.execute(
+                "SELECT pg_terminate_backend(pid) FROM pg_stat_activity "
+                "WHERE datname = %s AND pid <> pg_backend_pid()",
+                (name,),
+            )
+
+    return restart
+
+
+@pytest.fixture
 def sqlite_url(tmp_path) -> str:
     """A SQLite database file in the test's temporary folder."""
     return f"sqlite:///{tmp_path / 'pcail.sqlite'}"

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from sqlalchemy import event, select
 
+from pcail_service import db
 from pcail_service.db import get_engine, session_factory
 from pcail_service.testing import make_settings, start_api
 
@@ -103,3 +104,32 @@ def test_short_sessions_never_take_a_request_connection(tmp_path, db_url) -> Non
             assert session.execute(select(1)).scalar_one() == 1
         waited = api.call("GET", "/runs")
     assert waited.status_code == 503  # the request itself waits for its own pool
+
+
+def test_a_dead_idle_connection_is_replaced_before_use(
+    tmp_path, pg_url, restart_postgres, monkeypatch
+) -> None:
+    """A connection that sat in the pool past IDLE_PING_S is pinged first:
+    the request after a restart gets a new connection and a 200."""
+    api = start_api(make_settings(tmp_path, pg_url))
+    with api.client:
+        assert api.call("GET", "/runs").status_code == 200
+        restart_postgres()
+        monkeypatch.setattr(db, "IDLE_PING_S", 0.0)
+        assert api.call("GET", "/runs").status_code == 200
+
+
+def test_a_connection_in_steady_use_is_not_pinged(
+    tmp_path, pg_url, restart_postgres
+) -> None:
+    """Within IDLE_PING_S of its last use a connection is not pinged (a ping
+    per checkout was a round trip in four of a read's), so one that died in
+    the meantime fails its request, a 503, and the pool starts afresh."""
+    api = start_api(make_settings(tmp_path, pg_url))
+    with api.client:
+        assert api.call("GET", "/runs").status_code == 200
+        restart_postgres()
+        lost = api.call("GET", "/runs")
+        assert lost.status_code == 503, lost.text
+        assert "could not answer" in lost.json()["detail"]
+        assert api.call("GET", "/runs").status_code == 200
