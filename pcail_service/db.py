@@ -108,9 +108,9 @@ def _ping_when_idle(dbapi_connection: Any, record: Any, _proxy: Any) -> None:
     (``SELECT 1``) and make a new one if it is dead (a restarted or
     failed-over server; SQLAlchemy retries the checkout on
     ``DisconnectionError``). A connection in steady use is not pinged: a
-    ping on every checkout (``pool_pre_ping``) was one round trip in four
-    or five of a read's on PostgreSQL. One that dies in use fails its request (a
-    503) and SQLAlchemy drops the pool's other connections."""
+    ping on every checkout (``pool_pre_ping``) was one round trip in four or
+    five of a read's on PostgreSQL. One that dies in use fails its request
+    (a 503) and SQLAlchemy drops the pool's other connections."""
     returned = record.info.get("returned_at")
     if returned is None or time.monotonic() - returned < IDLE_PING_S:
         return

@@ -74,8 +74,8 @@ def _startup_heap_frozen() -> Iterator[None]:
     of the process for about 150 ms, once in about 3,000 requests (a run
     page's, this project's 2-core machine): part of the latency's long tail.
     Frozen, a full pass takes 6-12 ms. What requests allocate is still
-    collected."""
-    gc.collect()
+    collected. No collection comes first: startup leaves little garbage, and
+    a collection would cost every app start (each test's) about 0.1 s."""
     gc.freeze()
     try:
         yield
