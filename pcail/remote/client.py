@@ -117,15 +117,17 @@ class Client:
         retries: int = 3,
         max_wait_s: float = 30.0,
     ) -> None:
-        """Args:
-        url: The service (``http://host:port``).
-        token: A bearer token (:meth:`login` gets one).
-        timeout: Seconds a request may take.
-        transport: httpx's transport (tests pass an app's).
-        retries: How often an idempotent request answered 503 or 429 with
-            ``Retry-After`` (a busy database, a rate limit) is sent again,
-            after waiting what the header says.
-        max_wait_s: The longest such wait.
+        """A client of the service at ``url``.
+
+        Args:
+            url: The service (``http://host:port``).
+            token: A bearer token (:meth:`login` gets one).
+            timeout: Seconds a request may take.
+            transport: httpx's transport, where not the network.
+            retries: How often an idempotent request answered 503 or 429
+                with ``Retry-After`` (a busy database, a rate limit) is sent
+                again, after waiting what the header says.
+            max_wait_s: The longest such wait.
         """
         self.retries = retries
         self.max_wait_s = max_wait_s
@@ -160,17 +162,14 @@ class Client:
     def _send(self, method: str, path: str, **kwargs: Any) -> httpx.Response:
         """One request, sent again while the service says it is busy (see
         ``retries``)."""
-        for attempt in range(self.retries + 1):
-            response = self.http.request(method, path, **kwargs)
+        response = self.http.request(method, path, **kwargs)
+        for _ in range(self.retries):
             wait = _retry_after(response)
-            if (
-                wait is None
-                or method.upper() not in RETRIED_METHODS
-                or attempt == self.retries
-            ):
-                return response
+            if wait is None or method.upper() not in RETRIED_METHODS:
+                break
             time.sleep(min(wait, self.max_wait_s))
-        raise AssertionError("unreachable")
+            response = self.http.request(method, path, **kwargs)
+        return response
 
     def _request(self, method: str, path: str, **kwargs: Any) -> Any:
         response = self._send(method, path, **kwargs)
