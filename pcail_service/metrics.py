@@ -8,7 +8,7 @@ import operator
 from collections.abc import Iterable, Sequence
 from typing import Any
 
-from sqlalchemy import Connection, Select, func, select, text
+from sqlalchemy import Connection, Executable, func, select, text
 from sqlalchemy.dialects import postgresql, sqlite
 from sqlalchemy.orm import Session
 
@@ -199,8 +199,8 @@ def read_series(
             .order_by(Metric.key_id, Metric.step),
         )
         for key_id, points in itertools.groupby(rows, key=operator.itemgetter(0)):
-            _, steps, values = zip(*points, strict=True)
-            whole[key_id] = (list(steps), list(values))
+            _, key_steps, key_values = zip(*points, strict=True)
+            whole[key_id] = (list(key_steps), list(key_values))
     out = []
     for key in keys:
         key_id = ids.get(key, -1)
@@ -218,7 +218,7 @@ def read_series(
     return out
 
 
-def _driver_rows(db: Connection, stmt: Select[Any]) -> list[tuple[Any, ...]]:
+def _driver_rows(db: Connection, stmt: Executable) -> list[tuple[Any, ...]]:
     """The rows of ``stmt`` as the driver's own tuples, fetched from its cursor:
     SQLAlchemy's rows cost more than the query itself (a 6,000-point series:
     8-9 ms read through them, 3-4 ms from the cursor, SQLite)."""
