@@ -43,9 +43,13 @@ def read_recording(store: ArtifactStore, rollout: Rollout) -> dict[str, Any]:
 
 @router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
 def list_rollouts(_: Labeler, run_id: Id, session: SessionDep) -> list[Rollout]:
-    """Recorded evaluation episodes, oldest first."""
-    check_run_exists(session, run_id)
-    return crud.run_rollouts(session, run_id)
+    """Recorded evaluation episodes, oldest first. The run's existence is
+    looked up only when it has none (a rollout implies its run): one query
+    for a run with rollouts."""
+    rollouts = crud.run_rollouts(session, run_id)
+    if not rollouts:
+        check_run_exists(session, run_id)
+    return rollouts
 
 
 @router.get("/{run_id}/log", response_model=RunLog)
