@@ -64,6 +64,21 @@ def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     return {name: known[name] for name in wanted}
 
 
+def _key_ids(session: Session, names: Iterable[str]) -> dict[str, int]:
+    """The ids of the names that exist, from this process's memory where it
+    has them (a key is never deleted or renamed; a name not found is asked
+    for again next time): a series read or stream poll skips the lookup."""
+    known = _known.setdefault(_url(session), {})
+    wanted = list(dict.fromkeys(names))
+    missing = [n for n in wanted if n not in known]
+    if missing:
+        rows = session.connection().execute(
+            select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(missing))
+        )
+        known.update(dict(rows.all()))
+    return {n: known[n] for n in wanted if n in known}
+
+
 def _link_keys(session: Session, run_id: int, key_ids: Iterable[int]) -> None:
     """Link the keys to the run (idempotent, one statement per write).
 
@@ -168,11 +183,7 @@ def read_series(
     ORM's per-row processing cost as much as the query.
     """
     db = session.connection()
-    ids = dict(
-        db.execute(
-            select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(keys))
-        ).all()
-    )
+    ids = _key_ids(session, keys)
     where = [Metric.run_id == run_id, Metric.key_id.in_(ids.values())]
     if since is not None:
         where.append(Metric.step > since)
