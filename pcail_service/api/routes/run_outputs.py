@@ -43,9 +43,8 @@ def read_recording(store: ArtifactStore, rollout: Rollout) -> dict[str, Any]:
 
 @router.get("/{run_id}/rollouts", response_model=list[RolloutPublic])
 def list_rollouts(_: Labeler, run_id: Id, session: SessionDep) -> list[Rollout]:
-    """Recorded evaluation episodes, oldest first. The run's existence is
-    looked up only when it has none (a rollout implies its run): one query
-    for a run with rollouts."""
+    """Recorded evaluation episodes, oldest first."""
+    # A rollout implies its run: the run is looked up only for an empty list.
     rollouts = crud.run_rollouts(session, run_id)
     if not rollouts:
         check_run_exists(session, run_id)
