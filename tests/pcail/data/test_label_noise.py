@@ -8,10 +8,15 @@ import pytest
 from pcail.data.label_noise import flip_labels, labeler_consensus, simulated_answers
 from pcail.data.label_sets import LabelError, LabelSet, Segment
 
+LABELED_AT = "2026-01-01T00:00:00Z"
+"""One time for every segment: sets made a second apart must compare equal."""
+
 
 def _labels(n: int = 200) -> LabelSet:
     return LabelSet(
-        segments=tuple(Segment(k, 0, 20, float(k % 2), "simulated") for k in range(n))
+        segments=tuple(
+            Segment(k, 0, 20, float(k % 2), "simulated", LABELED_AT) for k in range(n)
+        )
     )
 
 
