@@ -13,7 +13,7 @@ from datetime import UTC, datetime
 from typing import Any, Literal
 
 from sqlalchemy import delete, func, select, update
-from sqlalchemy.orm import Session, joinedload
+from sqlalchemy.orm import Session
 
 from pcail_service.models import (
     ApiToken,
@@ -39,23 +39,27 @@ from pcail_service.security import token_hash
 
 
 def lookup_user(session: Session, token: str | None) -> User | None:
-    """The active user of an unexpired, unrevoked token, or None (one query:
-    the token row with its user)."""
+    """The active user of an unexpired, unrevoked token, or None."""
+    checked = checked_token(session, token)
+    return None if checked is None else checked[0]
+
+
+def checked_token(session: Session, token: str | None) -> tuple[User, datetime] | None:
+    """The active user of an unexpired, unrevoked token and when the token
+    expires, or None (one query: the user with the token's columns)."""
     if not token or len(token) > 200:
         return None
-    row = session.scalar(
-        select(ApiToken)
-        .options(joinedload(ApiToken.user))
+    row = session.execute(
+        select(User, ApiToken.expires_at, ApiToken.revoked_at)
+        .join(ApiToken, ApiToken.user_id == User.id)
         .where(ApiToken.token_hash == token_hash(token))
-    )
-    if (
-        row is None
-        or row.revoked_at is not None
-        or row.expires_at <= datetime.now(UTC)
-        or not row.user.is_active
-    ):
+    ).first()
+    if row is None:
         return None
-    return row.user
+    user, expires_at, revoked_at = row
+    if revoked_at is not None or expires_at <= datetime.now(UTC) or not user.is_active:
+        return None
+    return user, expires_at
 
 
 def users(session: Session, offset: int, limit: int) -> tuple[list[User], int]:

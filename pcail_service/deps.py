@@ -17,13 +17,13 @@ from urllib.parse import urlsplit
 from fastapi import Depends, HTTPException, Path, Query, Request, status
 from fastapi.requests import HTTPConnection
 from fastapi.security import OAuth2PasswordBearer
-from sqlalchemy import select
+from sqlalchemy import event, select
 from sqlalchemy.orm import Session, joinedload, lazyload
 from starlette.concurrency import run_in_threadpool
 
 from pcail_service import crud
 from pcail_service.artifacts import ArtifactStore
-from pcail_service.crud import lookup_user
+from pcail_service.crud import checked_token, lookup_user
 from pcail_service.db import request_session_factory, session_factory
 from pcail_service.models import Role, Rollout, Run, User
 from pcail_service.queue import RunQueue
@@ -33,6 +33,7 @@ from pcail_service.security import token_hash
 from pcail_service.series_cache import SeriesCache
 from pcail_service.settings import Settings
 from pcail_service.streams import StreamCaller, StreamSlots
+from pcail_service.trusted_tokens import TrustedTokens
 
 oauth2 = OAuth2PasswordBearer(tokenUrl="/api/v1/auth/login", auto_error=False)
 
@@ -58,13 +59,19 @@ async def get_db(
     first used). A GET or HEAD gets one in autocommit (no transaction to
     begin and end), so closing it hands its connection back without a word
     to the database and is done on the loop; a write's session is closed in
-    the thread pool (closing rolls back what it left uncommitted). At most
+    the thread pool (closing rolls back what it left uncommitted). Once a
+    write commits, before it answers, the process trusts no token it checked
+    before (the write may have revoked one: :mod:`pcail_service.trusted_tokens`).
+    At most
     ``db_pool_size`` requests of a process hold a session at once
     (``app.state.db_permits``); the others wait on the event loop, not in
     a thread, so the pool always has a connection for those admitted."""
     reads = connection.scope.get("method") in READ_ONLY_METHODS
     async with connection.app.state.db_permits:
         session = request_session_factory(settings.sqlalchemy_url, reads)()
+        if not reads:
+            trusted: TrustedTokens = connection.app.state.trusted_tokens
+            event.listen(session, "after_commit", lambda _: trusted.forget_all())
         try:
             yield session
         finally:
@@ -219,17 +226,29 @@ SameOriginSignIn = Depends(same_origin_sign_in)
 """For the sign-in routes (every other write is guarded by the CSRF token)."""
 
 
-def get_current_user(
+async def get_current_user(
     request: Request,
     session: SessionDep,
     token: Annotated[str | None, Depends(oauth2)],
 ) -> User:
     """The active user whose unexpired, unrevoked token came with the request.
 
-    A user who still has a one-time password may only read who they are and
-    change it.
+    A read whose token this process checked within ``trusted_token_s`` takes
+    the user from memory, on the event loop (:mod:`pcail_service.trusted_tokens`);
+    every other request checks the database, in the thread pool. A user who
+    still has a one-time password may only read who they are and change it.
     """
-    user = _user_of(session, request_token(request, token))
+    secret = request_token(request, token)
+    trusted: TrustedTokens = request.app.state.trusted_tokens
+    reads = request.method in READ_ONLY_METHODS
+    user = trusted.user(session, secret) if reads and secret else None
+    if user is None:
+        checked = await run_in_threadpool(checked_token, session, secret)
+        if checked is None:
+            raise _unauthorized()
+        user, expires_at = checked
+        if reads:
+            trusted.trust(str(secret), user, expires_at)
     if user.must_change_password and request.url.path not in PASSWORD_ROUTES:
         raise HTTPException(
             status.HTTP_403_FORBIDDEN,

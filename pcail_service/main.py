@@ -43,6 +43,7 @@ from pcail_service.runs import TooManyActive
 from pcail_service.series_cache import SeriesCache
 from pcail_service.settings import Settings, get_settings
 from pcail_service.streams import StreamSlots
+from pcail_service.trusted_tokens import TrustedTokens
 
 log = logging.getLogger(__name__)
 API_PREFIX = "/api/v1"
@@ -114,6 +115,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         settings.sqlalchemy_url, settings.sse_streams_per_user
     )
     app.state.series = SeriesCache()
+    app.state.trusted_tokens = TrustedTokens(settings.trusted_token_s)
     app.state.run_feeds = RunFeeds(settings.sqlalchemy_url, settings.sse_poll_s)
     app.state.login_limiter = LoginLimiter(
         settings.sqlalchemy_url,

@@ -83,6 +83,11 @@ class Settings(BaseSettings):
     """How often a server-sent-events stream looks for new metrics."""
     sse_streams_per_user: int = Field(default=8, ge=1)
     """Event streams one user may have open at once (more are answered 429)."""
+    trusted_token_s: float = Field(default=1.0, ge=0, le=60)
+    """How long an API process trusts, for reads, a token it has checked
+    (:mod:`pcail_service.trusted_tokens`): a revocation or deactivation made
+    by another process or in the database holds for its reads within this
+    time; writes always check. 0 checks every request in the database."""
 
     dataset_roots: list[Path] = Field(default_factory=list)
     """Folders that datasets registered by server path must lie in (JSON list);
