@@ -171,6 +171,39 @@ def test_series_answer_304_to_their_etag(api, runs) -> None:
     assert alpha.json()["series"] == [] and alpha.headers["etag"]
 
 
+def test_a_run_its_rollouts_and_its_log_answer_304_to_their_etag(api, runs) -> None:
+    """The run page's other reads carry an ETag too, and the answer is what
+    the response model says (a labeler's run without server paths)."""
+    for path in (
+        f"/runs/{runs[0]}",
+        f"/runs/{runs[0]}/rollouts",
+        f"/runs/{runs[0]}/log",
+    ):
+        first = api.call("GET", path, "labeler")
+        assert first.status_code == 200 and first.headers["etag"], path
+        again = api.call(
+            "GET", path, "labeler", headers={"If-None-Match": first.headers["etag"]}
+        )
+        assert again.status_code == 304 and again.content == b"", path
+    answer = api.call("GET", f"/runs/{runs[0]}", "labeler")
+    run, tag = answer.json(), answer.headers["etag"]
+    assert run["tags"] == ["a", "b"] and run["config"]["seed"] == 3
+    assert "dataset" not in run["config"]
+    assert api.call("GET", f"/runs/{runs[0]}/rollouts").json() == []
+    log = api.call("GET", f"/runs/{runs[0]}/log").json()
+    assert log == {"run_id": runs[0], "size": 0, "truncated": False, "text": ""}
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        session.get(Run, runs[0]).progress_done = 7
+        session.commit()
+    changed = api.call(
+        "GET",
+        f"/runs/{runs[0]}",
+        "labeler",
+        headers={"If-None-Match": tag},
+    )
+    assert changed.status_code == 200 and changed.json()["progress_done"] == 7
+
+
 def _answers(api, run_id: int) -> list[tuple[str, str]]:
     with session_factory(api.settings.sqlalchemy_url)() as session:
         rows = session.execute(

@@ -45,7 +45,7 @@ export interface paths {
         };
         /**
          * Get Run
-         * @description One run (labelers: its config without server paths).
+         * @description One run (labelers: its config without server paths), with an ``ETag``.
          */
         get: operations["get_run_api_v1_runs__run_id__get"];
         put?: never;
@@ -197,7 +197,7 @@ export interface paths {
         };
         /**
          * List Rollouts
-         * @description Recorded evaluation episodes, oldest first.
+         * @description Recorded evaluation episodes, oldest first, with an ``ETag``.
          */
         get: operations["list_rollouts_api_v1_runs__run_id__rollouts_get"];
         put?: never;
@@ -217,7 +217,8 @@ export interface paths {
         };
         /**
          * Run Log
-         * @description The end of the run's ``run.log`` (empty until the worker has written one).
+         * @description The end of the run's ``run.log`` (empty until the worker has written
+         *     one), with an ``ETag``.
          */
         get: operations["run_log_api_v1_runs__run_id__log_get"];
         put?: never;

@@ -30,7 +30,7 @@ from pcail_service.deps import (
     SettingsDep,
     run_or_404,
 )
-from pcail_service.etags import etagged
+from pcail_service.etags import etagged, etagged_model
 from pcail_service.models import TERMINAL, Run, RunStatus
 from pcail_service.schemas.common import Page
 from pcail_service.schemas.runs import RunClone, RunCreate, RunPublic, RunSummary
@@ -148,9 +148,15 @@ _SUMMARY_PAGE = TypeAdapter(Page[RunSummary])
 
 
 @router.get("/{run_id}", response_model=RunPublic)
-def get_run(user: Labeler, run_id: Id, session: SessionDep) -> RunPublic:
-    """One run (labelers: its config without server paths)."""
-    return _public(run_or_404(session, run_id), blind.is_blind(user))
+def get_run(
+    user: Labeler, run_id: Id, request: Request, session: SessionDep
+) -> Response:
+    """One run (labelers: its config without server paths), with an ``ETag``."""
+    run = _public(run_or_404(session, run_id), blind.is_blind(user))
+    return etagged_model(request, _RUN, run)
+
+
+_RUN = TypeAdapter(RunPublic)
 
 
 def _public(run: Run, hide_paths: bool) -> RunPublic:
