@@ -21,7 +21,8 @@ _PG_UPSERT = text(
     "CAST(:values AS double precision[])) "
     "ON CONFLICT (run_id, key_id, step) DO UPDATE SET value = EXCLUDED.value"
 )
-"""PostgreSQL upsert of a whole batch as three arrays: one statement, no row loop."""
+"""PostgreSQL upsert of a whole batch as three arrays (sent as array literals,
+:func:`_pg_array`): one statement, no row loop."""
 _SQLITE_UPSERT = (
     "INSERT INTO metrics (run_id, key_id, step, value) VALUES (?, ?, ?, ?) "
     "ON CONFLICT (run_id, key_id, step) DO UPDATE SET value = excluded.value"
@@ -105,6 +106,7 @@ def write_points(
     statement over arrays.
 
     Non-finite values are dropped: neither JSON nor SQLite can carry them.
+    Steps and values are stored as Python ints and floats (NumPy scalars too).
 
     Args:
         session: The session whose transaction writes them.
@@ -125,15 +127,16 @@ def write_points(
     ids = intern_keys(session, {p[1] for p in finite})
     if link:
         _link_keys(session, run_id, ids.values())
-    rows = {(ids[key], step): value for step, key, value in finite}  # last wins
+    # last wins; plain ints and floats (SQLite's driver stores NumPy scalars as blobs)
+    rows = {(ids[key], int(step)): float(value) for step, key, value in finite}
     if session.get_bind().dialect.name == "postgresql":
         session.execute(
             _PG_UPSERT,
             {
                 "run": run_id,
-                "keys": [k for k, _ in rows],
-                "steps": [s for _, s in rows],
-                "values": list(rows.values()),
+                "keys": _pg_array(k for k, _ in rows),
+                "steps": _pg_array(s for _, s in rows),
+                "values": _pg_array(rows.values()),
             },
         )
     else:
@@ -141,6 +144,14 @@ def write_points(
             _SQLITE_UPSERT, [(run_id, k, s, v) for (k, s), v in rows.items()]
         )
     return len(rows)
+
+
+def _pg_array(numbers: Iterable[int | float]) -> str:
+    """A PostgreSQL array literal of finite Python ints or floats
+    (``{1,2.5}``), made in one ``join``: psycopg adapts a list element by
+    element (a third of an iteration-sized write's time, 520 points).
+    ``repr`` of a float round-trips."""
+    return "{" + ",".join(map(repr, numbers)) + "}"
 
 
 def run_keys(session: Session, run_id: int) -> list[str]:

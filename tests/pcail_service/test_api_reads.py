@@ -124,6 +124,25 @@ def _write(api, run_id: int, steps: range, value: float) -> None:
         session.commit()
 
 
+def test_points_are_stored_exactly_and_rewritten(api, runs) -> None:
+    """Every float comes back bit for bit (NumPy scalars too), non-finite
+    ones are dropped, and a step written again keeps its last value."""
+    import numpy as np
+
+    values = [1e-300, -2.5, 1 / 3, 1.7976931348623157e308, np.float32(0.1), 7]
+    points = [(np.int64(i), "v", v) for i, v in enumerate(values)]
+    points += [(len(values), "v", float("nan")), (len(values), "v", float("inf"))]
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        assert metrics.write_points(session, runs[0], points) == len(values)
+        metrics.write_points(session, runs[0], [(1, "v", 4.25)])
+        session.commit()
+        (series,) = metrics.read_series(session, runs[0], ["v"], None, 100)
+    assert series.steps == list(range(len(values)))
+    assert series.values == [float(v) for v in values[:1]] + [4.25] + [
+        float(v) for v in values[2:]
+    ]
+
+
 def _set(api, run_id: int, **fields) -> None:
     with session_factory(api.settings.sqlalchemy_url)() as session:
         run = session.get(Run, run_id)
