@@ -52,17 +52,13 @@ def intern_keys(session: Session, names: Iterable[str]) -> dict[str, int]:
     """The ids of metric names, adding the new ones."""
     known = _known.setdefault(_url(session), {})
     wanted = set(names)
-    missing = wanted - known.keys()
+    missing = sorted(wanted - known.keys())
     if missing:
         stmt = _insert(session, MetricKey).on_conflict_do_nothing(
             index_elements=["name"]
         )
-        session.execute(stmt, [{"name": n} for n in sorted(missing)])
-        rows = session.execute(
-            select(MetricKey.name, MetricKey.id).where(MetricKey.name.in_(missing))
-        )
-        known.update(dict(rows.all()))
-    return {name: known[name] for name in wanted}
+        session.execute(stmt, [{"name": n} for n in missing])
+    return _key_ids(session, wanted)
 
 
 def _key_ids(session: Session, names: Iterable[str]) -> dict[str, int]:
