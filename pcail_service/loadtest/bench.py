@@ -35,6 +35,7 @@ import json
 import os
 import random
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -302,10 +303,16 @@ class _Background:
         self.result = json.loads(self.out.read_text()) if self.out.exists() else {}
 
 
+INGEST_PASSES = 5
+"""Passes per batch size: one pass of 52,000 points lasts about a second,
+which a checkpoint or an autovacuum of the lab's tables can halve."""
+
+
 def _ingest(db: str, run_id: int) -> list[dict]:
     """Points/s of write_points into ``run_id``: 40 keys a step, one writer,
     the keys linked to the run with the first batch, as the worker's
-    reporter does."""
+    reporter does; the median of :data:`INGEST_PASSES` passes, each pass's
+    rate kept."""
     from pcail_service import metrics
     from pcail_service.db import session_factory
 
@@ -315,25 +322,28 @@ def _ingest(db: str, run_id: int) -> list[dict]:
     step0 = 50_000_000
     for batch_points, total in ((520, 52_000), (10_000, 200_000)):
         steps = batch_points // len(keys)
-        start = time.perf_counter()
-        for first in range(step0, step0 + total // len(keys), steps):
-            batch = [
-                (s, k, s * 0.5 + i)
-                for s in range(first, first + steps)
-                for i, k in enumerate(keys)
-            ]
-            with factory() as session, session.begin():
-                metrics.write_points(session, run_id, batch, link=first == step0)
-        elapsed = time.perf_counter() - start
+        rates = []
+        for _ in range(INGEST_PASSES):
+            start = time.perf_counter()
+            for first in range(step0, step0 + total // len(keys), steps):
+                batch = [
+                    (s, k, s * 0.5 + i)
+                    for s in range(first, first + steps)
+                    for i, k in enumerate(keys)
+                ]
+                with factory() as session, session.begin():
+                    metrics.write_points(session, run_id, batch, link=first == step0)
+            rates.append(total / (time.perf_counter() - start))
+            step0 += total
         out.append(
             {
                 "batch": steps * len(keys),
                 "points": total,
-                "points_per_s": total / elapsed,
+                "points_per_s": statistics.median(rates),
+                "passes": rates,
                 "links": "first batch",
             }
         )
-        step0 += total
     return out
 
 

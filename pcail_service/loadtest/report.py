@@ -118,18 +118,38 @@ def write(folder: Path) -> Path:
                     + _links(result["ingest"])
                     + ", into the lab's database while the API idles):",
                     "",
-                    "| points per transaction | points | points/s |",
-                    "|---|---|---|",
-                    *(
-                        f"| {i['batch']:,} | {i['points']:,} "
-                        f"| {i['points_per_s']:,.0f} |"
-                        for i in result["ingest"]
-                    ),
+                    *_ingest_table(result["ingest"]),
                 ]
             lines.append("")
     path = folder / "report.md"
     path.write_text("\n".join(lines) + "\n")
     return path
+
+
+def _ingest_table(ingest: list[dict]) -> list[str]:
+    """Points/s per batch size: one pass, or the median of several with
+    the slowest and fastest pass."""
+    if not any("passes" in row for row in ingest):
+        return [
+            "| points per transaction | points | points/s |",
+            "|---|---|---|",
+            *(
+                f"| {i['batch']:,} | {i['points']:,} | {i['points_per_s']:,.0f} |"
+                for i in ingest
+            ),
+        ]
+    lines = [
+        "| points per transaction | points a pass | passes | points/s (median) "
+        "| slowest - fastest pass |",
+        "|---|---|---|---|---|",
+    ]
+    for i in ingest:
+        passes = i.get("passes", [i["points_per_s"]])
+        lines.append(
+            f"| {i['batch']:,} | {i['points']:,} | {len(passes)} "
+            f"| {i['points_per_s']:,.0f} | {min(passes):,.0f} - {max(passes):,.0f} |"
+        )
+    return lines
 
 
 def _links(ingest: list[dict]) -> str:
