@@ -65,10 +65,10 @@ class TrustedTokens:
         """Remember that ``token`` (expiring at ``expires_at``) is ``user``'s."""
         if self.ttl_s <= 0:
             return
-        entry = (time.monotonic(), expires_at, _snapshot(user))
+        key, entry = token_hash(token), (time.monotonic(), expires_at, _snapshot(user))
         with self._lock:
-            self._entries[token_hash(token)] = entry
-            self._entries.move_to_end(token_hash(token))
+            self._entries[key] = entry
+            self._entries.move_to_end(key)
             while len(self._entries) > self.max_entries:
                 self._entries.popitem(last=False)
 

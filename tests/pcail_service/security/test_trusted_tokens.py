@@ -9,7 +9,7 @@ from datetime import UTC, datetime, timedelta
 from sqlalchemy import event, select, update
 
 from pcail_service.db import session_factory
-from pcail_service.models import ApiToken, User
+from pcail_service.models import ApiToken, Run, User
 from pcail_service.testing import make_settings, start_api
 
 
@@ -61,9 +61,11 @@ def test_a_revocation_elsewhere_holds_for_reads_within_the_window(
 
 
 def test_writes_never_use_a_trusted_token(api) -> None:
+    """A write without a body (which the body guard does not check) is
+    refused by the caller's own check, in the database."""
     assert api.call("GET", "/auth/me", "labeler").status_code == 200
     _revoke_in_database(api, "labeler")
-    r = api.call("POST", "/auth/tokens", "labeler", json={"name": "script"})
+    r = api.call("DELETE", "/auth/tokens/999999", "labeler")
     assert r.status_code == 401, r.text
 
 
@@ -102,15 +104,25 @@ def test_a_token_expiring_inside_the_window_is_refused(tmp_path, sqlite_url) -> 
         assert service.call("GET", "/auth/me", "labeler").status_code == 401
 
 
-def test_a_trusted_user_is_an_ordinary_row_of_the_request(api) -> None:
-    """The remembered user is merged into each request's session: a route may
-    read its relations and change it like a user it loaded."""
-    assert api.call("GET", "/auth/me", "researcher").status_code == 200
-    r = api.call(
-        "POST",
-        "/auth/password",
-        "researcher",
-        json={"current_password": "password-1", "new_password": "another-password-9"},
-    )
-    assert r.status_code in (200, 204), r.text
-    assert api.login("researcher@x.org", "another-password-9")
+def test_a_trusted_read_sees_the_user_a_checked_read_sees(api, tmp_path) -> None:
+    """The remembered user, merged into the request's session, answers like
+    the one loaded from the database: the same record, the same role (a
+    labeler's trusted read still hides server paths)."""
+    seen = _token_queries(api)
+    checked = api.call("GET", "/auth/me", "labeler").json()
+    trusted = api.call("GET", "/auth/me", "labeler").json()
+    assert trusted == checked and trusted["role"] == "labeler"
+    with session_factory(api.settings.sqlalchemy_url)() as session:
+        run = Run(
+            name="r",
+            algo="gail",
+            env_id="Pendulum-v1",
+            config={"dataset": str(tmp_path)},
+        )
+        session.add(run)
+        session.commit()
+        run_id = run.id
+    for _ in range(2):
+        r = api.call("GET", f"/runs/{run_id}", "labeler")
+        assert r.status_code == 200 and "dataset" not in r.json()["config"]
+    assert len(seen) == 1
